@@ -1,0 +1,60 @@
+"""Errors for bad input: each names the file, the path inside it and what was expected.
+
+A path is written the way the file is read: ``blueprints.seeker.sensors[0].range``. The command
+line turns :class:`InputError` into one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+PathPart = str | int
+
+
+def format_path(path: Sequence[PathPart]) -> str:
+    """Render a path of keys and list indices as ``a.b[0].c``."""
+    text = ""
+    for part in path:
+        if isinstance(part, int):
+            text += f"[{part}]"
+        else:
+            text += f".{part}" if text else str(part)
+    return text
+
+
+class Problem:
+    """One problem found in an input: where it is and what was expected there."""
+
+    __slots__ = ("message", "path")
+
+    def __init__(self, path: Sequence[PathPart], message: str) -> None:
+        self.path = tuple(path)
+        self.message = message
+
+    def render(self, source: str) -> str:
+        where = format_path(self.path)
+        return f"{source}: {where}: {self.message}" if where else f"{source}: {self.message}"
+
+    def __repr__(self) -> str:
+        return f"Problem({format_path(self.path)!r}, {self.message!r})"
+
+
+class InputError(Exception):
+    """A file (level, trace, network, save) that cannot be used, with every problem found.
+
+    Args:
+        source: the file name as the user gave it, or a label such as ``<string>``.
+        problems: what is wrong, each with its path inside the file.
+    """
+
+    def __init__(self, source: str, problems: Iterable[Problem]) -> None:
+        self.source = source
+        self.problems = list(problems)
+        super().__init__(self.render())
+
+    def render(self) -> str:
+        return "\n".join(p.render(self.source) for p in self.problems)
+
+    @property
+    def first_line(self) -> str:
+        return self.problems[0].render(self.source) if self.problems else self.source

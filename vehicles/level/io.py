@@ -1,0 +1,68 @@
+"""Reading and writing level files (TOML; read with tomllib, written with tomli-w)."""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+from pydantic import ValidationError
+
+from vehicles.atomic import write_atomic
+from vehicles.errors import InputError, Problem
+from vehicles.level.checks import check_level
+from vehicles.level.schema import LevelSpec
+from vehicles.network.nodes import NODE_TYPES
+from vehicles.network.registry import NodeType, problems_from_validation
+
+
+def load_level(path: str | Path, registry: Mapping[str, NodeType] = NODE_TYPES) -> LevelSpec:
+    """Read, validate and cross-check a level file.
+
+    Raises:
+        InputError: naming the file, the path inside it and what was expected, for a file that
+            cannot be read, is not TOML, or breaks the schema or its cross-checks.
+    """
+    source = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise InputError(source, [Problem((), f"cannot read the file: {reason}")]) from None
+    return parse_level(text, source, registry)
+
+
+def parse_level(
+    text: str, source: str = "<string>", registry: Mapping[str, NodeType] = NODE_TYPES
+) -> LevelSpec:
+    """Validate level text; ``source`` names it in errors."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(source, [Problem((), f"not valid TOML: {exc}")]) from None
+    return level_from_data(data, source, registry)
+
+
+def level_from_data(
+    data: Mapping[str, Any], source: str, registry: Mapping[str, NodeType] = NODE_TYPES
+) -> LevelSpec:
+    try:
+        level = LevelSpec.model_validate(dict(data))
+    except ValidationError as exc:
+        raise InputError(source, problems_from_validation(exc)) from None
+    problems = check_level(level, registry)
+    if problems:
+        raise InputError(source, problems)
+    return level
+
+
+def level_to_toml(level: LevelSpec) -> str:
+    data = level.model_dump(mode="json", by_alias=True, exclude_none=True)
+    return tomli_w.dumps(data)
+
+
+def save_level(level: LevelSpec, path: str | Path) -> None:
+    """Write a level in the same format it is read in, atomically."""
+    write_atomic(path, level_to_toml(level))

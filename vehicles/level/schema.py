@@ -1,0 +1,306 @@
+"""The level file schema, version 1: the one place that defines what a level may say.
+
+Every model forbids unknown keys and refuses NaN and infinite numbers. Units: lengths in world
+units, times in seconds of simulated time, angles in degrees (counter-clockwise; 0 is the +x
+axis of the frame named). Positions of objects are world-frame centres; positions of sensors and
+effectors are body-frame points (+x forward, +y left). The annotated example in
+``levels/README.md`` shows every key. Checks that span several tables (names that must exist,
+ports, the world's bounds, the no-tunnelling bound) live in :mod:`vehicles.level.checks`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from vehicles.network.model import Network
+from vehicles.schema_types import (
+    Colour,
+    Name,
+    NonNegativeNumber,
+    Number,
+    PositiveInt,
+    PositiveNumber,
+    Spec,
+    Vec2,
+)
+
+LEVEL_FORMAT = "vehicles-level"
+LEVEL_VERSION = 1
+MAX_POLYGON_VERTICES = 16  # vertices of one convex polygon shape
+MAX_PULSES_LIMIT = 64  # pulses per network tick, at most
+MAX_TICKS_PER_STEP = 64  # network ticks per motion step, at most
+
+Degrees = Number
+HalfAngle = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=180)]
+Fraction = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=1)]
+CollisionMode = Literal["inelastic", "elastic"]
+
+
+def _cross(o: Vec2, a: Vec2, b: Vec2) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+class ShapeSpec(Spec):
+    """Exactly one of: ``circle = radius``, ``box = [width, height]``, ``polygon = [[x, y], ...]``.
+
+    Polygon vertices are body-frame points around the object's centre, convex, in either
+    winding; they are stored counter-clockwise.
+    """
+
+    circle: PositiveNumber | None = None
+    box: tuple[PositiveNumber, PositiveNumber] | None = None
+    polygon: (
+        Annotated[tuple[Vec2, ...], Field(min_length=3, max_length=MAX_POLYGON_VERTICES)] | None
+    ) = None
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> ShapeSpec:
+        given = [k for k in ("circle", "box", "polygon") if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                "expected exactly one of circle, box or polygon"
+                + (f", got {' and '.join(given)}" if given else "")
+            )
+        return self
+
+    @field_validator("polygon")
+    @classmethod
+    def _convex(cls, vertices: tuple[Vec2, ...] | None) -> tuple[Vec2, ...] | None:
+        if vertices is None:
+            return None
+        n = len(vertices)
+        turns = [
+            _cross(vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]) for i in range(n)
+        ]
+        if all(t <= 0 for t in turns):
+            vertices = tuple(reversed(vertices))
+            turns = [-t for t in reversed(turns)]
+        if not all(t > 0 for t in turns):
+            raise ValueError("expected a convex polygon with no three points in a line")
+        return vertices
+
+    def vertices(self) -> tuple[Vec2, ...]:
+        """Body-frame vertices, counter-clockwise (boxes too); empty for a circle."""
+        if self.box is not None:
+            w, h = self.box[0] / 2.0, self.box[1] / 2.0
+            return ((-w, -h), (w, -h), (w, h), (-w, h))
+        return self.polygon or ()
+
+    def bounding_radius(self) -> float:
+        """Distance from the centre to the farthest point of the shape, world units."""
+        if self.circle is not None:
+            return self.circle
+        return max((x * x + y * y) ** 0.5 for x, y in self.vertices())
+
+    def half_size(self) -> float:
+        """Half the shape's smallest width: how far it can move in one step without tunnelling."""
+        if self.circle is not None:
+            return self.circle
+        verts = self.vertices()
+        n = len(verts)
+        widths = []
+        for i in range(n):
+            a, b = verts[i], verts[(i + 1) % n]
+            length = ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2) ** 0.5
+            widths.append(max(abs(_cross(a, b, v)) / length for v in verts))
+        return min(widths) / 2.0
+
+
+class QualityFilter(Spec):
+    """What a quality sensor responds to: a colour or a named tag, and how tolerant it is.
+
+    The match of an object is ``max(0, 1 - difference / tolerance)``: for a colour, the
+    difference is the distance between the two colours in RGB space, scaled so that black to
+    white is 1; for a tag, it is ``|tag value - value|`` (an object without the tag never
+    matches).
+    """
+
+    colour: Colour | None = None
+    tag: Name | None = None
+    value: Number = 1.0
+    tolerance: PositiveNumber = 0.25
+
+    @model_validator(mode="after")
+    def _one_target(self) -> QualityFilter:
+        if (self.colour is None) == (self.tag is None):
+            raise ValueError("expected exactly one of colour or tag")
+        return self
+
+
+class SensorSpec(Spec):
+    """A sensor on a body (paper 2.1); see :mod:`vehicles.sensing` for what each kind reads."""
+
+    name: Name
+    kind: Literal["distance", "proximity", "quality"]
+    position: Vec2 = (0.0, 0.0)
+    orientation: Degrees = 0.0
+    range: tuple[NonNegativeNumber, PositiveNumber] = (0.0, 200.0)
+    angle: HalfAngle = 180.0
+    scale: tuple[Number, Number] | None = None
+    falloff: Fraction = 0.0
+    mode: Literal["nearest", "average"] = "nearest"
+    filter: QualityFilter | None = None
+
+    @field_validator("range")
+    @classmethod
+    def _ordered(cls, value: tuple[float, float]) -> tuple[float, float]:
+        if value[1] <= value[0]:
+            raise ValueError(f"maximum {value[1]:g} is not above minimum {value[0]:g}")
+        return value
+
+    @model_validator(mode="after")
+    def _filter_for_quality(self) -> SensorSpec:
+        if self.kind == "quality" and self.filter is None:
+            raise ValueError("a quality sensor needs a filter (colour or tag)")
+        if self.kind != "quality" and self.filter is not None:
+            raise ValueError(f"a {self.kind} sensor takes no filter")
+        return self
+
+    def scales(self) -> tuple[float, float]:
+        """Scale at the minimum and at the maximum range (defaults: distance 1, 1; else 1, 0)."""
+        if self.scale is not None:
+            return self.scale
+        return (1.0, 1.0) if self.kind == "distance" else (1.0, 0.0)
+
+
+class EffectorSpec(Spec):
+    """An effector (paper 2.2): a ``motor`` pushing at a body point, or a ``colour`` changer.
+
+    A motor's value is ``clamp(gain * sum of inputs, -limit, limit)``; it pushes along
+    ``direction`` (degrees, body frame) at ``position`` (body frame), pulling when negative. A
+    colour effector sets the body's colour to ``colours[0]`` blended toward ``colours[1]`` by
+    ``clamp(gain * sum of inputs, 0, 1)``.
+    """
+
+    name: Name
+    kind: Literal["motor", "colour"] = "motor"
+    position: Vec2 = (0.0, 0.0)
+    direction: Degrees = 0.0
+    gain: Number = 1.0
+    limit: PositiveNumber = 1000.0
+    colours: tuple[Colour, Colour] | None = None
+
+    @model_validator(mode="after")
+    def _kind_fields(self) -> EffectorSpec:
+        if self.kind == "colour" and self.colours is None:
+            raise ValueError('a colour effector needs colours = ["#rrggbb", "#rrggbb"]')
+        if self.kind == "motor" and self.colours is not None:
+            raise ValueError("a motor takes no colours")
+        return self
+
+
+class BodySpec(Spec):
+    """What every object shares: a shape, a pose and qualities (colour and named tags)."""
+
+    shape: ShapeSpec
+    colour: Colour = "#c8c8c8"
+    tags: dict[Name, Number] = Field(default_factory=dict)
+
+
+class Placed(Spec):
+    """An object placed in the world: a unique name, a world-frame centre and a heading."""
+
+    name: Name
+    position: Vec2
+    heading: Degrees = 0.0
+
+
+class ObstacleSpec(BodySpec, Placed):
+    """A static obstacle: box, circle or convex polygon."""
+
+    colour: Colour = "#707070"
+    collision: CollisionMode | None = None
+    restitution: Fraction | None = None
+
+
+class RegionSpec(BodySpec, Placed):
+    """A goal region: sensed by quality sensors, passed through by everything."""
+
+    colour: Colour = "#ffffff"
+
+
+class MovingSpec(BodySpec):
+    """A dynamic body: mass and, unless given, a moment of inertia from its shape."""
+
+    mass: PositiveNumber = 1.0
+    moment: PositiveNumber | None = None
+    collision: CollisionMode | None = None
+    restitution: Fraction | None = None
+    effectors: tuple[EffectorSpec, ...] = ()
+    network: Network = Network()
+
+
+class PropSpec(MovingSpec, Placed):
+    """A dynamic object without sensors; it may carry effectors and a network driving them."""
+
+    colour: Colour = "#b0b0ff"
+
+
+class BlueprintSpec(MovingSpec):
+    """A kind of vehicle: body, sensors, effectors and the network its vehicles share."""
+
+    colour: Colour = "#e8c040"
+    sensors: tuple[SensorSpec, ...] = ()
+
+
+class VehicleSpec(Placed):
+    """One vehicle from a blueprint; ``network`` gives it a private copy instead of sharing."""
+
+    blueprint: Name
+    colour: Colour | None = None
+    network: Network | None = None
+
+
+class GoalSpec(Spec):
+    """Which vehicles must reach which region, within what time, and whether they may collide.
+
+    ``vehicles`` lists names; ``blueprint`` picks all vehicles of that blueprint; with neither,
+    every vehicle counts. A vehicle reaches the region when its centre is inside it. With
+    ``allow_collisions = false`` a counted vehicle touching an obstacle, wall, prop or vehicle
+    fails the goal.
+    """
+
+    region: Name
+    vehicles: tuple[Name, ...] | None = None
+    blueprint: Name | None = None
+    require: Literal["all", "any"] = "all"
+    time_limit: PositiveNumber | None = None
+    allow_collisions: bool = True
+
+
+class WorldSpec(Spec):
+    """The world: its size, clocks, dynamics, collision response and seed."""
+
+    size: tuple[PositiveNumber, PositiveNumber]
+    time_step: PositiveNumber = 0.02
+    ticks_per_step: Annotated[PositiveInt, Field(le=MAX_TICKS_PER_STEP)] = 1
+    max_pulses: Annotated[PositiveInt, Field(le=MAX_PULSES_LIMIT)] = 8
+    dynamics: Literal["first_order", "newtonian"] = "first_order"
+    linear_damping: NonNegativeNumber = 1.0
+    angular_damping: NonNegativeNumber = 2.0
+    collision: CollisionMode = "inelastic"
+    restitution: Fraction = 0.8
+    friction: NonNegativeNumber = 0.0
+    max_speed: PositiveNumber = 400.0
+    max_angular_speed: PositiveNumber = 720.0
+    wall_thickness: PositiveNumber = 50.0
+    wall_colour: Colour = "#404040"
+    seed: Annotated[int, Field(strict=True, ge=0)] = 0
+
+
+class LevelSpec(Spec):
+    """A whole level file."""
+
+    format: Literal["vehicles-level"]
+    version: Literal[1]
+    name: str = ""
+    description: str = ""
+    world: WorldSpec
+    obstacles: tuple[ObstacleSpec, ...] = ()
+    props: tuple[PropSpec, ...] = ()
+    regions: tuple[RegionSpec, ...] = ()
+    blueprints: dict[Name, BlueprintSpec] = Field(default_factory=dict)
+    vehicles: tuple[VehicleSpec, ...] = ()
+    goal: GoalSpec | None = None

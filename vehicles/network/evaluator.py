@@ -1,0 +1,274 @@
+"""The one shared network evaluator (paper 3), vectorised with numpy across vehicles.
+
+Vehicles whose networks are the same object (all vehicles of a blueprint, unless one owns a
+private copy) form a *group* and are evaluated together: every signal is an array with the
+vehicle on axis 0, so the cost of a tick grows with the number of groups and nodes, not with the
+number of vehicles times nodes.
+
+Timing, as in the paper: each network tick the sensors are set once, then the nodes are pulsed
+until their outputs stop changing (no output moves by more than :data:`SETTLED`) or
+``max_pulses`` pulses have run, and then the effector values are computed. A pulse is
+synchronous: every node reads the outputs of the previous pulse, so the result never depends on
+the order nodes are listed in, and with one pulse per tick a chain sensor -> node -> node ->
+effector reaches the effector on the second tick. Cycles are allowed; the pulse limit bounds
+them.
+
+Groups are kept in the order of their first vehicle, and nodes in network order, so every run
+draws from the world's generator in the same order and repeats bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vehicles.network.compiled import CompiledNetwork
+from vehicles.network.model import Network
+from vehicles.network.registry import NodeType
+
+SETTLED = 1e-9  # largest change of any node output that still counts as settled
+
+
+@dataclass
+class Controller:
+    """One behaviour-controlled body as the evaluator sees it.
+
+    Attributes:
+        blueprint: the name of the blueprint that fixes the sensor and effector lists.
+        sensors: sensor names, in blueprint order.
+        effectors: effector names, in blueprint order.
+        sensor_index: where this body's sensors sit in the world's sensor arrays.
+        effector_index: where this body's effectors sit in the world's effector arrays.
+        network: the network; vehicles sharing the same object share a group.
+    """
+
+    blueprint: str
+    sensors: tuple[str, ...]
+    effectors: tuple[str, ...]
+    sensor_index: np.ndarray
+    effector_index: np.ndarray
+    network: Network
+
+
+@dataclass
+class Group:
+    """Vehicles evaluated together, and their signals and node states."""
+
+    compiled: CompiledNetwork
+    members: list[int]
+    sensor_index: np.ndarray  # (V, S) into the world's sensor arrays
+    effector_index: np.ndarray  # (V, E) into the world's effector arrays
+    outputs: np.ndarray  # (V, output slots), the last pulse's outputs
+    directions: np.ndarray  # (V, output slots, 2), body frame
+    inputs: np.ndarray  # (V, node input slots), the last pulse's node inputs
+    effector_inputs: np.ndarray  # (V, E), summed effector inputs of the last tick
+    states: list[np.ndarray | None] = field(default_factory=list)
+    pulses: int = 0  # pulses run in the last tick
+
+
+class Evaluator:
+    """Evaluates every controller's network each network tick.
+
+    Args:
+        controllers: the bodies under behavioural control, in world order.
+        registry: node types by name.
+        max_pulses: pulses per tick at most.
+    """
+
+    def __init__(
+        self,
+        controllers: Sequence[Controller],
+        registry: Mapping[str, NodeType],
+        max_pulses: int,
+    ) -> None:
+        self.controllers = list(controllers)
+        self.registry = registry
+        self.max_pulses = max_pulses
+        self.groups: list[Group] = []
+        self._regroup()
+
+    # -- editing -------------------------------------------------------------------------
+
+    def set_network(self, members: Sequence[int], network: Network) -> None:
+        """Give the controllers ``members`` the network ``network`` (one shared object).
+
+        Takes effect at the next tick. Signals and node states of nodes that keep their id and
+        type are carried over; new nodes start at zero.
+
+        Raises:
+            InputError: if the network does not fit the controllers' blueprint.
+        """
+        blueprints = {self.controllers[i].blueprint for i in members}
+        if len(blueprints) > 1:
+            raise ValueError("one network can only be shared within one blueprint")
+        first = self.controllers[members[0]]
+        CompiledNetwork(network, first.sensors, first.effectors, self.registry)  # validates
+        for i in members:
+            self.controllers[i].network = network
+        self._regroup()
+
+    def group_of(self, controller: int) -> tuple[Group, int]:
+        """The group evaluating a controller and its row in the group's arrays."""
+        for group in self.groups:
+            if controller in group.members:
+                return group, group.members.index(controller)
+        raise KeyError(controller)
+
+    # -- ticking -------------------------------------------------------------------------
+
+    def tick(
+        self,
+        sensor_values: np.ndarray,
+        sensor_directions: np.ndarray,
+        effector_inputs: np.ndarray,
+        rng: np.random.Generator,
+    ) -> None:
+        """Run one network tick for every group.
+
+        Args:
+            sensor_values: ``(total sensors,)`` scalars read this tick.
+            sensor_directions: ``(total sensors, 2)`` unit vectors, body frame.
+            effector_inputs: ``(total effectors,)``, filled with each effector's summed input.
+            rng: the world's generator, for stochastic nodes.
+        """
+        for group in self.groups:
+            self._tick_group(group, sensor_values, sensor_directions, rng)
+            effector_inputs[group.effector_index] = group.effector_inputs
+
+    def _tick_group(
+        self,
+        group: Group,
+        sensor_values: np.ndarray,
+        sensor_directions: np.ndarray,
+        rng: np.random.Generator,
+    ) -> None:
+        net = group.compiled
+        s = net.sensor_count
+        outputs = group.outputs
+        directions = group.directions
+        outputs[:, :s] = sensor_values[group.sensor_index]
+        directions[:, :s] = sensor_directions[group.sensor_index]
+        for node, state in zip(net.nodes, group.states, strict=True):
+            if state is not None:
+                node.slots.node_type.begin_tick(node.prepared, state, rng)
+        inputs = group.inputs
+        pulses = 0
+        if net.nodes:
+            for pulses in range(1, self.max_pulses + 1):  # noqa: B007
+                inputs = outputs @ net.node_scale + net.node_offset
+                input_dirs = _input_directions(outputs, directions, net.node_weight)
+                new_outputs = outputs.copy()
+                new_dirs = directions.copy()
+                for node, state in zip(net.nodes, group.states, strict=True):
+                    values, dirs = node.slots.node_type.pulse(
+                        node.prepared, inputs[:, node.inputs], input_dirs[:, node.inputs], state
+                    )
+                    new_outputs[:, node.outputs] = values
+                    new_dirs[:, node.outputs] = dirs
+                change = np.max(np.abs(new_outputs[:, s:] - outputs[:, s:]), initial=0.0)
+                outputs, directions = new_outputs, new_dirs
+                if change <= SETTLED:
+                    break
+            for node, state in zip(net.nodes, group.states, strict=True):
+                if state is not None:
+                    node.slots.node_type.end_tick(
+                        node.prepared, inputs[:, node.inputs], outputs[:, node.outputs], state
+                    )
+        group.outputs = outputs
+        group.directions = directions
+        group.inputs = inputs
+        group.pulses = pulses
+        group.effector_inputs = outputs @ net.effector_scale + net.effector_offset
+
+    # -- grouping ------------------------------------------------------------------------
+
+    def _regroup(self) -> None:
+        old = {i: (g, row) for g in self.groups for row, i in enumerate(g.members)}
+        by_key: dict[tuple[str, int], list[int]] = {}
+        for i, c in enumerate(self.controllers):
+            by_key.setdefault((c.blueprint, id(c.network)), []).append(i)
+        compiled_cache: dict[int, CompiledNetwork] = {
+            id(g.compiled.network): g.compiled for g in self.groups
+        }
+        groups = []
+        for members in by_key.values():
+            first = self.controllers[members[0]]
+            compiled = compiled_cache.get(id(first.network))
+            if compiled is None:
+                compiled = CompiledNetwork(
+                    first.network, first.sensors, first.effectors, self.registry
+                )
+            groups.append(_new_group(compiled, members, self.controllers, old))
+        self.groups = groups
+
+
+def _input_directions(
+    outputs: np.ndarray, directions: np.ndarray, weight: np.ndarray
+) -> np.ndarray:
+    """Directions arriving at each input: the sum of the sources' directions weighted by the
+    magnitude each contributes, normalised (zero where nothing with a direction arrives)."""
+    weighted = np.abs(outputs)[:, :, None] * directions
+    summed = np.einsum("vsk,si->vik", weighted, weight)
+    norm = np.linalg.norm(summed, axis=2, keepdims=True)
+    return np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
+
+
+def _new_group(
+    compiled: CompiledNetwork,
+    members: list[int],
+    controllers: Sequence[Controller],
+    old: Mapping[int, tuple[Group, int]],
+) -> Group:
+    v = len(members)
+    group = Group(
+        compiled=compiled,
+        members=members,
+        sensor_index=np.array(
+            [controllers[i].sensor_index for i in members], dtype=np.intp
+        ).reshape(v, compiled.sensor_count),
+        effector_index=np.array(
+            [controllers[i].effector_index for i in members], dtype=np.intp
+        ).reshape(v, compiled.effector_count),
+        outputs=np.zeros((v, compiled.output_count)),
+        directions=np.zeros((v, compiled.output_count, 2)),
+        inputs=np.zeros((v, compiled.node_input_count)),
+        effector_inputs=np.zeros((v, compiled.effector_count)),
+        states=[node.slots.node_type.initial_state(node.prepared, v) for node in compiled.nodes],
+    )
+    _carry_over(group, members, old)
+    return group
+
+
+def _carry_over(group: Group, members: list[int], old: Mapping[int, tuple[Group, int]]) -> None:
+    """Copy signals and node states from the groups the members were in before."""
+    new_slots = {name: k for k, name in enumerate(group.compiled.output_names)}
+    new_nodes = {n.slots.node_id: (k, n) for k, n in enumerate(group.compiled.nodes)}
+    for row, member in enumerate(members):
+        if member not in old:
+            continue
+        prev, prev_row = old[member]
+        if prev.compiled is group.compiled:
+            group.outputs[row] = prev.outputs[prev_row]
+            group.directions[row] = prev.directions[prev_row]
+            group.inputs[row] = prev.inputs[prev_row]
+            group.effector_inputs[row] = prev.effector_inputs[prev_row]
+            for state, prev_state in zip(group.states, prev.states, strict=True):
+                if state is not None and prev_state is not None:
+                    state[row] = prev_state[prev_row]
+            continue
+        for k, name in enumerate(prev.compiled.output_names):
+            if name in new_slots:
+                group.outputs[row, new_slots[name]] = prev.outputs[prev_row, k]
+                group.directions[row, new_slots[name]] = prev.directions[prev_row, k]
+        for k, prev_node in enumerate(prev.compiled.nodes):
+            match = new_nodes.get(prev_node.slots.node_id)
+            prev_state = prev.states[k]
+            if match is None or prev_state is None:
+                continue
+            new_k, new_node = match
+            state = group.states[new_k]
+            same_type = new_node.slots.node_type is prev_node.slots.node_type
+            if same_type and state is not None and state.shape[1:] == prev_state.shape[1:]:
+                state[row] = prev_state[prev_row]

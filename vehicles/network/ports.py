@@ -1,0 +1,174 @@
+"""Resolving a network's port references to signal slots, and checking its wiring.
+
+A blueprint's signals live in two flat rows per vehicle:
+
+- *output slots*: one per sensor (in blueprint order), then every node output (node order,
+  then port order);
+- *input slots*: every node input (node order, then port order), then one per effector.
+
+:class:`PortMap` gives each ``name`` or ``name.port`` its slot, and reports wiring that the
+network does not allow (into a sensor, out of an effector, unknown ports, unknown node types
+and bad parameters) as :class:`~vehicles.errors.Problem` objects with file paths.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from vehicles.errors import PathPart, Problem
+from vehicles.network.model import Network, split_port
+from vehicles.network.registry import NodeParamsError, NodeType
+
+
+@dataclass(frozen=True)
+class NodeSlots:
+    """Where one node's ports sit in the slot rows, and its parsed parameters."""
+
+    node_id: str
+    node_type: NodeType
+    params: Any
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    input_start: int
+    output_start: int
+
+
+class PortMap:
+    """Slots of a network wired to a blueprint's sensors and effectors.
+
+    Args:
+        network: the network.
+        sensors: sensor names, in blueprint order.
+        effectors: effector names, in blueprint order.
+        registry: node types by name.
+        path: where the network sits in its file, for problem paths.
+    """
+
+    def __init__(
+        self,
+        network: Network,
+        sensors: Sequence[str],
+        effectors: Sequence[str],
+        registry: Mapping[str, NodeType],
+        path: tuple[PathPart, ...] = (),
+    ) -> None:
+        self.problems: list[Problem] = []
+        self.sensors = tuple(sensors)
+        self.effectors = tuple(effectors)
+        self.nodes: list[NodeSlots] = []
+        self._by_node: dict[str, NodeSlots] = {}
+        taken = set(self.sensors) | set(self.effectors)
+        n_out = len(self.sensors)
+        n_in = 0
+        for i, node in enumerate(network.nodes):
+            node_path = (*path, "nodes", i)
+            if node.id in taken:
+                self.problems.append(
+                    Problem(
+                        (*node_path, "id"), f"name {node.id!r} is already used in this blueprint"
+                    )
+                )
+                continue
+            taken.add(node.id)
+            node_type = registry.get(node.type)
+            if node_type is None:
+                known = ", ".join(sorted(registry))
+                self.problems.append(
+                    Problem(
+                        (*node_path, "type"), f"unknown node type {node.type!r}; known: {known}"
+                    )
+                )
+                continue
+            try:
+                params = node_type.parse(node.params, node_path)
+            except NodeParamsError as exc:
+                self.problems.extend(exc.problems)
+                continue
+            slots = NodeSlots(
+                node.id,
+                node_type,
+                params,
+                node_type.inputs(params),
+                node_type.outputs(params),
+                n_in,
+                n_out,
+            )
+            n_in += len(slots.inputs)
+            n_out += len(slots.outputs)
+            self.nodes.append(slots)
+            self._by_node[node.id] = slots
+        self.node_input_count = n_in
+        self.output_count = n_out
+        self.input_count = n_in + len(self.effectors)
+        self.wires: list[tuple[int, int, float, float]] = []
+        for i, connection in enumerate(network.connections):
+            conn_path = (*path, "connections", i)
+            source = self._output_slot(connection.source, (*conn_path, "from"))
+            target = self._input_slot(connection.target, (*conn_path, "to"))
+            if source is not None and target is not None:
+                self.wires.append((source, target, connection.scale, connection.offset))
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+    def output_names(self) -> list[str]:
+        names = list(self.sensors)
+        for node in self.nodes:
+            names.extend(f"{node.node_id}.{port}" for port in node.outputs)
+        return names
+
+    def _output_slot(self, reference: str, path: tuple[PathPart, ...]) -> int | None:
+        name, port = split_port(reference)
+        if name in self.effectors:
+            return self._refuse(path, f"{reference!r} is an effector; effectors have no outputs")
+        if name in self.sensors:
+            if port is not None:
+                return self._refuse(path, f"sensor {name!r} has one output; write just {name!r}")
+            return self.sensors.index(name)
+        slots = self._by_node.get(name)
+        if slots is None:
+            return self._refuse(path, f"no sensor or node named {name!r}")
+        return self._port(slots, slots.outputs, slots.output_start, port, "output", path)
+
+    def _input_slot(self, reference: str, path: tuple[PathPart, ...]) -> int | None:
+        name, port = split_port(reference)
+        if name in self.sensors:
+            return self._refuse(path, f"{reference!r} is a sensor; sensors have no inputs")
+        if name in self.effectors:
+            if port is not None:
+                return self._refuse(path, f"effector {name!r} has one input; write just {name!r}")
+            return self.node_input_count + self.effectors.index(name)
+        slots = self._by_node.get(name)
+        if slots is None:
+            return self._refuse(path, f"no node or effector named {name!r}")
+        return self._port(slots, slots.inputs, slots.input_start, port, "input", path)
+
+    def _port(
+        self,
+        slots: NodeSlots,
+        ports: tuple[str, ...],
+        start: int,
+        port: str | None,
+        side: str,
+        path: tuple[PathPart, ...],
+    ) -> int | None:
+        if port is None:
+            if len(ports) == 1:
+                return start
+            listed = ", ".join(ports) or "none"
+            return self._refuse(
+                path, f"node {slots.node_id!r} has several {side}s ({listed}); name one"
+            )
+        if port not in ports:
+            listed = ", ".join(ports) or "none"
+            return self._refuse(
+                path, f"node {slots.node_id!r} has no {side} {port!r}; its {side}s: {listed}"
+            )
+        return start + ports.index(port)
+
+    def _refuse(self, path: tuple[PathPart, ...], message: str) -> None:
+        self.problems.append(Problem(path, message))
+        return None

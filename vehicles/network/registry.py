@@ -1,0 +1,128 @@
+"""The registry of node types: small, documented units that map input signals to outputs.
+
+Each node type declares, on the class:
+
+- ``name`` (the ``type`` written in files) and a one-line ``description``;
+- ``Params``, a pydantic model of its typed, bounded parameters;
+- its ports, which may depend on the parameters (``inputs``/``outputs``);
+- ``pulse``: the outputs from the inputs, for a whole group of vehicles at once. Arrays have the
+  vehicle on axis 0: ``values`` is ``(V, n_inputs)``; ``directions`` is ``(V, n_inputs, 2)``,
+  unit vectors in the body frame (zero when a signal carries no direction) that ride along with
+  the scalars from the sensors (paper 2.1).
+
+A stateful type (history, random) also gives ``initial_state`` (an array with the vehicle on
+axis 0, part of the world's state) and ``begin_tick``/``end_tick``, called once per network tick
+around the pulses, so that pulsing until the outputs settle never advances the state twice.
+
+The registry is an immutable mapping built once from the node modules; nothing registers at run
+time, so two worlds never disagree about what a type means.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from types import MappingProxyType
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from vehicles.errors import Problem
+from vehicles.schema_types import Spec
+
+
+class NodeType:
+    """Base class of node types; subclasses are stateless singletons."""
+
+    name: ClassVar[str] = ""
+    description: ClassVar[str] = ""
+    Params: ClassVar[type[BaseModel]] = Spec
+
+    def inputs(self, params: Any) -> tuple[str, ...]:
+        return ("in",)
+
+    def outputs(self, params: Any) -> tuple[str, ...]:
+        return ("out",)
+
+    def parse(self, raw: Mapping[str, Any], path: tuple[str | int, ...] = ()) -> Any:
+        """Validate raw parameters into ``Params``.
+
+        Raises:
+            NodeParamsError: with one :class:`Problem` per bad parameter, paths under ``path``.
+        """
+        try:
+            return self.Params.model_validate(dict(raw))
+        except ValidationError as exc:
+            raise NodeParamsError(problems_from_validation(exc, path)) from None
+
+    def prepare(self, params: Any) -> Any:
+        """Precompute what ``pulse`` needs from the parameters (arrays, constants); once per
+        compile, not per pulse. The default hands the parameters on unchanged."""
+        return params
+
+    def pulse(
+        self, prepared: Any, values: np.ndarray, directions: np.ndarray, state: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Outputs ``(V, n_outputs)`` and their directions ``(V, n_outputs, 2)``."""
+        raise NotImplementedError
+
+    def initial_state(self, params: Any, count: int) -> np.ndarray | None:
+        return None
+
+    def begin_tick(self, prepared: Any, state: np.ndarray, rng: np.random.Generator) -> None:
+        """Advance per-tick state before the pulses (for example a random draw)."""
+
+    def end_tick(
+        self, prepared: Any, values: np.ndarray, outputs: np.ndarray, state: np.ndarray
+    ) -> None:
+        """Update per-tick state from the settled inputs and outputs."""
+
+
+class NodeParamsError(Exception):
+    def __init__(self, problems: list[Problem]) -> None:
+        self.problems = problems
+        super().__init__("; ".join(p.message for p in problems))
+
+
+def problems_from_validation(
+    exc: ValidationError, prefix: tuple[str | int, ...] = ()
+) -> list[Problem]:
+    """pydantic's errors as :class:`Problem` objects whose paths follow the file's keys."""
+    problems = []
+    for error in exc.errors(include_url=False):
+        loc = tuple(part for part in error["loc"] if not _is_internal(part))
+        message = error["msg"]
+        if message.startswith("Value error, "):
+            message = message[len("Value error, ") :]
+        if error["type"] == "extra_forbidden":
+            message = "unknown key"
+        elif error["type"] == "missing":
+            message = "required key is missing"
+        problems.append(Problem(prefix + loc, message))
+    return problems
+
+
+def _is_internal(part: str | int) -> bool:
+    # pydantic adds validator names such as "function-after[...]" to some locations.
+    return isinstance(part, str) and ("[" in part and "]" in part)
+
+
+class Registry(Mapping[str, NodeType]):
+    """Node types by name, read-only."""
+
+    def __init__(self, types: Iterable[NodeType]) -> None:
+        table: dict[str, NodeType] = {}
+        for node_type in types:
+            if node_type.name in table:
+                raise ValueError(f"node type {node_type.name!r} registered twice")
+            table[node_type.name] = node_type
+        self._types = MappingProxyType(table)
+
+    def __getitem__(self, name: str) -> NodeType:
+        return self._types[name]
+
+    def __iter__(self):  # type: ignore[override]
+        return iter(self._types)
+
+    def __len__(self) -> int:
+        return len(self._types)

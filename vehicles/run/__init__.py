@@ -1,0 +1,1 @@
+"""Running worlds without a window: the runner, traces and the command line."""

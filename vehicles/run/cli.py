@@ -1,0 +1,114 @@
+"""The command line: ``python main.py run LEVEL`` and ``python main.py check LEVEL...``.
+
+Exit status: 0 goal met (or no goal, or every file valid), 1 goal not met, 2 bad input. Bad
+input is reported as one line per problem on stderr, naming the file, the path inside it and
+what was expected, never as a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from vehicles.errors import InputError, Problem
+from vehicles.level.io import load_level
+
+EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse exits 2 already; keep its usage line
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="main.py", description="Vehicles: behaviour-controlled machines.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = commands.add_parser("run", help="run a level headless and print its outcome")
+    run.add_argument("level", help="a level file (TOML)")
+    run.add_argument(
+        "--steps",
+        type=_positive_int,
+        help="motion steps (default: the goal's time limit, else 3000)",
+    )
+    run.add_argument("--seed", type=_non_negative_int, help="override the level's seed")
+    run.add_argument("--trace", metavar="FILE", help="write a JSON trace of the run")
+    run.add_argument(
+        "--trace-every",
+        type=_positive_int,
+        default=1,
+        metavar="K",
+        help="record every K-th step in the trace (default 1)",
+    )
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    check = commands.add_parser("check", help="validate level files")
+    check.add_argument("levels", nargs="+", help="level files (TOML)")
+    return parser
+
+
+def _positive_int(text: str) -> int:
+    value = _non_negative_int(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number above 0, got {text!r}")
+    return value
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number of 0 or more, got {text!r}")
+    return value
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "run":
+            return _run(args)
+        return _check(args.levels)
+    except InputError as exc:
+        print(exc.render(), file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+def _run(args: argparse.Namespace) -> int:
+    from vehicles.run.runner import run, stderr_if_tty, steps_for
+    from vehicles.run.trace import TraceRecorder
+    from vehicles.world.world import World
+
+    level = load_level(args.level)
+    world = World(level, seed=args.seed)
+    recorder = TraceRecorder(world, args.level, args.trace_every) if args.trace else None
+    steps = steps_for(world, args.steps)
+    progress = None if args.quiet else stderr_if_tty()
+    outcome = run(world, steps, recorder.after_step if recorder else None, progress)
+    if recorder is not None:
+        recorder.finish(outcome.as_dict())
+        try:
+            recorder.save(args.trace)
+        except OSError as exc:
+            raise InputError(
+                args.trace, [Problem((), f"cannot write the trace: {exc.strerror}")]
+            ) from None
+    print(outcome.line())
+    if outcome.goal in ("met", "none"):
+        return EXIT_OK
+    return EXIT_NOT_MET
+
+
+def _check(paths: Sequence[str]) -> int:
+    failed = False
+    for path in paths:
+        try:
+            load_level(path)
+        except InputError as exc:
+            print(exc.render(), file=sys.stderr)
+            failed = True
+        else:
+            print(f"{path}: ok")
+    return EXIT_BAD_INPUT if failed else EXIT_OK

@@ -1,0 +1,219 @@
+"""All sensors of all bodies, read at once (the rules are in :mod:`vehicles.sensing`).
+
+Neighbour search: sensors are split into *channels* (all distance and proximity sensors share
+one; quality sensors share one per distinct filter), and each channel keeps only the shapes it
+can sense at all (solid ones, or those whose match is above zero). Candidates come from
+k-d trees over shape centres (scipy's ``cKDTree``): one per channel for fixed shapes, built
+once, and one per channel for moving shapes, rebuilt each read in O(M log M) for M moving
+shapes. Each sensor asks for the shapes whose centres lie within its maximum range plus the
+largest bounding radius in the tree, so a query costs O(log M + k) for k candidates and the
+whole read O((S + M) log M + pairs), not O(S x M). The four border walls are tested directly,
+four pairs per sensor. Exact distances to the nearest points are then computed for every
+candidate pair at once (:mod:`vehicles.sensing.geometry`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from itertools import chain
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from vehicles.level.schema import QualityFilter, SensorSpec
+from vehicles.sensing.geometry import nearest_on_circles, nearest_on_polygons, nearest_on_walls
+from vehicles.sensing.shapes import CIRCLE, POLYGON, WALL, ShapeTable
+
+DISTANCE, PROXIMITY, QUALITY = 0, 1, 2
+KINDS = {"distance": DISTANCE, "proximity": PROXIMITY, "quality": QUALITY}
+
+
+class SensorBank:
+    """Sensors of every body as arrays, in the order given.
+
+    Args:
+        sensors: ``(body index, sensor spec)`` for every sensor, grouped by body in world order.
+        shapes: the world's shape table.
+        world_size: width and height, world units.
+    """
+
+    def __init__(
+        self,
+        sensors: Sequence[tuple[int, SensorSpec]],
+        shapes: ShapeTable,
+        world_size: tuple[float, float],
+    ) -> None:
+        self.shapes = shapes
+        self.world_size = world_size
+        self.count = len(sensors)
+        specs = [s for _, s in sensors]
+        self.body = np.array([b for b, _ in sensors], dtype=np.intp)
+        self.local_position = np.array([s.position for s in specs], dtype=np.float64).reshape(-1, 2)
+        self.orientation = np.radians([s.orientation for s in specs])
+        self.range_min = np.array([s.range[0] for s in specs], dtype=np.float64)
+        self.range_max = np.array([s.range[1] for s in specs], dtype=np.float64)
+        self.half_angle = np.radians([s.angle for s in specs])
+        self.cos_half = np.cos(self.half_angle)
+        scales = np.array([s.scales() for s in specs], dtype=np.float64).reshape(-1, 2)
+        self.scale_min, self.scale_max = scales[:, 0], scales[:, 1]
+        self.falloff = np.array([s.falloff for s in specs], dtype=np.float64)
+        self.kind = np.array([KINDS[s.kind] for s in specs], dtype=np.int8)
+        self.average = np.array([s.mode == "average" for s in specs], dtype=bool)
+        self.empty_value = np.where(self.kind == DISTANCE, self.range_max * self.scale_max, 0.0)
+        self.channels: dict[QualityFilter | None, np.ndarray] = {}
+        for i, spec in enumerate(specs):
+            key = spec.filter if spec.kind == "quality" else None
+            self.channels.setdefault(key, []).append(i)  # type: ignore[arg-type]
+        self.channels = {k: np.array(v, dtype=np.intp) for k, v in self.channels.items()}
+        fixed = np.flatnonzero(~shapes.moving & (shapes.kind != WALL))
+        self._fixed_trees = {
+            key: _Candidates(shapes, fixed[shapes.match(key, fixed) > 0]) for key in self.channels
+        }
+        self._walls = np.flatnonzero(shapes.kind == WALL)
+        self._moving = np.flatnonzero(shapes.moving)
+        # Filled by read(), for traces and the front end:
+        self.world_position = np.zeros((self.count, 2))
+        self.world_axis = np.zeros(self.count)
+        self.values = self.empty_value.copy()
+        self.directions = np.zeros((self.count, 2))
+
+    def read(self, body_position: np.ndarray, body_angle: np.ndarray) -> None:
+        """Read every sensor; results land in ``values`` and ``directions`` (body frame).
+
+        Args:
+            body_position: ``(B, 2)`` world-frame centres of the moving bodies.
+            body_angle: ``(B,)`` headings, radians.
+        """
+        if self.count == 0:
+            return
+        angle = body_angle[self.body]
+        c, s = np.cos(angle), np.sin(angle)
+        lp = self.local_position
+        position = body_position[self.body] + np.stack(
+            (c * lp[:, 0] - s * lp[:, 1], s * lp[:, 0] + c * lp[:, 1]), axis=1
+        )
+        self.world_position = position
+        self.world_axis = angle + self.orientation
+        sensor_parts, shape_parts, match_parts = [], [], []
+        shapes = self.shapes
+        for key, members in self.channels.items():
+            moving = _Candidates(shapes, self._moving[shapes.match(key, self._moving) > 0])
+            channel_sensors, channel_shapes = [], []
+            for candidates in (self._fixed_trees[key], moving):
+                si, sj = candidates.query(position[members], self.range_max[members])
+                channel_sensors.append(members[si])
+                channel_shapes.append(sj)
+            walls = self._walls[shapes.match(key, self._walls) > 0]
+            channel_sensors.append(np.repeat(members, len(walls)))
+            channel_shapes.append(np.tile(walls, len(members)))
+            shape_rows = np.concatenate(channel_shapes)
+            sensor_parts.append(np.concatenate(channel_sensors))
+            shape_parts.append(shape_rows)
+            match_parts.append(shapes.match(key, shape_rows))
+        sensor = np.concatenate(sensor_parts)
+        shape = np.concatenate(shape_parts)
+        match = np.concatenate(match_parts)
+        own = shapes.body[shape] == self.body[sensor]
+        sensor, shape, match = sensor[~own], shape[~own], match[~own]
+        self._reduce(sensor, shape, match, position)
+
+    def _reduce(
+        self, sensor: np.ndarray, shape: np.ndarray, match: np.ndarray, position: np.ndarray
+    ) -> None:
+        shapes = self.shapes
+        points = position[sensor]
+        distance = np.empty(len(sensor))
+        nearest = np.empty((len(sensor), 2))
+        kind = shapes.kind[shape]
+        for code in (CIRCLE, POLYGON, WALL):
+            rows = np.flatnonzero(kind == code)
+            if not len(rows):
+                continue
+            j = shape[rows]
+            if code == CIRCLE:
+                d, q = nearest_on_circles(points[rows], shapes.centre[j], shapes.radius[j])
+            elif code == POLYGON:
+                d, q = nearest_on_polygons(points[rows], shapes.vertices[j])
+            else:
+                d, q = nearest_on_walls(points[rows], shapes.wall[j], self.world_size)
+            distance[rows], nearest[rows] = d, q
+        toward = nearest - points
+        touching = distance <= 0.0
+        centre_dir = shapes.centre[shape] - points
+        toward[touching] = centre_dir[touching]
+        norm = np.hypot(toward[:, 0], toward[:, 1])
+        unit = np.divide(toward, norm[:, None], out=np.zeros_like(toward), where=norm[:, None] > 0)
+        axis = self.world_axis[sensor]
+        ca, sa = np.cos(axis), np.sin(axis)
+        along = unit[:, 0] * ca + unit[:, 1] * sa
+        across = -unit[:, 0] * sa + unit[:, 1] * ca
+        bearing = np.abs(np.arctan2(across, along))
+        rmin, rmax = self.range_min[sensor], self.range_max[sensor]
+        sensed = (
+            (distance >= rmin)
+            & (distance <= rmax)
+            & (touching | (along >= self.cos_half[sensor] - 1e-12))
+            & (match > 0)
+        )
+        sensor, shape, distance, unit, bearing, match = (
+            a[sensed] for a in (sensor, shape, distance, unit, bearing, match)
+        )
+        t = (distance - rmin[sensed]) / (rmax[sensed] - rmin[sensed])
+        scale = self.scale_min[sensor] + (self.scale_max[sensor] - self.scale_min[sensor]) * t
+        off_axis = 1.0 - self.falloff[sensor] * np.minimum(bearing / self.half_angle[sensor], 1.0)
+        is_distance = self.kind[sensor] == DISTANCE
+        reading = np.where(is_distance, scale * distance, scale * off_axis * match)
+        weight = np.where(is_distance, 1.0, np.abs(reading))
+        # Body-frame unit vectors: rotate by minus the body's heading.
+        heading = self.world_axis[sensor] - self.orientation[sensor]
+        ch, sh = np.cos(heading), np.sin(heading)
+        body_unit = np.stack(
+            (unit[:, 0] * ch + unit[:, 1] * sh, -unit[:, 0] * sh + unit[:, 1] * ch), axis=1
+        )
+        values = self.empty_value.copy()
+        directions = np.zeros((self.count, 2))
+        average = self.average[sensor]
+        # nearest mode: the pair with the smallest distance, ties to the lowest shape row
+        near = ~average
+        if near.any():
+            ns, nj, nd = sensor[near], shape[near], distance[near]
+            best = np.full(self.count, np.inf)
+            np.minimum.at(best, ns, nd)
+            tied = nd == best[ns]
+            first = np.full(self.count, np.iinfo(np.intp).max)
+            np.minimum.at(first, ns[tied], nj[tied])
+            chosen = np.flatnonzero(near)[tied & (nj == first[ns])]
+            values[sensor[chosen]] = reading[chosen]
+            directions[sensor[chosen]] = body_unit[chosen]
+        if average.any():
+            rows = np.flatnonzero(average)
+            ms = sensor[rows]
+            count = np.bincount(ms, minlength=self.count)
+            total = np.bincount(ms, weights=reading[rows], minlength=self.count)
+            got = np.flatnonzero(count > 0)
+            values[got] = total[got] / count[got]
+            dx = np.bincount(ms, weights=weight[rows] * body_unit[rows, 0], minlength=self.count)
+            dy = np.bincount(ms, weights=weight[rows] * body_unit[rows, 1], minlength=self.count)
+            summed = np.stack((dx, dy), axis=1)[got]
+            norm = np.hypot(summed[:, 0], summed[:, 1])[:, None]
+            directions[got] = np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
+        self.values = values
+        self.directions = directions
+
+
+class _Candidates:
+    """Shapes one channel can sense, with a k-d tree over their centres."""
+
+    def __init__(self, shapes: ShapeTable, rows: np.ndarray) -> None:
+        self.rows = rows
+        self.reach = float(shapes.radius[rows].max()) if len(rows) else 0.0
+        self.tree = cKDTree(shapes.centre[rows]) if len(rows) else None
+
+    def query(self, points: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pairs ``(index into points, shape row)`` whose centres are within reach."""
+        if self.tree is None or not len(points):
+            return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
+        found = self.tree.query_ball_point(points, radius + self.reach, return_sorted=False)
+        counts = np.fromiter((len(f) for f in found), dtype=np.intp, count=len(found))
+        flat = np.fromiter(chain.from_iterable(found), dtype=np.intp, count=int(counts.sum()))
+        return np.repeat(np.arange(len(points)), counts), self.rows[flat]

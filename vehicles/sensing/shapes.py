@@ -1,0 +1,113 @@
+"""The table of every sensable shape in a world, as arrays, kept in step with the bodies.
+
+One row per object: vehicles and props (moving with their bodies), obstacles and goal regions
+(fixed), and the four border walls. Rows hold the shape kind, world-frame geometry, the body the
+shape belongs to (``-1`` for fixed ones), whether it is solid, and its qualities: colour (RGB in
+[0, 1]) and tag values (NaN where an object lacks a tag).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from vehicles.level.schema import QualityFilter, ShapeSpec
+from vehicles.schema_types import colour_rgb
+
+CIRCLE, POLYGON, WALL = 0, 1, 2
+COLOUR_SPAN = float(np.sqrt(3.0))  # RGB distance from black to white
+
+
+@dataclass(frozen=True)
+class ShapeEntry:
+    """How one object appears to sensors; ``body`` is -1 for a fixed object."""
+
+    name: str
+    shape: ShapeSpec | None  # None for a wall
+    body: int
+    solid: bool
+    colour: str
+    tags: dict[str, float]
+    position: tuple[float, float] = (0.0, 0.0)
+    heading_rad: float = 0.0
+    wall: int = -1
+
+
+class ShapeTable:
+    """Arrays describing every sensable shape (see the module docstring)."""
+
+    def __init__(self, entries: Sequence[ShapeEntry]) -> None:
+        n = len(entries)
+        k = max([len(e.shape.vertices()) for e in entries if e.shape is not None] + [1])
+        self.names = [e.name for e in entries]
+        self.kind = np.empty(n, dtype=np.int8)
+        self.body = np.array([e.body for e in entries], dtype=np.intp)
+        self.solid = np.array([e.solid for e in entries], dtype=bool)
+        self.wall = np.array([e.wall for e in entries], dtype=np.intp)
+        self.radius = np.zeros(n)
+        self.local_vertices = np.zeros((n, k, 2))
+        self.centre = np.zeros((n, 2))
+        self.angle = np.zeros(n)
+        self.rgb = np.array([colour_rgb(e.colour) for e in entries]).reshape(n, 3)
+        self.tag_names = sorted({t for e in entries for t in e.tags})
+        self.tags = np.full((n, len(self.tag_names)), np.nan)
+        for j, e in enumerate(entries):
+            for t, value in e.tags.items():
+                self.tags[j, self.tag_names.index(t)] = value
+            self.centre[j] = e.position
+            self.angle[j] = e.heading_rad
+            if e.shape is None:
+                self.kind[j] = WALL
+            elif e.shape.circle is not None:
+                self.kind[j] = CIRCLE
+                self.radius[j] = e.shape.circle
+            else:
+                self.kind[j] = POLYGON
+                verts = np.array(e.shape.vertices())
+                self.local_vertices[j, : len(verts)] = verts
+                self.local_vertices[j, len(verts) :] = verts[-1]
+                self.radius[j] = e.shape.bounding_radius()
+        self.moving = self.body >= 0
+        self.vertices = np.zeros_like(self.local_vertices)
+        self._place(np.arange(n))
+
+    def update(self, body_position: np.ndarray, body_angle: np.ndarray) -> None:
+        """Move the shapes of moving bodies to the bodies' poses (world frame, radians)."""
+        rows = np.flatnonzero(self.moving)
+        self.centre[rows] = body_position[self.body[rows]]
+        self.angle[rows] = body_angle[self.body[rows]]
+        self._place(rows[self.kind[rows] == POLYGON])
+
+    def _place(self, rows: np.ndarray) -> None:
+        c, s = np.cos(self.angle[rows]), np.sin(self.angle[rows])
+        lv = self.local_vertices[rows]
+        self.vertices[rows, :, 0] = (
+            self.centre[rows, None, 0] + c[:, None] * lv[:, :, 0] - s[:, None] * lv[:, :, 1]
+        )
+        self.vertices[rows, :, 1] = (
+            self.centre[rows, None, 1] + s[:, None] * lv[:, :, 0] + c[:, None] * lv[:, :, 1]
+        )
+
+    def match(self, quality: QualityFilter | None, rows: np.ndarray | None = None) -> np.ndarray:
+        """How well each shape (or each of ``rows``) matches a filter, 0 to 1.
+
+        ``None`` stands for the distance and proximity sensors' channel: 1 for solid shapes,
+        0 for the rest.
+        """
+        rows = np.arange(len(self.kind)) if rows is None else rows
+        if quality is None:
+            return self.solid[rows].astype(np.float64)
+        if quality.colour is not None:
+            target = np.array(colour_rgb(quality.colour))
+            difference = np.linalg.norm(self.rgb[rows] - target, axis=1) / COLOUR_SPAN
+        else:
+            if quality.tag not in self.tag_names:
+                return np.zeros(len(rows))
+            values = self.tags[rows, self.tag_names.index(quality.tag)]
+            difference = np.where(np.isnan(values), np.inf, np.abs(values - quality.value))
+        return np.maximum(0.0, 1.0 - difference / quality.tolerance)
+
+    def set_colour(self, body: int, rgb: np.ndarray) -> None:
+        self.rgb[self.body == body] = rgb

@@ -1,0 +1,74 @@
+"""Moving bodies' state in and out of the pymunk space in bulk, through ``pymunk.batch``.
+
+Reading positions one ``Body`` at a time costs about a microsecond and a half per body in
+Python; the batch functions copy every body's state in one C call. Bodies come in the space's
+own iteration order (dynamic bodies first, in the order they were added, then the static body);
+:class:`BodyIO` maps that order to the world's body indices once, by body id.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pymunk
+import pymunk.batch as batch
+
+_STATE = (
+    batch.BodyFields.BODY_ID
+    | batch.BodyFields.POSITION
+    | batch.BodyFields.ANGLE
+    | batch.BodyFields.VELOCITY
+    | batch.BodyFields.ANGULAR_VELOCITY
+)
+_PUSH = batch.BodyFields.FORCE | batch.BodyFields.TORQUE
+
+
+class BodyIO:
+    """Bulk access to the moving bodies of one space, in the world's body order.
+
+    Args:
+        space: the space.
+        bodies: the world's moving bodies, in world body order.
+    """
+
+    def __init__(self, space: pymunk.Space, bodies: Sequence[pymunk.Body]) -> None:
+        self.space = space
+        self.count = len(bodies)
+        self._buffer = batch.Buffer()
+        self._layout = batch.get_body_layout(_STATE)
+        self._push_layout = batch.get_body_layout(_PUSH)
+        batch.get_space_bodies(space, _STATE, self._buffer)
+        ids = np.frombuffer(self._buffer.int_buf(), dtype=np.uintp).copy()
+        where = {int(body_id): row for row, body_id in enumerate(ids)}
+        self._rows = np.array([where[b.id] for b in bodies], dtype=np.intp)
+        self._total = len(ids)
+        self.position = np.zeros((self.count, 2))
+        self.angle = np.zeros(self.count)
+        self.velocity = np.zeros((self.count, 2))
+        self.angular_velocity = np.zeros(self.count)
+
+    def read(self) -> None:
+        """Copy every moving body's position, angle (radians), velocity and angular velocity."""
+        self._buffer.clear()
+        batch.get_space_bodies(self.space, _STATE, self._buffer)
+        data = np.frombuffer(self._buffer.float_buf(), dtype=np.float64)
+        data = data.reshape(-1, self._layout.float_stride)[self._rows]
+        layout = self._layout
+        p = layout[batch.BodyFields.POSITION][0]
+        v = layout[batch.BodyFields.VELOCITY][0]
+        self.position = data[:, p : p + 2].copy()
+        self.angle = data[:, layout[batch.BodyFields.ANGLE][0]].copy()
+        self.velocity = data[:, v : v + 2].copy()
+        self.angular_velocity = data[:, layout[batch.BodyFields.ANGULAR_VELOCITY][0]].copy()
+
+    def push(self, force: np.ndarray, torque: np.ndarray) -> None:
+        """Set every moving body's force (world frame) and torque for the next step."""
+        stride = self._push_layout.float_stride
+        records = np.zeros((self._total, stride))
+        f = self._push_layout[batch.BodyFields.FORCE][0]
+        records[self._rows, f : f + 2] = force
+        records[self._rows, self._push_layout[batch.BodyFields.TORQUE][0]] = torque
+        buffer = batch.Buffer()
+        buffer.set_float_buf(records.tobytes())
+        batch.set_space_bodies(self.space, _PUSH, buffer)

@@ -1,0 +1,92 @@
+"""A level's goal: which vehicles must reach which region, in what time, how cleanly."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from vehicles.level.schema import GoalSpec
+from vehicles.sensing.geometry import nearest_on_circles, nearest_on_polygons
+from vehicles.sensing.shapes import CIRCLE, ShapeTable
+from vehicles.world.collisions import CollisionEvent
+
+GoalState = Literal["running", "met", "failed"]
+
+
+@dataclass(frozen=True)
+class GoalStatus:
+    state: GoalState
+    reason: str = ""
+    reached: tuple[str, ...] = ()
+
+
+class GoalMonitor:
+    """Follows a goal step by step. A vehicle that has reached the region stays counted.
+
+    Args:
+        spec: the goal.
+        vehicles: ``(name, body index)`` of every counted vehicle.
+        region_row: the region's row in the shape table.
+    """
+
+    def __init__(
+        self, spec: GoalSpec, vehicles: Sequence[tuple[str, int]], region_row: int
+    ) -> None:
+        self.spec = spec
+        self.names = [n for n, _ in vehicles]
+        self.bodies = np.array([b for _, b in vehicles], dtype=np.intp)
+        self.region_row = region_row
+        self.reached = np.zeros(len(vehicles), dtype=bool)
+        self.status = GoalStatus("running")
+
+    def update(
+        self,
+        shapes: ShapeTable,
+        body_position: np.ndarray,
+        time: float,
+        collisions: Sequence[CollisionEvent],
+        solid: set[str],
+    ) -> GoalStatus:
+        if self.status.state != "running":
+            return self.status
+        spec = self.spec
+        if not spec.allow_collisions:
+            counted = set(self.names)
+            for event in collisions:
+                for mine, other in ((event.a, event.b), (event.b, event.a)):
+                    if mine in counted and other in solid:
+                        self.status = GoalStatus(
+                            "failed", f"{mine} collided with {other}", self._reached()
+                        )
+                        return self.status
+        points = body_position[self.bodies]
+        j = self.region_row
+        count = len(points)
+        if shapes.kind[j] == CIRCLE:
+            distance, _ = nearest_on_circles(
+                points,
+                np.repeat(shapes.centre[j : j + 1], count, 0),
+                np.full(count, shapes.radius[j]),
+            )
+        else:
+            distance, _ = nearest_on_polygons(
+                points, np.repeat(shapes.vertices[j : j + 1], count, 0)
+            )
+        self.reached |= distance <= 0.0
+        done = self.reached.all() if spec.require == "all" else self.reached.any()
+        if done:
+            self.status = GoalStatus("met", f"reached {spec.region}", self._reached())
+        elif spec.time_limit is not None and time >= spec.time_limit - 1e-9:
+            missing = [n for n, r in zip(self.names, self.reached, strict=True) if not r]
+            self.status = GoalStatus(
+                "failed",
+                f"time limit {spec.time_limit:g} s passed; not reached: {', '.join(missing)}",
+                self._reached(),
+            )
+        return self.status
+
+    def _reached(self) -> tuple[str, ...]:
+        return tuple(n for n, r in zip(self.names, self.reached, strict=True) if r)

@@ -1,0 +1,204 @@
+"""The world's objects as records, and building their pymunk bodies and shapes.
+
+The space is built in one fixed order (walls, obstacles, regions, props, vehicles, each in file
+order) with one thread, so the same level always gives the same space and the same run.
+
+Collision response (paper 2.4) is pymunk's: each shape gets an elasticity, and pymunk multiplies
+the two elasticities of a contact. An inelastic object has elasticity 0; an elastic one the
+square root of its restitution, so a contact between two elastic objects has the geometric mean
+of their restitutions (the restitution itself when they agree) and any contact with an inelastic
+object removes the velocity into the contact. Friction is treated the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import pymunk
+
+from vehicles.level.schema import (
+    EffectorSpec,
+    LevelSpec,
+    SensorSpec,
+    ShapeSpec,
+    WorldSpec,
+)
+from vehicles.network.model import Network
+
+Role = Literal["wall", "obstacle", "region", "prop", "vehicle"]
+WALL_NAMES = ("wall_left", "wall_right", "wall_bottom", "wall_top")
+
+
+@dataclass
+class WorldObject:
+    """One object of the world.
+
+    Attributes:
+        name: unique in the level (walls are ``wall_left`` and so on).
+        role: wall, obstacle, region, prop or vehicle.
+        shape: its shape spec (None for a wall).
+        colour: its current colour quality, ``#rrggbb``.
+        tags: its named numeric qualities.
+        body_index: its row in the world's moving-body arrays, or -1 for a fixed object.
+        controller: its row in the evaluator's controllers, or -1 without effectors.
+        blueprint: the vehicle's blueprint name.
+        sensors: the sensors' specs (vehicles only).
+        effectors: the effectors' specs.
+        network: the network it was built with.
+    """
+
+    name: str
+    role: Role
+    shape: ShapeSpec | None
+    colour: str
+    tags: dict[str, float]
+    position: tuple[float, float] = (0.0, 0.0)
+    heading: float = 0.0
+    body_index: int = -1
+    controller: int = -1
+    blueprint: str | None = None
+    sensors: tuple[SensorSpec, ...] = ()
+    effectors: tuple[EffectorSpec, ...] = ()
+    network: Network = field(default_factory=Network)
+    mass: float = 0.0
+    moment: float = 0.0
+    pm_body: pymunk.Body | None = None
+    pm_shape: pymunk.Shape | None = None
+    sensor_start: int = 0
+    effector_start: int = 0
+
+
+def contact_elasticity(world: WorldSpec, mode: str | None, restitution: float | None) -> float:
+    mode = mode or world.collision
+    if mode == "inelastic":
+        return 0.0
+    return math.sqrt(world.restitution if restitution is None else restitution)
+
+
+def make_shape(body: pymunk.Body, spec: ShapeSpec, offset: bool = False) -> pymunk.Shape:
+    """A pymunk shape for a spec, in the body's frame."""
+    if spec.circle is not None:
+        return pymunk.Circle(body, spec.circle)
+    return pymunk.Poly(body, list(spec.vertices()))
+
+
+def moment_for(spec: ShapeSpec, mass: float) -> float:
+    if spec.circle is not None:
+        return pymunk.moment_for_circle(mass, 0.0, spec.circle)
+    return pymunk.moment_for_poly(mass, list(spec.vertices()))
+
+
+def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
+    """Create every object's pymunk body and shape, in the fixed order, and return them."""
+    world = level.world
+    friction = math.sqrt(world.friction)
+    objects: list[WorldObject] = []
+    width, height = world.size
+    t = world.wall_thickness
+    wall_boxes = (
+        (-t / 2, height / 2, t, height + 2 * t),
+        (width + t / 2, height / 2, t, height + 2 * t),
+        (width / 2, -t / 2, width + 2 * t, t),
+        (width / 2, height + t / 2, width + 2 * t, t),
+    )
+    for name, (x, y, w, h) in zip(WALL_NAMES, wall_boxes, strict=True):
+        shape = pymunk.Poly(
+            space.static_body,
+            [
+                (x - w / 2, y - h / 2),
+                (x + w / 2, y - h / 2),
+                (x + w / 2, y + h / 2),
+                (x - w / 2, y + h / 2),
+            ],
+        )
+        shape.elasticity = contact_elasticity(world, None, None)
+        shape.friction = friction
+        space.add(shape)
+        objects.append(
+            WorldObject(name, "wall", None, world.wall_colour, {"wall": 1.0}, pm_shape=shape)
+        )
+    for spec in level.obstacles:
+        body = pymunk.Body(body_type=pymunk.Body.STATIC)
+        body.position = spec.position
+        body.angle = math.radians(spec.heading)
+        shape = make_shape(body, spec.shape)
+        shape.elasticity = contact_elasticity(world, spec.collision, spec.restitution)
+        shape.friction = friction
+        space.add(body, shape)
+        objects.append(
+            WorldObject(
+                spec.name,
+                "obstacle",
+                spec.shape,
+                spec.colour,
+                dict(spec.tags),
+                spec.position,
+                spec.heading,
+                pm_body=body,
+                pm_shape=shape,
+            )
+        )
+    for spec in level.regions:
+        body = pymunk.Body(body_type=pymunk.Body.STATIC)
+        body.position = spec.position
+        body.angle = math.radians(spec.heading)
+        shape = make_shape(body, spec.shape)
+        shape.sensor = True
+        space.add(body, shape)
+        objects.append(
+            WorldObject(
+                spec.name,
+                "region",
+                spec.shape,
+                spec.colour,
+                dict(spec.tags),
+                spec.position,
+                spec.heading,
+                pm_body=body,
+                pm_shape=shape,
+            )
+        )
+    movers = [(p, p, "prop", None, (), p.colour, p.network) for p in level.props] + [
+        (
+            v,
+            level.blueprints[v.blueprint],
+            "vehicle",
+            v.blueprint,
+            level.blueprints[v.blueprint].sensors,
+            v.colour or level.blueprints[v.blueprint].colour,
+            v.network if v.network is not None else level.blueprints[v.blueprint].network,
+        )
+        for v in level.vehicles
+    ]
+    for placed, body_spec, role, blueprint, sensors, colour, network in movers:
+        mass = body_spec.mass
+        moment = body_spec.moment or moment_for(body_spec.shape, mass)
+        body = pymunk.Body(mass, moment)
+        body.position = placed.position
+        body.angle = math.radians(placed.heading)
+        shape = make_shape(body, body_spec.shape)
+        shape.elasticity = contact_elasticity(world, body_spec.collision, body_spec.restitution)
+        shape.friction = friction
+        space.add(body, shape)
+        objects.append(
+            WorldObject(
+                placed.name,
+                role,
+                body_spec.shape,
+                colour,
+                dict(body_spec.tags),
+                placed.position,
+                placed.heading,
+                blueprint=blueprint,
+                sensors=tuple(sensors),
+                effectors=tuple(body_spec.effectors),
+                network=network,
+                mass=mass,
+                moment=moment,
+                pm_body=body,
+                pm_shape=shape,
+            )
+        )
+    return objects

@@ -1,0 +1,259 @@
+"""The world: one level brought to life, stepped at a fixed motion time step.
+
+A motion step (``world.time_step`` seconds) is:
+
+1. sense: every sensor is read from the bodies' poses at the start of the step;
+2. think: ``ticks_per_step`` network ticks run on those readings (the world does not move
+   between the ticks of one step, so the readings stay the same), each pulsing the nodes until
+   they settle (paper 3);
+3. act: effector values from the last tick set colours and motor forces, and the dynamics law
+   turns the forces into what pymunk integrates;
+4. move: one ``pymunk.Space.step`` with collision response, then the goal is checked.
+
+All randomness comes from ``World.rng``, seeded from the level (or the seed given), so the same
+level, seed and commands give the same run bit for bit; :meth:`World.state_hash` fingerprints
+the whole state to prove it. The world imports nothing of pygame: a front end reads its
+state and calls its commands.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections.abc import Mapping
+from typing import Literal
+
+import numpy as np
+import pymunk
+
+from vehicles.level.schema import LevelSpec
+from vehicles.network.evaluator import Controller, Evaluator
+from vehicles.network.model import Network
+from vehicles.network.nodes import NODE_TYPES
+from vehicles.network.registry import NodeType
+from vehicles.schema_types import rgb_colour
+from vehicles.sensing.bank import SensorBank
+from vehicles.sensing.shapes import ShapeEntry, ShapeTable
+from vehicles.world.bodies import BodyIO
+from vehicles.world.collisions import CollisionLog
+from vehicles.world.dynamics import Dynamics
+from vehicles.world.effectors import EffectorBank
+from vehicles.world.goal import GoalMonitor, GoalStatus
+from vehicles.world.objects import WALL_NAMES, WorldObject, build_objects
+
+SOLID_ROLES = ("wall", "obstacle", "prop", "vehicle")
+
+
+class World:
+    """A running level.
+
+    Args:
+        level: a validated level.
+        seed: overrides the level's seed.
+        registry: node types by name.
+    """
+
+    def __init__(
+        self,
+        level: LevelSpec,
+        seed: int | None = None,
+        registry: Mapping[str, NodeType] = NODE_TYPES,
+    ) -> None:
+        self.level = level
+        self.spec = level.world
+        self.seed = level.world.seed if seed is None else seed
+        self.rng = np.random.default_rng(self.seed)
+        self.space = pymunk.Space(threaded=False)
+        self.space.gravity = (0.0, 0.0)
+        self.objects: list[WorldObject] = build_objects(level, self.space)
+        self.by_name = {o.name: o for o in self.objects}
+        self.moving = [o for o in self.objects if o.role in ("prop", "vehicle")]
+        sensors, effectors, controllers = [], [], []
+        for index, obj in enumerate(self.moving):
+            obj.body_index = index
+            if not (obj.sensors or obj.effectors):
+                continue
+            obj.controller = len(controllers)
+            obj.sensor_start, obj.effector_start = len(sensors), len(effectors)
+            sensors += [(index, s) for s in obj.sensors]
+            effectors += [(index, e) for e in obj.effectors]
+            controllers.append(
+                Controller(
+                    blueprint=obj.blueprint or f"prop:{obj.name}",
+                    sensors=tuple(s.name for s in obj.sensors),
+                    effectors=tuple(e.name for e in obj.effectors),
+                    sensor_index=np.arange(obj.sensor_start, len(sensors)),
+                    effector_index=np.arange(obj.effector_start, len(effectors)),
+                    network=obj.network,
+                )
+            )
+        self.shapes = ShapeTable([self._shape_entry(o) for o in self.objects])
+        self.sensors = SensorBank(sensors, self.shapes, self.spec.size)
+        self.effectors = EffectorBank(effectors, len(self.moving))
+        self.evaluator = Evaluator(controllers, registry, self.spec.max_pulses)
+        mass = np.array([o.mass for o in self.moving], dtype=np.float64)
+        moment = np.array([o.moment for o in self.moving], dtype=np.float64)
+        self.dynamics = Dynamics(self.spec, mass, moment)
+        self.space.damping = self.dynamics.space_damping
+        self.bodies = BodyIO(self.space, [o.pm_body for o in self.moving])
+        self.collisions = CollisionLog(
+            self.space, {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
+        )
+        self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
+        self.goal = self._goal_monitor()
+        self.step_count = 0
+        self._observe()
+        self.sensors.read(self.bodies.position, self.bodies.angle)
+
+    # -- stepping ------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        """Simulated time, seconds."""
+        return self.step_count * self.spec.time_step
+
+    @property
+    def goal_status(self) -> GoalStatus | None:
+        return self.goal.status if self.goal is not None else None
+
+    def step(self, count: int = 1) -> None:
+        """Advance ``count`` motion steps."""
+        for _ in range(count):
+            self._step()
+
+    def _step(self) -> None:
+        bodies = self.bodies
+        self.sensors.read(bodies.position, bodies.angle)
+        for _ in range(self.spec.ticks_per_step):
+            self.evaluator.tick(
+                self.sensors.values, self.sensors.directions, self.effectors.inputs, self.rng
+            )
+        self.effectors.set_values()
+        for body, rgb in self.effectors.colour_changes():
+            self.shapes.set_colour(body, rgb)
+            self.moving[body].colour = rgb_colour(tuple(rgb))
+        push, turn = self.effectors.body_push()
+        force, torque = self.dynamics.forces(
+            push, turn, bodies.angle, bodies.velocity, bodies.angular_velocity
+        )
+        bodies.push(force, torque)
+        self.collisions.begin_step(self.step_count + 1)
+        self.space.step(self.spec.time_step)
+        self.step_count += 1
+        self._observe()
+        if self.goal is not None:
+            self.goal.update(
+                self.shapes, bodies.position, self.time, self.collisions.events, self.solid_names
+            )
+
+    def _observe(self) -> None:
+        self.bodies.read()
+        self.shapes.update(self.bodies.position, self.bodies.angle)
+
+    # -- commands ------------------------------------------------------------------------
+
+    def set_network(
+        self, name: str, network: Network, scope: Literal["vehicle", "blueprint"] = "vehicle"
+    ) -> None:
+        """Rewire a vehicle (``scope="vehicle"``: it gets a private copy) or every vehicle that
+        shares its network (``scope="blueprint"``). Takes effect at the next network tick.
+
+        Raises:
+            KeyError: no controlled object of that name.
+            InputError: the network does not fit the blueprint; nothing changes.
+        """
+        obj = self.by_name[name]
+        if obj.controller < 0:
+            raise KeyError(f"{name} has no network")
+        if scope == "vehicle":
+            members = [obj.controller]
+        else:
+            shared = self.evaluator.controllers[obj.controller].network
+            members = [i for i, c in enumerate(self.evaluator.controllers) if c.network is shared]
+        self.evaluator.set_network(members, network)
+        for o in self.moving:
+            if o.controller in members:
+                o.network = network
+
+    def network_of(self, name: str) -> Network:
+        return self.evaluator.controllers[self.by_name[name].controller].network
+
+    def move(self, name: str, position: tuple[float, float], heading: float | None = None) -> None:
+        """Place a moving object at a world position (and heading, degrees), at rest."""
+        obj = self.by_name[name]
+        if obj.pm_body is None or obj.body_index < 0:
+            raise KeyError(f"{name} cannot be moved")
+        obj.pm_body.position = position
+        if heading is not None:
+            obj.pm_body.angle = math.radians(heading)
+        obj.pm_body.velocity = (0.0, 0.0)
+        obj.pm_body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(obj.pm_body)
+        self._observe()
+
+    # -- reading -------------------------------------------------------------------------
+
+    def sensor_values(self, name: str) -> dict[str, float]:
+        obj = self.by_name[name]
+        start = obj.sensor_start
+        return {s.name: float(self.sensors.values[start + k]) for k, s in enumerate(obj.sensors)}
+
+    def effector_values(self, name: str) -> dict[str, float]:
+        obj = self.by_name[name]
+        start = obj.effector_start
+        return {
+            e.name: float(self.effectors.values[start + k]) for k, e in enumerate(obj.effectors)
+        }
+
+    def pose(self, name: str) -> tuple[tuple[float, float], float]:
+        """World-frame position and heading (degrees) of an object."""
+        obj = self.by_name[name]
+        if obj.body_index < 0:
+            return obj.position, obj.heading
+        p = self.bodies.position[obj.body_index]
+        return (float(p[0]), float(p[1])), math.degrees(float(self.bodies.angle[obj.body_index]))
+
+    def state_hash(self) -> str:
+        """SHA-256 of the whole state: bodies, colours, network signals and states, generator."""
+        digest = hashlib.sha256()
+        b = self.bodies
+        for array in (b.position, b.angle, b.velocity, b.angular_velocity, self.shapes.rgb):
+            digest.update(np.ascontiguousarray(array).tobytes())
+        for group in self.evaluator.groups:
+            digest.update(np.asarray(group.members).tobytes())
+            digest.update(group.outputs.tobytes())
+            for state in group.states:
+                if state is not None:
+                    digest.update(state.tobytes())
+        digest.update(repr(self.rng.bit_generator.state).encode())
+        digest.update(str(self.step_count).encode())
+        return digest.hexdigest()
+
+    # -- building ------------------------------------------------------------------------
+
+    def _shape_entry(self, obj: WorldObject) -> ShapeEntry:
+        return ShapeEntry(
+            name=obj.name,
+            shape=obj.shape,
+            body=obj.body_index,
+            solid=obj.role in SOLID_ROLES,
+            colour=obj.colour,
+            tags=obj.tags,
+            position=obj.position,
+            heading_rad=math.radians(obj.heading),
+            wall=WALL_NAMES.index(obj.name) if obj.role == "wall" else -1,
+        )
+
+    def _goal_monitor(self) -> GoalMonitor | None:
+        goal = self.level.goal
+        if goal is None:
+            return None
+        counted = [
+            (o.name, o.body_index)
+            for o in self.moving
+            if o.role == "vehicle"
+            and (goal.vehicles is None or o.name in goal.vehicles)
+            and (goal.blueprint is None or o.blueprint == goal.blueprint)
+        ]
+        region_row = self.shapes.names.index(goal.region)
+        return GoalMonitor(goal, counted, region_row)
