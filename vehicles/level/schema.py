@@ -146,8 +146,10 @@ class SensorSpec(Spec):
     @field_validator("range")
     @classmethod
     def _ordered(cls, value: tuple[float, float]) -> tuple[float, float]:
-        if value[1] <= value[0]:
-            raise ValueError(f"maximum {value[1]:g} is not above minimum {value[0]:g}")
+        if value[1] < value[0]:
+            raise ValueError(f"maximum {value[1]:g} is below minimum {value[0]:g}")
+        if value[1] == value[0]:
+            raise ValueError(f"maximum {value[1]:g} equals minimum {value[0]:g}; it must be above")
         return value
 
     @model_validator(mode="after")

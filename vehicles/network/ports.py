@@ -59,6 +59,7 @@ class PortMap:
         self.effectors = tuple(effectors)
         self.nodes: list[NodeSlots] = []
         self._by_node: dict[str, NodeSlots] = {}
+        broken: set[str] = set()  # nodes already reported; their wires are not reported again
         taken = set(self.sensors) | set(self.effectors)
         n_out = len(self.sensors)
         n_in = 0
@@ -74,6 +75,7 @@ class PortMap:
             taken.add(node.id)
             node_type = registry.get(node.type)
             if node_type is None:
+                broken.add(node.id)
                 known = ", ".join(sorted(registry))
                 self.problems.append(
                     Problem(
@@ -84,6 +86,7 @@ class PortMap:
             try:
                 params = node_type.parse(node.params, node_path)
             except NodeParamsError as exc:
+                broken.add(node.id)
                 self.problems.extend(exc.problems)
                 continue
             slots = NodeSlots(
@@ -105,6 +108,9 @@ class PortMap:
         self.wires: list[tuple[int, int, float, float]] = []
         for i, connection in enumerate(network.connections):
             conn_path = (*path, "connections", i)
+            ends = {split_port(connection.source)[0], split_port(connection.target)[0]}
+            if ends & broken:
+                continue
             source = self._output_slot(connection.source, (*conn_path, "from"))
             target = self._input_slot(connection.target, (*conn_path, "to"))
             if source is not None and target is not None:

@@ -91,15 +91,56 @@ def problems_from_validation(
     problems = []
     for error in exc.errors(include_url=False):
         loc = tuple(part for part in error["loc"] if not _is_internal(part))
-        message = error["msg"]
-        if message.startswith("Value error, "):
-            message = message[len("Value error, ") :]
-        if error["type"] == "extra_forbidden":
-            message = "unknown key"
-        elif error["type"] == "missing":
-            message = "required key is missing"
-        problems.append(Problem(prefix + loc, message))
+        problems.append(Problem(prefix + loc, _expected(error)))
     return problems
+
+
+def _shown(value: Any) -> str:
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list | tuple):
+        return "a list"
+    return repr(value)
+
+
+def _expected(error: Any) -> str:
+    """One error as 'expected ..., got ...' in the words of the file."""
+    kind, ctx, got = error["type"], error.get("ctx") or {}, error.get("input")
+    bounds = {
+        "greater_than": "above {gt}",
+        "greater_than_equal": "of at least {ge}",
+        "less_than": "below {lt}",
+        "less_than_equal": "of at most {le}",
+    }
+    if kind in bounds:
+        limits = {k: f"{v:g}" if isinstance(v, int | float) else v for k, v in ctx.items()}
+        return f"expected a number {bounds[kind].format(**limits)}, got {_shown(got)}"
+    simple = {
+        "extra_forbidden": "unknown key",
+        "missing": "required key is missing",
+        "float_type": "expected a number",
+        "int_type": "expected a whole number",
+        "bool_type": "expected true or false",
+        "string_type": "expected a string",
+        "finite_number": "expected a finite number",
+        "tuple_type": "expected a list",
+        "list_type": "expected a list",
+        "dict_type": "expected a table",
+        "model_type": "expected a table",
+        "model_attributes_type": "expected a table",
+    }
+    if kind in simple:
+        return simple[kind] + (
+            "" if kind in ("extra_forbidden", "missing") else f", got {_shown(got)}"
+        )
+    if kind == "literal_error":
+        return f"expected {ctx.get('expected')}, got {_shown(got)}"
+    if kind == "string_pattern_mismatch":
+        return f"expected a string matching {ctx.get('pattern')}, got {_shown(got)}"
+    message = error["msg"]
+    if message.startswith("Value error, "):
+        message = message[len("Value error, ") :]
+    return message
 
 
 def _is_internal(part: str | int) -> bool:

@@ -1,0 +1,57 @@
+"""Test setup: no window and no sound, and small helpers to build worlds from dicts."""
+
+import os
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+
+import copy  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
+
+from vehicles.level.io import level_from_data  # noqa: E402
+from vehicles.world import World  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+LEVELS = ROOT / "levels"
+DATA = Path(__file__).resolve().parent / "data"
+
+BASE_LEVEL = {
+    "format": "vehicles-level",
+    "version": 1,
+    "world": {"size": [1000, 1000], "time_step": 0.02, "max_speed": 400},
+}
+
+TWO_MOTORS = [
+    {"name": "left_motor", "position": [-8, 7], "direction": 0, "gain": 1, "limit": 1000},
+    {"name": "right_motor", "position": [-8, -7], "direction": 0, "gain": 1, "limit": 1000},
+]
+
+
+def make_level(**tables):
+    """A level dict from the base plus the given top-level tables (deep-merged for world)."""
+    data = copy.deepcopy(BASE_LEVEL)
+    world = tables.pop("world", {})
+    data["world"].update(world)
+    data.update(copy.deepcopy(tables))
+    return level_from_data(data, "<test>")
+
+
+def make_world(seed=None, **tables):
+    return World(make_level(**tables), seed=seed)
+
+
+def vehicle(name, blueprint, position, heading=0.0, **extra):
+    return {
+        "name": name,
+        "blueprint": blueprint,
+        "position": list(position),
+        "heading": heading,
+        **extra,
+    }
+
+
+@pytest.fixture
+def levels_dir():
+    return LEVELS

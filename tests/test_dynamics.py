@@ -1,0 +1,132 @@
+"""Effectors and the two dynamics laws (paper 2.2)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tests.conftest import make_world, vehicle
+
+
+def constant_drive(left, right, **motor):
+    """A blueprint whose two rear motors get constant inputs ``left`` and ``right``."""
+    motors = [
+        {"name": "left_motor", "position": [-8, 7], "direction": 0, **motor},
+        {"name": "right_motor", "position": [-8, -7], "direction": 0, **motor},
+    ]
+    return {
+        "shape": {"circle": 10},
+        "mass": 2.0,
+        "effectors": motors,
+        "network": {
+            "nodes": [
+                {"id": "l", "type": "transfer", "points": [[0, left]]},
+                {"id": "r", "type": "transfer", "points": [[0, right]]},
+            ],
+            "connections": [{"from": "l", "to": "left_motor"}, {"from": "r", "to": "right_motor"}],
+        },
+    }
+
+
+def one(blueprint, heading=0.0, position=(500, 500), **world):
+    return make_world(
+        world=world,
+        blueprints={"bp": blueprint},
+        vehicles=[vehicle("v", "bp", position, heading)],
+    )
+
+
+def velocity(world):
+    i = world.by_name["v"].body_index
+    return world.bodies.velocity[i].copy(), float(world.bodies.angular_velocity[i])
+
+
+def test_first_order_velocity_is_force_over_mass_along_the_heading():
+    w = one(constant_drive(50, 50), heading=30)
+    w.step()
+    v, spin = velocity(w)
+    speed = 100 / 2.0  # two motors of 50 on a body of mass 2
+    assert v == pytest.approx(
+        [speed * math.cos(math.radians(30)), speed * math.sin(math.radians(30))]
+    )
+    assert spin == pytest.approx(0.0, abs=1e-9)
+    w.step(5)
+    assert velocity(w)[0] == pytest.approx(v)  # no acceleration: v = F / m every step
+
+
+def test_first_order_spin_is_torque_over_moment_and_stops_with_the_motors():
+    bp = constant_drive(0, 30)
+    w = one(bp)
+    w.step()
+    moment = 2.0 * 10**2 / 2  # solid disc, from the shape
+    assert velocity(w)[1] == pytest.approx(-8 * 0 + 7 * 30 / moment)  # tau = p x F
+    given = one({**bp, "moment": 300.0})
+    given.step()
+    assert velocity(given)[1] == pytest.approx(7 * 30 / 300.0)
+    w.set_network("v", w.network_of("v").model_copy(update={"connections": ()}))
+    w.step()
+    v, spin = velocity(w)
+    assert np.abs(v).max() < 1e-9 and abs(spin) < 1e-9
+
+
+def test_newtonian_forces_accelerate_toward_a_damped_terminal_speed_and_coast_down():
+    w = one(constant_drive(20, 20), dynamics="newtonian", linear_damping=0.5, position=(100, 500))
+    w.step()
+    early = velocity(w)[0][0]
+    w.step(400)
+    terminal = 40 / 2.0 / 0.5  # F / (m c)
+    assert early < 0.1 * terminal
+    assert velocity(w)[0][0] == pytest.approx(terminal, rel=0.02)
+    w.set_network("v", w.network_of("v").model_copy(update={"connections": ()}))
+    w.step()
+    start = velocity(w)[0][0]
+    w.step(50)  # one second
+    assert velocity(w)[0][0] == pytest.approx(start * math.exp(-0.5), rel=0.01)
+
+
+def test_motor_values_are_clamped_to_the_limit_and_negative_values_pull():
+    w = one(constant_drive(50, -50, gain=10, limit=100))
+    w.step()
+    assert w.effector_values("v") == {"left_motor": 100.0, "right_motor": -100.0}
+    v, spin = velocity(w)
+    assert np.abs(v).max() < 1e-9  # push and pull cancel
+    assert spin < 0  # the left motor pushes forward, the right pulls back: a right turn
+
+
+def test_speed_is_held_to_the_level_maximum():
+    w = one(constant_drive(1000, 1000), max_speed=150)
+    w.step()
+    assert np.hypot(*velocity(w)[0]) == pytest.approx(150.0)
+
+
+def test_a_colour_effector_changes_a_quality_another_vehicle_senses():
+    changer = {
+        "shape": {"circle": 10},
+        "colour": "#000000",
+        "effectors": [{"name": "skin", "kind": "colour", "colours": ["#000000", "#ff0000"]}],
+        "network": {
+            "nodes": [{"id": "blush", "type": "transfer", "points": [[0, 0.5]]}],
+            "connections": [{"from": "blush", "to": "skin"}],
+        },
+    }
+    watcher = {
+        "shape": {"circle": 10},
+        "sensors": [
+            {
+                "name": "red",
+                "kind": "quality",
+                "range": [0, 500],
+                "filter": {"colour": "#800000", "tolerance": 0.1},
+            }
+        ],
+    }
+    w = make_world(
+        blueprints={"changer": changer, "watcher": watcher},
+        vehicles=[vehicle("c", "changer", (600, 500)), vehicle("w", "watcher", (400, 500))],
+    )
+    assert w.sensor_values("w")["red"] == 0.0
+    w.step(2)
+    assert w.by_name["c"].colour == "#800000"
+    match = 1 - (128 / 255 - 0.5) / math.sqrt(3) / 0.1  # #800000 against the blend 0.5 red
+    # the watcher's sensor sits at its centre, 190 from the changer's edge
+    assert w.sensor_values("w")["red"] == pytest.approx((1 - 190 / 500) * match)
