@@ -5,13 +5,13 @@ import os
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 
-import copy  # noqa: E402
-from pathlib import Path  # noqa: E402
+import copy
+from pathlib import Path
 
-import pytest  # noqa: E402
+import pytest
 
-from vehicles.level.io import level_from_data  # noqa: E402
-from vehicles.world import World  # noqa: E402
+from vehicles.level.io import level_from_data
+from vehicles.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 LEVELS = ROOT / "levels"

@@ -2,20 +2,20 @@
 
 Neighbour search: sensors are split into *channels* (all distance and proximity sensors share
 one; quality sensors share one per distinct filter), and each channel keeps only the shapes it
-can sense at all (solid ones, or those whose match is above zero). Candidates come from
-k-d trees over shape centres (scipy's ``cKDTree``): one per channel for fixed shapes, built
-once, and one per channel for moving shapes, rebuilt each read in O(M log M) for M moving
-shapes. Each sensor asks for the shapes whose centres lie within its maximum range plus the
-largest bounding radius in the tree, so a query costs O(log M + k) for k candidates and the
-whole read O((S + M) log M + pairs), not O(S x M). The four border walls are tested directly,
-four pairs per sensor. Exact distances to the nearest points are then computed for every
-candidate pair at once (:mod:`vehicles.sensing.geometry`).
+can sense at all (solid ones, or those whose match is above zero). Candidates come from k-d
+trees over shape centres (scipy's ``cKDTree``): one per channel for fixed shapes, built once,
+and one per channel for moving shapes, rebuilt each read in O(M log M) for M moving shapes.
+Each sensor asks for the shapes whose centres lie within the channel's largest maximum range
+plus the largest bounding radius in the tree, so a query costs O(log M + k) for k candidates
+and the whole read O((S + M) log M + pairs) for S sensors, not O(S x M). The four border walls
+are tested directly: a sensor is paired with a wall only when the wall is within its range.
+Exact distances to the nearest points are then computed for every candidate pair at once
+(:mod:`vehicles.sensing.geometry`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from itertools import chain
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -103,9 +103,12 @@ class SensorBank:
                 si, sj = candidates.query(position[members], self.range_max[members])
                 channel_sensors.append(members[si])
                 channel_shapes.append(sj)
-            walls = self._walls[shapes.match(key, self._walls) > 0]
-            channel_sensors.append(np.repeat(members, len(walls)))
-            channel_shapes.append(np.tile(walls, len(members)))
+            for wall in self._walls[shapes.match(key, self._walls) > 0]:
+                near = (
+                    self._wall_gap(position[members], shapes.wall[wall]) <= self.range_max[members]
+                )
+                channel_sensors.append(members[near])
+                channel_shapes.append(np.full(int(near.sum()), wall, dtype=np.intp))
             shape_rows = np.concatenate(channel_shapes)
             sensor_parts.append(np.concatenate(channel_sensors))
             shape_parts.append(shape_rows)
@@ -116,6 +119,13 @@ class SensorBank:
         own = shapes.body[shape] == self.body[sensor]
         sensor, shape, match = sensor[~own], shape[~own], match[~own]
         self._reduce(sensor, shape, match, position)
+
+    def _wall_gap(self, points: np.ndarray, wall: int) -> np.ndarray:
+        """Distance from points to one border wall (0 left, 1 right, 2 bottom, 3 top)."""
+        width, height = self.world_size
+        axis = 0 if wall < 2 else 1
+        edge = (0.0, width, 0.0, height)[wall]
+        return np.abs(points[:, axis] - edge)
 
     def _reduce(
         self, sensor: np.ndarray, shape: np.ndarray, match: np.ndarray, position: np.ndarray
@@ -202,18 +212,36 @@ class SensorBank:
 
 
 class _Candidates:
-    """Shapes one channel can sense, with a k-d tree over their centres."""
+    """Shapes one channel can sense, with a k-d tree over their centres.
+
+    Queries ask the tree for the k nearest centres within the largest radius asked (one C call,
+    fixed-size arrays, no Python lists) and double k until no point has k neighbours inside the
+    bound, so the answer is always complete; the k that sufficed is kept as the next step's
+    first guess. The exact per-sensor range is applied later, to the nearest points.
+    """
+
+    FIRST_K = 8  # neighbours asked for at first
 
     def __init__(self, shapes: ShapeTable, rows: np.ndarray) -> None:
         self.rows = rows
         self.reach = float(shapes.radius[rows].max()) if len(rows) else 0.0
         self.tree = cKDTree(shapes.centre[rows]) if len(rows) else None
+        self.k = self.FIRST_K
 
     def query(self, points: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pairs ``(index into points, shape row)`` whose centres are within reach."""
         if self.tree is None or not len(points):
             return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
-        found = self.tree.query_ball_point(points, radius + self.reach, return_sorted=False)
-        counts = np.fromiter((len(f) for f in found), dtype=np.intp, count=len(found))
-        flat = np.fromiter(chain.from_iterable(found), dtype=np.intp, count=int(counts.sum()))
-        return np.repeat(np.arange(len(points)), counts), self.rows[flat]
+        count = len(self.rows)
+        bound = float(radius.max()) + self.reach
+        k = min(self.k, count)
+        while True:
+            distance, index = self.tree.query(points, k=k, distance_upper_bound=bound)
+            distance = distance.reshape(len(points), k)
+            index = index.reshape(len(points), k)
+            if k >= count or not np.isfinite(distance[:, -1]).any():
+                break
+            k = min(2 * k, count)
+        self.k = max(self.FIRST_K, k)
+        which, column = np.nonzero(np.isfinite(distance))
+        return which, self.rows[index[which, column]]

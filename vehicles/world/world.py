@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import time
 from collections.abc import Mapping
 from typing import Literal
 
@@ -42,6 +43,21 @@ from vehicles.world.goal import GoalMonitor, GoalStatus
 from vehicles.world.objects import WALL_NAMES, WorldObject, build_objects
 
 SOLID_ROLES = ("wall", "obstacle", "prop", "vehicle")
+
+
+class _PhaseClock:
+    """Adds the seconds since the last lap to ``profile[phase]``; does nothing without one."""
+
+    def __init__(self, profile: dict[str, float] | None) -> None:
+        self.profile = profile
+        self.last = time.perf_counter() if profile is not None else 0.0
+
+    def lap(self, phase: str) -> None:
+        if self.profile is None:
+            return
+        now = time.perf_counter()
+        self.profile[phase] = self.profile.get(phase, 0.0) + now - self.last
+        self.last = now
 
 
 class World:
@@ -102,6 +118,8 @@ class World:
         self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
         self.goal = self._goal_monitor()
         self.step_count = 0
+        #: Set to a dict to have each step add its seconds per phase (sense, think, act, move).
+        self.profile: dict[str, float] | None = None
         self._observe()
         self.sensors.read(self.bodies.position, self.bodies.angle)
 
@@ -123,11 +141,14 @@ class World:
 
     def _step(self) -> None:
         bodies = self.bodies
+        clock = _PhaseClock(self.profile)
         self.sensors.read(bodies.position, bodies.angle)
+        clock.lap("sense")
         for _ in range(self.spec.ticks_per_step):
             self.evaluator.tick(
                 self.sensors.values, self.sensors.directions, self.effectors.inputs, self.rng
             )
+        clock.lap("think")
         self.effectors.set_values()
         for body, rgb in self.effectors.colour_changes():
             self.shapes.set_colour(body, rgb)
@@ -137,14 +158,17 @@ class World:
             push, turn, bodies.angle, bodies.velocity, bodies.angular_velocity
         )
         bodies.push(force, torque)
+        clock.lap("act")
         self.collisions.begin_step(self.step_count + 1)
         self.space.step(self.spec.time_step)
+        clock.lap("move")
         self.step_count += 1
         self._observe()
         if self.goal is not None:
             self.goal.update(
                 self.shapes, bodies.position, self.time, self.collisions.events, self.solid_names
             )
+        clock.lap("observe")
 
     def _observe(self) -> None:
         self.bodies.read()
