@@ -13,8 +13,10 @@ from collections.abc import Sequence
 
 from vehicles.errors import InputError, Problem
 from vehicles.level.io import load_level
+from vehicles.resources import LEVELS_DIR
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
+DEMO_LEVEL = str(LEVELS_DIR / "paper-path-finding.toml")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,7 +27,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="main.py", description="Vehicles: behaviour-controlled machines.")
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    commands = parser.add_subparsers(dest="command", parser_class=_Parser)
     run = commands.add_parser("run", help="run a level headless and print its outcome")
     run.add_argument("level", help="a level file (TOML)")
     run.add_argument(
@@ -66,11 +68,14 @@ def _non_negative_int(text: str) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
     try:
         if args.command == "run":
             return _run(args)
-        return _check(args.levels)
+        if args.command == "check":
+            return _check(args.levels)
+        return _demo(parser)
     except InputError as exc:
         print(exc.render(), file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -99,6 +104,14 @@ def _run(args: argparse.Namespace) -> int:
     if outcome.goal in ("met", "none"):
         return EXIT_OK
     return EXIT_NOT_MET
+
+
+def _demo(parser: argparse.ArgumentParser) -> int:
+    """Without a command: run the paper's path-finding level headless and say what else to do."""
+    args = parser.parse_args(["run", DEMO_LEVEL])
+    parser.print_help()
+    print(f"\nRunning {DEMO_LEVEL} headless:")
+    return _run(args)
 
 
 def _check(paths: Sequence[str]) -> int:
