@@ -130,3 +130,34 @@ def test_a_colour_effector_changes_a_quality_another_vehicle_senses():
     match = 1 - (128 / 255 - 0.5) / math.sqrt(3) / 0.1  # #800000 against the blend 0.5 red
     # the watcher's sensor sits at its centre, 190 from the changer's edge
     assert w.sensor_values("w")["red"] == pytest.approx((1 - 190 / 500) * match)
+
+
+def test_a_prop_with_a_constant_effector_cycles_without_sensors():
+    cube = {
+        "name": "cube",
+        "shape": {"box": [30, 30]},
+        "position": [500, 300],
+        "mass": 1.0,
+        "effectors": [
+            {"name": "push", "position": [0, 0], "direction": 0, "gain": 1},
+            {"name": "turn", "position": [0, 10], "direction": 180, "gain": 1},
+        ],
+        "network": {
+            "nodes": [{"id": "run", "type": "transfer", "points": [[0, 60]]}],
+            "connections": [
+                {"from": "run", "to": "push"},
+                {"from": "run", "to": "turn", "scale": 0.05},
+            ],
+        },
+    }
+    w = make_world(props=[cube])
+    start = np.array(w.pose("cube")[0])
+    positions = []
+    for _ in range(60):
+        w.step(25)
+        positions.append(w.pose("cube")[0])
+    positions = np.array(positions)
+    centre = positions.mean(axis=0)
+    radii = np.linalg.norm(positions - centre, axis=1)
+    assert np.linalg.norm(positions - start, axis=1).max() > 50  # it moves
+    assert radii.std() < 0.05 * radii.mean()  # round and round a circle

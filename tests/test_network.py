@@ -207,3 +207,38 @@ def test_a_rewire_the_blueprint_cannot_take_is_refused_and_changes_nothing():
     assert world.network_of("v1") is old
     world.step()
     assert world.effector_values("v1")["right_motor"] == 50.0
+
+
+def chain_world(ticks_per_step, max_pulses=1):
+    blueprint = {
+        "shape": {"circle": 10},
+        "sensors": [{"name": "eye", "kind": "proximity", "range": [0, 2000]}],
+        "effectors": TWO_MOTORS,
+        "network": {
+            "nodes": [
+                {"id": "n1", "type": "transfer", "points": [[0, 10], [1, 10]]},
+                {"id": "n2", "type": "transfer", "points": [[0, 0], [100, 100]]},
+            ],
+            "connections": [
+                {"from": "eye", "to": "n1"},
+                {"from": "n1", "to": "n2"},
+                {"from": "n2", "to": "left_motor"},
+            ],
+        },
+    }
+    return make_world(
+        world={"ticks_per_step": ticks_per_step, "max_pulses": max_pulses},
+        blueprints={"bp": blueprint},
+        vehicles=[vehicle("v", "bp", (500, 500))],
+    )
+
+
+def test_a_motion_step_runs_the_level_s_number_of_network_ticks():
+    one = chain_world(ticks_per_step=1)
+    one.step()
+    assert one.effector_values("v")["left_motor"] == 0.0  # one tick: still in n2's input
+    one.step()
+    assert one.effector_values("v")["left_motor"] == 10.0
+    two = chain_world(ticks_per_step=2)
+    two.step()
+    assert two.effector_values("v")["left_motor"] == 10.0  # two ticks in the first step
