@@ -70,6 +70,18 @@ BAD = {
     "bad_param": ("blueprints.seeker.network.nodes[0].slope", "unknown key"),
     "bad_points": ("blueprints.seeker.network.nodes[0].points", "x must increase"),
     "bad_duplicate_name": ("vehicles[0].name", "already used by obstacles[0]"),
+    "bad_love_pairs": (
+        "blueprints.seeker.network.nodes[0]",
+        "wired inputs are in0, in1 and its wired outputs out0",
+    ),
+    "bad_arbitrate_priority": (
+        "blueprints.seeker.network.nodes[0].priority",
+        "lists seek more than once and leaves out avoid",
+    ),
+    "bad_node_value": (
+        "blueprints.seeker.network.nodes[1].angular_threshold",
+        "expected a number of at most 180, got 400",
+    ),
 }
 
 

@@ -8,11 +8,12 @@ from vehicles.errors import InputError
 from vehicles.network.evaluator import Controller, Evaluator
 from vehicles.network.model import Connection, Network, Node
 from vehicles.network.nodes import NODE_TYPES
+from vehicles.network.registry import NodeContext
 
 
 def transfer(points, values):
     node_type = NODE_TYPES["transfer"]
-    prepared = node_type.prepare(node_type.parse({"points": points}))
+    prepared = node_type.prepare(node_type.parse({"points": points}), NodeContext(np.zeros((1, 2))))
     x = np.asarray(values, dtype=float)[:, None]
     out, _ = node_type.pulse(prepared, x, np.zeros((len(x), 1, 2)), None)
     return out[:, 0]

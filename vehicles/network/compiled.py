@@ -18,7 +18,7 @@ import numpy as np
 from vehicles.errors import InputError
 from vehicles.network.model import Network
 from vehicles.network.ports import NodeSlots, PortMap
-from vehicles.network.registry import NodeType
+from vehicles.network.registry import NodeContext, NodeType
 
 
 @dataclass(frozen=True)
@@ -43,10 +43,13 @@ class CompiledNetwork:
         sensors: Sequence[str],
         effectors: Sequence[str],
         registry: Mapping[str, NodeType],
+        effector_push: np.ndarray | None = None,
     ) -> None:
         ports = PortMap(network, sensors, effectors, registry, ("network",))
         if not ports.ok:
             raise InputError("<network>", ports.problems)
+        if effector_push is None:
+            effector_push = np.zeros((len(effectors), 2))
         self.network = network
         self.sensor_count = len(ports.sensors)
         self.effector_count = len(ports.effectors)
@@ -64,12 +67,42 @@ class CompiledNetwork:
         self.node_weight = np.abs(self.node_scale)
         self.effector_scale = scale[:, n:].copy()
         self.effector_offset = offset[n:].copy()
-        self.nodes = [
-            CompiledNode(
-                slots,
-                slots.node_type.prepare(slots.params),
-                slice(slots.input_start, slots.input_start + len(slots.inputs)),
-                slice(slots.output_start, slots.output_start + len(slots.outputs)),
+        push = _output_push(ports, scale, np.asarray(effector_push, dtype=np.float64))
+        self.nodes = []
+        for slots in ports.nodes:
+            outputs = slice(slots.output_start, slots.output_start + len(slots.outputs))
+            context = NodeContext(push=push[outputs].copy())
+            self.nodes.append(
+                CompiledNode(
+                    slots,
+                    slots.node_type.prepare(slots.params, context),
+                    slice(slots.input_start, slots.input_start + len(slots.inputs)),
+                    outputs,
+                )
             )
-            for slots in ports.nodes
-        ]
+        self.uses_directions = any(n.slots.node_type.uses_directions for n in self.nodes)
+
+
+def _output_push(ports: PortMap, scale: np.ndarray, effector_push: np.ndarray) -> np.ndarray:
+    """Forward force and torque per unit of every output slot, through wires and routes.
+
+    An effector input pushes as the effector does; a node input that the node routes to one of
+    its outputs pushes as that output does; an output pushes as the sum of the inputs it is
+    wired to, times the wires' scales. Iterated once per node (enough for any chain; a cycle
+    simply stops there).
+    """
+    n = ports.node_input_count
+    route = np.zeros((n, ports.output_count))
+    for slots in ports.nodes:
+        for source, target in slots.node_type.routes(slots.params):
+            route[
+                slots.input_start + slots.inputs.index(source),
+                slots.output_start + slots.outputs.index(target),
+            ] = 1.0
+    push_in = np.zeros((ports.input_count, 2))
+    push_in[n:] = effector_push
+    push_out = scale @ push_in
+    for _ in range(len(ports.nodes)):
+        push_in[:n] = route @ push_out
+        push_out = scale @ push_in
+    return push_out

@@ -42,6 +42,8 @@ class Controller:
         sensor_index: where this body's sensors sit in the world's sensor arrays.
         effector_index: where this body's effectors sit in the world's effector arrays.
         network: the network; vehicles sharing the same object share a group.
+        effector_push: ``(E, 2)`` forward force and torque per unit value of each effector
+            (see :class:`~vehicles.network.registry.NodeContext`).
     """
 
     blueprint: str
@@ -50,6 +52,7 @@ class Controller:
     sensor_index: np.ndarray
     effector_index: np.ndarray
     network: Network
+    effector_push: np.ndarray | None = None
 
 
 @dataclass
@@ -64,6 +67,7 @@ class Group:
     directions: np.ndarray  # (V, output slots, 2), body frame
     inputs: np.ndarray  # (V, node input slots), the last pulse's node inputs
     effector_inputs: np.ndarray  # (V, E), summed effector inputs of the last tick
+    no_directions: np.ndarray  # (V, node input slots, 2) zeros, when no node reads directions
     states: list[np.ndarray | None] = field(default_factory=list)
     pulses: int = 0  # pulses run in the last tick
 
@@ -104,7 +108,9 @@ class Evaluator:
         if len(blueprints) > 1:
             raise ValueError("one network can only be shared within one blueprint")
         first = self.controllers[members[0]]
-        CompiledNetwork(network, first.sensors, first.effectors, self.registry)  # validates
+        CompiledNetwork(
+            network, first.sensors, first.effectors, self.registry, first.effector_push
+        )  # validates
         for i in members:
             self.controllers[i].network = network
         self._regroup()
@@ -158,15 +164,19 @@ class Evaluator:
         if net.nodes:
             for pulses in range(1, self.max_pulses + 1):  # noqa: B007
                 inputs = outputs @ net.node_scale + net.node_offset
-                input_dirs = _input_directions(outputs, directions, net.node_weight)
+                if net.uses_directions:
+                    input_dirs = _input_directions(outputs, directions, net.node_weight)
+                else:
+                    input_dirs = group.no_directions
                 new_outputs = outputs.copy()
-                new_dirs = directions.copy()
+                new_dirs = directions.copy() if net.uses_directions else directions
                 for node, state in zip(net.nodes, group.states, strict=True):
                     values, dirs = node.slots.node_type.pulse(
                         node.prepared, inputs[:, node.inputs], input_dirs[:, node.inputs], state
                     )
                     new_outputs[:, node.outputs] = values
-                    new_dirs[:, node.outputs] = dirs
+                    if net.uses_directions:
+                        new_dirs[:, node.outputs] = dirs
                 change = np.max(np.abs(new_outputs[:, s:] - outputs[:, s:]), initial=0.0)
                 outputs, directions = new_outputs, new_dirs
                 if change <= SETTLED:
@@ -198,7 +208,11 @@ class Evaluator:
             compiled = compiled_cache.get(id(first.network))
             if compiled is None:
                 compiled = CompiledNetwork(
-                    first.network, first.sensors, first.effectors, self.registry
+                    first.network,
+                    first.sensors,
+                    first.effectors,
+                    self.registry,
+                    first.effector_push,
                 )
             groups.append(_new_group(compiled, members, self.controllers, old))
         self.groups = groups
@@ -235,6 +249,7 @@ def _new_group(
         directions=np.zeros((v, compiled.output_count, 2)),
         inputs=np.zeros((v, compiled.node_input_count)),
         effector_inputs=np.zeros((v, compiled.effector_count)),
+        no_directions=np.zeros((v, compiled.node_input_count, 2)),
         states=[node.slots.node_type.initial_state(node.prepared, v) for node in compiled.nodes],
     )
     _carry_over(group, members, old)

@@ -115,6 +115,28 @@ class PortMap:
             target = self._input_slot(connection.target, (*conn_path, "to"))
             if source is not None and target is not None:
                 self.wires.append((source, target, connection.scale, connection.offset))
+        self._check_pairs(network, path)
+
+    def _check_pairs(self, network: Network, path: tuple[PathPart, ...]) -> None:
+        """One-to-one node types: input i is wired exactly when output i is."""
+        wired_in = {target for _, target, _, _ in self.wires}
+        wired_out = {source for source, _, _, _ in self.wires}
+        index = {node.id: i for i, node in enumerate(network.nodes)}
+        for slots in self.nodes:
+            if not slots.node_type.one_to_one:
+                continue
+            ins = [k for k in range(len(slots.inputs)) if slots.input_start + k in wired_in]
+            outs = [k for k in range(len(slots.outputs)) if slots.output_start + k in wired_out]
+            if ins != outs:
+                listed = lambda ports, used: ", ".join(ports[k] for k in used) or "none"  # noqa: E731
+                self.problems.append(
+                    Problem(
+                        (*path, "nodes", index[slots.node_id]),
+                        f"{slots.node_type.name} node {slots.node_id!r} pairs inputs and outputs"
+                        f" one to one, but its wired inputs are {listed(slots.inputs, ins)} and"
+                        f" its wired outputs {listed(slots.outputs, outs)}",
+                    )
+                )
 
     @property
     def ok(self) -> bool:

@@ -10,7 +10,19 @@ Each node type declares, on the class:
   unit vectors in the body frame (zero when a signal carries no direction) that ride along with
   the scalars from the sensors (paper 2.1).
 
-A stateful type (history, random) also gives ``initial_state`` (an array with the vehicle on
+A type may also declare:
+
+- ``routes``: which inputs it passes on to which outputs (arbitrate passes ``avoid0`` to
+  ``out0``). The compiler follows wires and routes from each node output to the motors it
+  finally drives, and hands ``prepare`` a :class:`NodeContext` saying, per output, how much
+  forward push and turning torque one unit of that output makes. That is how love, hate and
+  avoid know which motor turns the body which way, for any motor layout.
+- ``one_to_one``: inputs and outputs pair up by position (love, hate, avoid); the checks refuse
+  a wiring where input i is connected and output i is not, or the other way round.
+- ``uses_directions``: whether ``pulse`` reads the direction vectors; when no node of a network
+  does, the evaluator skips carrying them.
+
+A stateful type (history, random, and the steering nodes' turning memory) also gives ``initial_state`` (an array with the vehicle on
 axis 0, part of the world's state) and ``begin_tick``/``end_tick``, called once per network tick
 around the pulses, so that pulsing until the outputs settle never advances the state twice.
 
@@ -21,6 +33,7 @@ time, so two worlds never disagree about what a type means.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any, ClassVar
 
@@ -31,18 +44,37 @@ from vehicles.errors import Problem
 from vehicles.schema_types import Spec
 
 
+@dataclass(frozen=True)
+class NodeContext:
+    """What the wiring tells a node about where its outputs go.
+
+    Attributes:
+        push: ``(n_outputs, 2)``: per unit of each output, the forward force (body +x) and the
+            torque (counter-clockwise positive) it makes on the body through the motors it
+            reaches, summed over wires (with their scales) and routing nodes.
+    """
+
+    push: np.ndarray
+
+
 class NodeType:
     """Base class of node types; subclasses are stateless singletons."""
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
     Params: ClassVar[type[BaseModel]] = Spec
+    one_to_one: ClassVar[bool] = False
+    uses_directions: ClassVar[bool] = False
 
     def inputs(self, params: Any) -> tuple[str, ...]:
         return ("in",)
 
     def outputs(self, params: Any) -> tuple[str, ...]:
         return ("out",)
+
+    def routes(self, params: Any) -> tuple[tuple[str, str], ...]:
+        """``(input, output)`` pairs along which the node passes signals on."""
+        return ()
 
     def parse(self, raw: Mapping[str, Any], path: tuple[str | int, ...] = ()) -> Any:
         """Validate raw parameters into ``Params``.
@@ -55,9 +87,9 @@ class NodeType:
         except ValidationError as exc:
             raise NodeParamsError(problems_from_validation(exc, path)) from None
 
-    def prepare(self, params: Any) -> Any:
-        """Precompute what ``pulse`` needs from the parameters (arrays, constants); once per
-        compile, not per pulse. The default hands the parameters on unchanged."""
+    def prepare(self, params: Any, context: NodeContext) -> Any:
+        """Precompute what ``pulse`` needs from the parameters and the wiring (arrays,
+        constants); once per compile, not per pulse. The default hands the parameters on."""
         return params
 
     def pulse(
@@ -66,7 +98,7 @@ class NodeType:
         """Outputs ``(V, n_outputs)`` and their directions ``(V, n_outputs, 2)``."""
         raise NotImplementedError
 
-    def initial_state(self, params: Any, count: int) -> np.ndarray | None:
+    def initial_state(self, prepared: Any, count: int) -> np.ndarray | None:
         return None
 
     def begin_tick(self, prepared: Any, state: np.ndarray, rng: np.random.Generator) -> None:
@@ -167,3 +199,6 @@ class Registry(Mapping[str, NodeType]):
 
     def __len__(self) -> int:
         return len(self._types)
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Registry:
+        return self  # immutable: a copied world shares it

@@ -48,6 +48,15 @@ class BodyIO:
         self.velocity = np.zeros((self.count, 2))
         self.angular_velocity = np.zeros(self.count)
 
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_buffer"]  # a cffi buffer: made anew by a copy
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._buffer = batch.Buffer()
+
     def read(self) -> None:
         """Copy every moving body's position, angle (radians), velocity and angular velocity."""
         self._buffer.clear()

@@ -18,6 +18,7 @@ state and calls its commands.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import math
 import time
@@ -27,7 +28,7 @@ from typing import Literal
 import numpy as np
 import pymunk
 
-from vehicles.level.schema import LevelSpec
+from vehicles.level.schema import EffectorSpec, LevelSpec
 from vehicles.network.evaluator import Controller, Evaluator
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
@@ -43,6 +44,16 @@ from vehicles.world.goal import GoalMonitor, GoalStatus
 from vehicles.world.objects import WALL_NAMES, WorldObject, build_objects
 
 SOLID_ROLES = ("wall", "obstacle", "prop", "vehicle")
+
+
+def effector_push(effectors: tuple[EffectorSpec, ...]) -> np.ndarray:
+    """``(E, 2)``: forward force and torque per unit value of each effector (colour: none)."""
+    push = np.zeros((len(effectors), 2))
+    for i, e in enumerate(effectors):
+        if e.kind == "motor":
+            dx, dy = math.cos(math.radians(e.direction)), math.sin(math.radians(e.direction))
+            push[i] = (dx, e.position[0] * dy - e.position[1] * dx)
+    return push
 
 
 class _PhaseClock:
@@ -101,6 +112,7 @@ class World:
                     sensor_index=np.arange(obj.sensor_start, len(sensors)),
                     effector_index=np.arange(obj.effector_start, len(effectors)),
                     network=obj.network,
+                    effector_push=effector_push(obj.effectors),
                 )
             )
         self.shapes = ShapeTable([self._shape_entry(o) for o in self.objects])
@@ -236,6 +248,11 @@ class World:
             return obj.position, obj.heading
         p = self.bodies.position[obj.body_index]
         return (float(p[0]), float(p[1])), math.degrees(float(self.bodies.angle[obj.body_index]))
+
+    def copy(self) -> World:
+        """An independent copy of the whole world (space, signals, node states, generator): the
+        copy and the original, given the same commands, run the same from here on."""
+        return copy.deepcopy(self)
 
     def state_hash(self) -> str:
         """SHA-256 of the whole state: bodies, colours, network signals and states, generator."""

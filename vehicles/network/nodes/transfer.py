@@ -14,7 +14,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field, field_validator
 
-from vehicles.network.registry import NodeType
+from vehicles.network.registry import NodeContext, NodeType
 from vehicles.schema_types import Spec, Vec2
 
 MAX_POINTS = 64  # points in one transfer function
@@ -43,7 +43,12 @@ class TransferFunction(NodeType):
     description = "Maps the sum of its inputs through a piecewise-linear function of points."
     Params = TransferParams
 
-    def prepare(self, params: TransferParams) -> tuple[np.ndarray, np.ndarray]:
+    def routes(self, params: TransferParams) -> tuple[tuple[str, str], ...]:
+        return (("in", "out"),)
+
+    def prepare(
+        self, params: TransferParams, context: NodeContext
+    ) -> tuple[np.ndarray, np.ndarray]:
         points = np.asarray(params.points, dtype=np.float64)
         return points[:, 0].copy(), points[:, 1].copy()
 

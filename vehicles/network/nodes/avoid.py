@@ -1,0 +1,45 @@
+"""The avoid node (paper 2.3): like hate, fed by distance, growing exponentially when close.
+
+Its inputs are distances (from distance sensors). An input counts when it is within ``range``
+(its maximum is the distance at which avoidance starts; beyond it the outputs vanish). The
+nearer an object, the harder the node turns away: the turning outputs scale by
+``exp(steepness * (1 - d / range_max))``, where ``d`` is the smallest counting distance: 1 at
+the edge of the range, growing exponentially as ``d`` shrinks. The direction to steer away from
+is that of the inputs, weighted by the same growth.
+Turning and outputs follow :mod:`vehicles.network.nodes.steering`; ``forward_scale`` defaults to
+0 (avoid only turns; make it negative to brake).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import numpy as np
+from pydantic import Field
+
+from vehicles.network.nodes.steering import Steering, SteeringNode, SteeringParams
+from vehicles.schema_types import Number
+
+DEFAULT_AVOID_RANGE = 100.0  # world units
+
+
+class AvoidParams(SteeringParams):
+    range: tuple[Number, Number] = (0.0, DEFAULT_AVOID_RANGE)
+    forward_scale: Number = 0.0
+    steepness: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=20)] = 3.0
+
+
+class Avoid(SteeringNode):
+    name = "avoid"
+    description = "Steers away from near objects, harder and harder as their distance shrinks."
+    Params = AvoidParams
+    away = True
+
+    def strength(self, prepared: Steering, values: np.ndarray) -> np.ndarray:
+        low, high = prepared.params.range
+        counts = (values >= low) & (values < high)
+        growth = np.exp(prepared.params.steepness * (1.0 - values / high))
+        return np.where(counts, growth, 0.0)
+
+    def urgency(self, prepared: Steering, values: np.ndarray, strength: np.ndarray) -> np.ndarray:
+        return strength.max(axis=1, initial=0.0)
