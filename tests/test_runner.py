@@ -82,7 +82,7 @@ def test_the_trace_records_every_moving_object_each_step(tmp_path):
         "sensors",
         "effectors",
     }
-    assert set(last["sensors"]) == {"left_blue", "right_blue", "left_near", "right_near"}
+    assert set(last["sensors"]) == {"left_blue", "right_blue", "left_range", "right_range"}
     assert set(last["effectors"]) == {"left_motor", "right_motor"}
     collisions = [c for s in trace["steps"] for c in s["collisions"]]
     assert len(collisions) == trace["outcome"]["collisions"]
@@ -126,7 +126,7 @@ def test_a_long_run_shows_progress_on_the_stream_given():
 
 
 def test_the_paper_path_finding_level_is_solved_by_its_transfer_function_wiring():
-    world = World(load_level(LEVELS / "paper-path-finding.toml"))
+    world = World(load_level(LEVELS / "paper-path-finding-transfer.toml"))
     outcome = run(world, 3000)
     assert outcome.goal == "met"
     assert set(world.goal_status.reached) == {"seeker1", "seeker2", "seeker3"}

@@ -22,9 +22,10 @@ A type may also declare:
 - ``uses_directions``: whether ``pulse`` reads the direction vectors; when no node of a network
   does, the evaluator skips carrying them.
 
-A stateful type (history, random, and the steering nodes' turning memory) also gives ``initial_state`` (an array with the vehicle on
-axis 0, part of the world's state) and ``begin_tick``/``end_tick``, called once per network tick
-around the pulses, so that pulsing until the outputs settle never advances the state twice.
+A stateful type (history, random, and the steering nodes' turning memory) also gives
+``initial_state`` (an array with the vehicle on axis 0, part of the world's state) and
+``begin_tick``/``end_tick``, called once per network tick around the pulses, so that pulsing
+until the outputs settle never advances the state twice.
 
 The registry is an immutable mapping built once from the node modules; nothing registers at run
 time, so two worlds never disagree about what a type means.

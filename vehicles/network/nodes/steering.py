@@ -10,8 +10,9 @@ direction vectors that ride with them (body frame, from the sensors):
    for love, and that plus 180 degrees for hate (and avoid).
 3. Turning is a relay with hysteresis of ``angular_threshold`` degrees: turn left while the
    error exceeds +threshold, right below -threshold, and inside the band keep turning the way it
-   was turning (also while the goal is nearly straight behind, where left and right tie). Threshold 0 corrects at once, flipping every step (jittery); a large threshold
-   lets the error swing to the other side before the turn reverses (a zig-zag). The turning
+   was turning (also while the goal is nearly straight behind, where left and right tie).
+   Threshold 0 corrects at once, flipping every step (jittery); a large threshold lets the
+   error swing to the other side before the turn reverses (a zig-zag). The turning
    direction is the node's state, kept per vehicle and changed once per network tick.
 4. Output i is ``forward_scale`` times the sign of the forward push its motor gives (so a
    positive push always drives the body forward), plus ``revolute_scale`` times the node's
