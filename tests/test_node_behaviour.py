@@ -137,7 +137,8 @@ def love_behind_a_wall(with_avoid):
             {"id": "avoid", "type": "avoid", "range": [0, 60], "forward_scale": 0.5},
             {"id": "arb", "type": "arbitrate"},
         ]
-        connections = steer("love", ("arb.seek0", "arb.seek1")) + [
+        connections = [
+            *steer("love", ("arb.seek0", "arb.seek1")),
             {"from": "left_range", "to": "avoid.in0"},
             {"from": "right_range", "to": "avoid.in1"},
             {"from": "avoid.out0", "to": "arb.avoid0"},
