@@ -17,7 +17,8 @@ NEAR_RANGE = 60.0  # world units
 
 def crowd_level(vehicles: int, seed: int = 1) -> LevelSpec:
     """``vehicles`` seekers, each with two quality eyes and one proximity sensor wired through
-    transfer functions to two motors, among 50 box obstacles in a 4,000 x 4,000 world."""
+    love, avoid and arbitrate nodes to two motors, among 50 box obstacles and 8 blue beacons
+    in a 4,000 x 4,000 world."""
     rng = np.random.default_rng(seed)
     margin = 100.0
     obstacles = [
@@ -51,9 +52,11 @@ def crowd_level(vehicles: int, seed: int = 1) -> LevelSpec:
         "kind": "quality",
         "range": [0, EYE_RANGE],
         "angle": 80,
-        "falloff": 1.0,
         "filter": {"colour": "#2040ff", "tolerance": 0.3},
     }
+    # The proximity sensor reads 1 - d / NEAR_RANGE; the wires into avoid turn that back into
+    # a distance, NEAR_RANGE * (1 - p), with their scale and offset (paper 2.3).
+    to_distance = {"scale": -NEAR_RANGE, "offset": NEAR_RANGE}
     blueprint = {
         "shape": {"circle": VEHICLE_RADIUS},
         "sensors": [
@@ -73,21 +76,21 @@ def crowd_level(vehicles: int, seed: int = 1) -> LevelSpec:
         ],
         "network": {
             "nodes": [
-                {"id": "cruise", "type": "transfer", "points": [[0, 0.5]]},
-                {"id": "seek_left", "type": "transfer", "points": [[0, 0], [1, 1]]},
-                {"id": "seek_right", "type": "transfer", "points": [[0, 0], [1, 1]]},
-                {"id": "shy", "type": "transfer", "points": [[0, 0], [1, 2]]},
+                {"id": "love", "type": "love", "revolute_scale": 0.5, "angular_threshold": 5},
+                {"id": "avoid", "type": "avoid", "range": [0, NEAR_RANGE], "forward_scale": 0.5},
+                {"id": "arbitrate", "type": "arbitrate", "groups": ["avoid", "seek"]},
             ],
             "connections": [
-                {"from": "cruise", "to": "left_motor"},
-                {"from": "cruise", "to": "right_motor"},
-                {"from": "right_eye", "to": "seek_left"},
-                {"from": "left_eye", "to": "seek_right"},
-                {"from": "seek_left", "to": "left_motor"},
-                {"from": "seek_right", "to": "right_motor"},
-                {"from": "near", "to": "shy"},
-                {"from": "shy", "to": "left_motor"},
-                {"from": "shy", "to": "right_motor", "scale": -1},
+                {"from": "left_eye", "to": "love.in0"},
+                {"from": "right_eye", "to": "love.in1"},
+                {"from": "near", "to": "avoid.in0", **to_distance},
+                {"from": "near", "to": "avoid.in1", **to_distance},
+                {"from": "love.out0", "to": "arbitrate.seek0"},
+                {"from": "love.out1", "to": "arbitrate.seek1"},
+                {"from": "avoid.out0", "to": "arbitrate.avoid0"},
+                {"from": "avoid.out1", "to": "arbitrate.avoid1"},
+                {"from": "arbitrate.out0", "to": "left_motor"},
+                {"from": "arbitrate.out1", "to": "right_motor"},
             ],
         },
     }

@@ -23,10 +23,21 @@ from vehicles.network.registry import NodeContext, NodeType
 
 @dataclass(frozen=True)
 class CompiledNode:
+    """One node's place in the slot rows, and the part of the wiring that feeds it.
+
+    ``sources`` are the output slots wired into the node's inputs; ``in_scale``/``in_weight``
+    (``(len(sources), n_inputs)``) and ``in_offset`` are the wiring restricted to them, so the
+    node's inputs are ``outputs[:, sources] @ in_scale + in_offset``.
+    """
+
     slots: NodeSlots
     prepared: Any
     inputs: slice
     outputs: slice
+    sources: np.ndarray
+    in_scale: np.ndarray
+    in_weight: np.ndarray
+    in_offset: np.ndarray
 
 
 class CompiledNetwork:
@@ -71,16 +82,46 @@ class CompiledNetwork:
         self.nodes = []
         for slots in ports.nodes:
             outputs = slice(slots.output_start, slots.output_start + len(slots.outputs))
+            inputs = slice(slots.input_start, slots.input_start + len(slots.inputs))
             context = NodeContext(push=push[outputs].copy())
+            feed = self.node_scale[:, inputs]
+            sources = np.flatnonzero(np.any(feed != 0, axis=1))
             self.nodes.append(
                 CompiledNode(
                     slots,
                     slots.node_type.prepare(slots.params, context),
-                    slice(slots.input_start, slots.input_start + len(slots.inputs)),
+                    inputs,
                     outputs,
+                    sources,
+                    feed[sources].copy(),
+                    np.abs(feed[sources]),
+                    self.node_offset[inputs].copy(),
                 )
             )
         self.uses_directions = any(n.slots.node_type.uses_directions for n in self.nodes)
+        self.order, self.depth = _topological(self.nodes)
+
+
+def _topological(nodes: list[CompiledNode]) -> tuple[list[int] | None, int]:
+    """Node indices in an order where every node comes after those feeding it, and the number
+    of nodes on the longest chain; ``(None, 0)`` when the nodes form a cycle."""
+    owner = {}
+    for k, node in enumerate(nodes):
+        for slot in range(node.outputs.start, node.outputs.stop):
+            owner[slot] = k
+    feeders = [{owner[s] for s in node.sources if s in owner} for node in nodes]
+    level: dict[int, int] = {}
+    order: list[int] = []
+    remaining = set(range(len(nodes)))
+    while remaining:
+        ready = sorted(k for k in remaining if feeders[k] <= set(order))
+        if not ready:
+            return None, 0
+        for k in ready:
+            level[k] = 1 + max((level[f] for f in feeders[k]), default=0)
+            order.append(k)
+            remaining.discard(k)
+    return order, max(level.values(), default=0)
 
 
 def _output_push(ports: PortMap, scale: np.ndarray, effector_push: np.ndarray) -> np.ndarray:

@@ -161,7 +161,11 @@ class Evaluator:
                 node.slots.node_type.begin_tick(node.prepared, state, rng)
         inputs = group.inputs
         pulses = 0
-        if net.nodes:
+        if net.nodes and net.order is not None and self.max_pulses >= net.depth:
+            self._settle_in_order(group)
+            outputs, directions, inputs = group.outputs, group.directions, group.inputs
+            pulses = min(net.depth + 1, self.max_pulses)
+        elif net.nodes:
             for pulses in range(1, self.max_pulses + 1):  # noqa: B007
                 inputs = outputs @ net.node_scale + net.node_offset
                 if net.uses_directions:
@@ -181,16 +185,39 @@ class Evaluator:
                 outputs, directions = new_outputs, new_dirs
                 if change <= SETTLED:
                     break
-            for node, state in zip(net.nodes, group.states, strict=True):
-                if state is not None:
-                    node.slots.node_type.end_tick(
-                        node.prepared, inputs[:, node.inputs], outputs[:, node.outputs], state
-                    )
+        for node, state in zip(net.nodes, group.states, strict=True):
+            if state is not None:
+                node.slots.node_type.end_tick(
+                    node.prepared, inputs[:, node.inputs], outputs[:, node.outputs], state
+                )
         group.outputs = outputs
         group.directions = directions
         group.inputs = inputs
         group.pulses = pulses
         group.effector_inputs = outputs @ net.effector_scale + net.effector_offset
+
+    @staticmethod
+    def _settle_in_order(group: Group) -> None:
+        """Every node once, feeders first: for a network without cycles whose pulse limit is at
+        least its longest chain, this is exactly where pulsing until settled ends up (each
+        pulse is a function of the tick's sensor readings and node states alone, so the
+        synchronous pulses reach the same fixed point), at one node evaluation per node."""
+        net = group.compiled
+        outputs, directions, inputs = group.outputs, group.directions, group.inputs
+        for k in net.order:
+            node = net.nodes[k]
+            node_type = node.slots.node_type
+            source = outputs[:, node.sources]
+            values = source @ node.in_scale + node.in_offset
+            if node_type.uses_directions:
+                dirs = _input_directions(source, directions[:, node.sources], node.in_weight)
+            else:
+                dirs = group.no_directions[:, node.inputs]
+            out, out_dirs = node_type.pulse(node.prepared, values, dirs, group.states[k])
+            outputs[:, node.outputs] = out
+            if net.uses_directions:
+                directions[:, node.outputs] = out_dirs
+            inputs[:, node.inputs] = values
 
     # -- grouping ------------------------------------------------------------------------
 

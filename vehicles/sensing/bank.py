@@ -221,19 +221,25 @@ class _Candidates:
     """
 
     FIRST_K = 8  # neighbours asked for at first
+    BRUTE_FORCE_SHAPES = 16  # with this few shapes, every pair is tested without a tree
 
     def __init__(self, shapes: ShapeTable, rows: np.ndarray) -> None:
         self.rows = rows
         self.reach = float(shapes.radius[rows].max()) if len(rows) else 0.0
-        self.tree = cKDTree(shapes.centre[rows]) if len(rows) else None
+        self.centres = shapes.centre[rows].copy()
+        self.tree = cKDTree(self.centres) if len(rows) > self.BRUTE_FORCE_SHAPES else None
         self.k = self.FIRST_K
 
     def query(self, points: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pairs ``(index into points, shape row)`` whose centres are within reach."""
-        if self.tree is None or not len(points):
-            return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
         count = len(self.rows)
+        if not count or not len(points):
+            return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
         bound = float(radius.max()) + self.reach
+        if self.tree is None:
+            gap = points[:, None, :] - self.centres[None, :, :]
+            which, column = np.nonzero(np.einsum("pck,pck->pc", gap, gap) <= bound * bound)
+            return which, self.rows[column]
         k = min(self.k, count)
         while True:
             distance, index = self.tree.query(points, k=k, distance_upper_bound=bound)
