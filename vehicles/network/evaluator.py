@@ -68,6 +68,7 @@ class Group:
     inputs: np.ndarray  # (V, node input slots), the last pulse's node inputs
     effector_inputs: np.ndarray  # (V, E), summed effector inputs of the last tick
     no_directions: np.ndarray  # (V, node input slots, 2) zeros, when no node reads directions
+    key: tuple[str, int, bytes] = ("", 0, b"")  # what its vehicles share (see _group_key)
     states: list[np.ndarray | None] = field(default_factory=list)
     pulses: int = 0  # pulses run in the last tick
 
@@ -113,6 +114,11 @@ class Evaluator:
         )  # validates
         for i in members:
             self.controllers[i].network = network
+        self._regroup()
+
+    def set_effector_push(self, controller: int, push: np.ndarray) -> None:
+        """A controller's motors moved or turned: its steering nodes must learn it."""
+        self.controllers[controller].effector_push = push
         self._regroup()
 
     def group_of(self, controller: int) -> tuple[Group, int]:
@@ -223,16 +229,14 @@ class Evaluator:
 
     def _regroup(self) -> None:
         old = {i: (g, row) for g in self.groups for row, i in enumerate(g.members)}
-        by_key: dict[tuple[str, int], list[int]] = {}
+        by_key: dict[tuple[str, int, bytes], list[int]] = {}
         for i, c in enumerate(self.controllers):
-            by_key.setdefault((c.blueprint, id(c.network)), []).append(i)
-        compiled_cache: dict[int, CompiledNetwork] = {
-            id(g.compiled.network): g.compiled for g in self.groups
-        }
+            by_key.setdefault(_group_key(c), []).append(i)
+        compiled_cache = {g.key: g.compiled for g in self.groups}
         groups = []
-        for members in by_key.values():
+        for key, members in by_key.items():
             first = self.controllers[members[0]]
-            compiled = compiled_cache.get(id(first.network))
+            compiled = compiled_cache.get(key)
             if compiled is None:
                 compiled = CompiledNetwork(
                     first.network,
@@ -241,8 +245,16 @@ class Evaluator:
                     self.registry,
                     first.effector_push,
                 )
-            groups.append(_new_group(compiled, members, self.controllers, old))
+            group = _new_group(compiled, members, self.controllers, old)
+            group.key = key
+            groups.append(group)
         self.groups = groups
+
+
+def _group_key(c: Controller) -> tuple[str, int, bytes]:
+    """Vehicles share a group when they share a blueprint, a network object and motor layout."""
+    push = b"" if c.effector_push is None else np.asarray(c.effector_push).tobytes()
+    return c.blueprint, id(c.network), push
 
 
 def _input_directions(

@@ -28,12 +28,13 @@ from typing import Literal
 import numpy as np
 import pymunk
 
-from vehicles.level.schema import EffectorSpec, LevelSpec
+from vehicles.level.io import level_from_data
+from vehicles.level.schema import EffectorSpec, LevelSpec, SensorSpec
 from vehicles.network.evaluator import Controller, Evaluator
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import NodeType
-from vehicles.schema_types import rgb_colour
+from vehicles.schema_types import colour_rgb, rgb_colour
 from vehicles.sensing.bank import SensorBank
 from vehicles.sensing.shapes import ShapeEntry, ShapeTable
 from vehicles.world.bodies import BodyIO
@@ -130,6 +131,7 @@ class World:
         self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
         self.goal = self._goal_monitor()
         self.step_count = 0
+        self._time_offset = 0.0  # seconds, carried over when the time step changes
         #: Set to a dict to have each step add its seconds per phase (sense, think, act, move).
         self.profile: dict[str, float] | None = None
         self._observe()
@@ -140,7 +142,7 @@ class World:
     @property
     def time(self) -> float:
         """Simulated time, seconds."""
-        return self.step_count * self.spec.time_step
+        return self._time_offset + self.step_count * self.spec.time_step
 
     @property
     def goal_status(self) -> GoalStatus | None:
@@ -210,6 +212,75 @@ class World:
         for o in self.moving:
             if o.controller in members:
                 o.network = network
+
+    def set_colour(self, name: str, colour: str) -> None:
+        """Change a moving object's colour quality (``#rrggbb``); others' sensors see it."""
+        obj = self.by_name[name]
+        if obj.body_index < 0:
+            raise KeyError(f"{name} is fixed; its colour cannot change")
+        obj.colour = colour
+        self.shapes.set_colour(obj.body_index, np.array(colour_rgb(colour)))
+
+    def replace_sensor(self, blueprint: str, index: int, sensor: SensorSpec) -> None:
+        """Give every vehicle of a blueprint a changed sensor (same name) from the next step."""
+        old = self.level.blueprints[blueprint].sensors[index]
+        if sensor.name != old.name:
+            raise ValueError("a sensor keeps its name (the network refers to it)")
+        self._replace_part(blueprint, "sensors", index, sensor)
+        self.sensors = SensorBank(
+            [(o.body_index, s) for o in self.moving for s in o.sensors],
+            self.shapes,
+            self.spec.size,
+        )
+        self.sensors.read(self.bodies.position, self.bodies.angle)
+
+    def replace_effector(self, blueprint: str, index: int, effector: EffectorSpec) -> None:
+        """Give every vehicle of a blueprint a changed effector (same name and kind)."""
+        old = self.level.blueprints[blueprint].effectors[index]
+        if (effector.name, effector.kind) != (old.name, old.kind):
+            raise ValueError("an effector keeps its name and kind (the network refers to it)")
+        self._replace_part(blueprint, "effectors", index, effector)
+        values = self.effectors.values
+        self.effectors = EffectorBank(
+            [(o.body_index, e) for o in self.moving for e in o.effectors], len(self.moving)
+        )
+        self.effectors.values = values
+        for o in self.moving:
+            if o.blueprint == blueprint and o.controller >= 0:
+                self.evaluator.set_effector_push(o.controller, effector_push(o.effectors))
+
+    def _replace_part(self, blueprint: str, table: str, index: int, spec: object) -> None:
+        old = self.level.blueprints[blueprint]
+        parts = list(getattr(old, table))
+        parts[index] = spec
+        new = old.model_copy(update={table: tuple(parts)})
+        self.level = self.level.model_copy(
+            update={"blueprints": {**self.level.blueprints, blueprint: new}}
+        )
+        for o in self.moving:
+            if o.blueprint == blueprint:
+                setattr(o, table, tuple(parts))
+
+    def retime(self, time_step: float | None = None, ticks_per_step: int | None = None) -> None:
+        """Change the motion time step (seconds) or the network ticks per motion step.
+
+        Raises:
+            InputError: the new clock breaks the level's checks (for example a step so long
+                that bodies could tunnel); nothing changes.
+        """
+        changes = {
+            k: v
+            for k, v in (("time_step", time_step), ("ticks_per_step", ticks_per_step))
+            if v is not None
+        }
+        data = self.level.model_dump(mode="json", by_alias=True, exclude_none=True)
+        data["world"].update(changes)
+        level = level_from_data(data, "<world>", self.evaluator.registry)
+        elapsed = self.time
+        self.level, self.spec = level, level.world
+        self.dynamics = Dynamics(self.spec, self.dynamics.mass, self.dynamics.moment)
+        self.space.damping = self.dynamics.space_damping
+        self._time_offset = elapsed - self.step_count * self.spec.time_step
 
     def network_of(self, name: str) -> Network:
         return self.evaluator.controllers[self.by_name[name].controller].network
