@@ -1,4 +1,4 @@
-"""Vehicles: ``python main.py run LEVEL`` runs a level headless; ``check`` validates levels."""
+"""Vehicles: ``python main.py`` opens the game; ``run LEVEL`` runs one headless (see --help)."""
 
 import sys
 

@@ -299,6 +299,7 @@ class LevelSpec(Spec):
     version: Literal[1]
     name: str = ""
     description: str = ""
+    editable: bool = True  # whether the player may add and delete objects while playing
     world: WorldSpec
     obstacles: tuple[ObstacleSpec, ...] = ()
     props: tuple[PropSpec, ...] = ()

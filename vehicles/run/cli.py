@@ -1,4 +1,5 @@
-"""The command line: ``python main.py run LEVEL`` and ``python main.py check LEVEL...``.
+"""The command line: the game (``python main.py``, ``play LEVEL``, ``sandbox``), and headless
+``run LEVEL`` and ``check LEVEL...``.
 
 Exit status: 0 goal met (or no goal, or every file valid), 1 goal not met, 2 bad input. Bad
 input is reported as one line per problem on stderr, naming the file, the path inside it and
@@ -13,10 +14,8 @@ from collections.abc import Sequence
 
 from vehicles.errors import InputError, Problem
 from vehicles.level.io import load_level
-from vehicles.resources import LEVELS_DIR
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
-DEMO_LEVEL = str(LEVELS_DIR / "paper-path-finding.toml")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,6 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     check = commands.add_parser("check", help="validate level files")
     check.add_argument("levels", nargs="+", help="level files (TOML)")
+    play = commands.add_parser("play", help="open a level in the game window")
+    play.add_argument("level", help="a level file (TOML)")
+    commands.add_parser("sandbox", help="open an empty world to build in")
     return parser
 
 
@@ -75,7 +77,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run(args)
         if args.command == "check":
             return _check(args.levels)
-        return _demo(parser)
+        from vehicles.frontend.app import play  # the window: only now is pygame imported
+
+        if args.command == "play":
+            return play(args.level)
+        if args.command == "sandbox":
+            return play(sandbox=True)
+        return play()
     except InputError as exc:
         print(exc.render(), file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -104,14 +112,6 @@ def _run(args: argparse.Namespace) -> int:
     if outcome.goal in ("met", "none"):
         return EXIT_OK
     return EXIT_NOT_MET
-
-
-def _demo(parser: argparse.ArgumentParser) -> int:
-    """Without a command: run the paper's path-finding level headless and say what else to do."""
-    args = parser.parse_args(["run", DEMO_LEVEL])
-    parser.print_help()
-    print(f"\nRunning {DEMO_LEVEL} headless:")
-    return _run(args)
 
 
 def _check(paths: Sequence[str]) -> int:

@@ -1,0 +1,125 @@
+"""The window and its loop: events to the UI first, then to the screen; update; draw.
+
+A pygame_gui manager sees every event first (its ``process_events`` returns True when a widget
+used it); the rest go to the current screen. The window is resizable and the screens lay
+themselves out again when it changes size.
+"""
+
+from __future__ import annotations
+
+import gc
+from pathlib import Path
+
+import pygame
+import pygame_gui
+
+from vehicles.errors import InputError
+from vehicles.frontend.screens.base import Screen
+from vehicles.level import load_level
+from vehicles.resources import ASSETS_DIR
+
+WINDOW_SIZE = (1280, 720)  # pixels, at start
+MIN_WINDOW = (960, 600)  # pixels
+FRAME_RATE = 60  # frames per second aimed at
+THEME = ASSETS_DIR / "theme.json"
+TITLE = "Vehicles"
+PRELOADED_FONTS = [  # fonts the theme and help text use, loaded once at start
+    {"name": "noto_sans", "point_size": 14, "style": "bold", "antialiased": "1"},
+]
+
+
+class App:
+    """The game: one window, one UI manager, one screen at a time.
+
+    Args:
+        size: the window's size in pixels.
+    """
+
+    def __init__(self, size: tuple[int, int] = WINDOW_SIZE) -> None:
+        pygame.init()
+        pygame.display.set_caption(TITLE)
+        self.window = pygame.display.set_mode(size, pygame.RESIZABLE)
+        self.manager = pygame_gui.UIManager(size, THEME)
+        self.manager.preload_fonts(PRELOADED_FONTS)
+        self.running = True
+        self.screen: Screen = Screen(self)
+        self.show_title()
+
+    # -- screens -------------------------------------------------------------------------
+
+    def switch(self, screen: Screen) -> None:
+        self.screen.close()
+        self.manager.clear_and_reset()
+        self.screen = screen
+        screen.layout(self.window.get_size())
+        # What a screen builds (widgets, the level, the world) lives as long as the screen.
+        # Left in the collector's care, a full collection walks all of it and stalls a frame
+        # for tens of milliseconds; frozen, collections only look at what frames allocate.
+        gc.collect()
+        gc.freeze()
+
+    def show_title(self) -> None:
+        from vehicles.frontend.screens.title import TitleScreen
+
+        self.switch(TitleScreen(self))
+
+    def open_level(self, path: Path | str, sandbox: bool = False) -> None:
+        """Play a level file, or show what is wrong with it."""
+        from vehicles.frontend.screens.error import ErrorScreen
+        from vehicles.frontend.screens.play import PlayScreen
+
+        try:
+            level = load_level(path)
+        except InputError as exc:
+            self.switch(ErrorScreen(self, exc))
+            return
+        if sandbox:
+            level = level.model_copy(update={"editable": True})
+        self.switch(PlayScreen(self, level, str(path)))
+
+    # -- the loop ------------------------------------------------------------------------
+
+    def frame(self, seconds: float, events: list[pygame.event.Event]) -> None:
+        """One frame: ``seconds`` of real time passed and these events arrived."""
+        for event in events:
+            if event.type == pygame.QUIT:
+                self.running = False
+                continue
+            if event.type in (pygame.VIDEORESIZE, pygame.WINDOWSIZECHANGED):
+                self.resize(self.window.get_size())
+                continue
+            if self.manager.process_events(event):
+                continue
+            self.screen.handle(event)
+        self.manager.update(seconds)
+        self.screen.update(seconds)
+        self.screen.draw(self.window)
+        self.manager.draw_ui(self.window)
+
+    def resize(self, size: tuple[int, int]) -> None:
+        size = (max(size[0], MIN_WINDOW[0]), max(size[1], MIN_WINDOW[1]))
+        if size != self.window.get_size():
+            self.window = pygame.display.set_mode(size, pygame.RESIZABLE)
+        self.manager.set_window_resolution(size)
+        self.screen.layout(size)
+
+    def run(self) -> int:
+        clock = pygame.time.Clock()
+        while self.running:
+            seconds = clock.tick(FRAME_RATE) / 1000.0
+            self.frame(seconds, pygame.event.get())
+            pygame.display.flip()
+        pygame.quit()
+        return 0
+
+
+def play(path: str | None = None, sandbox: bool = False) -> int:
+    """Open the game: the title screen, a level, or the sandbox."""
+    from vehicles.frontend.screens.title import SANDBOX_LEVEL
+
+    app = App()
+    if sandbox:
+        app.open_level(SANDBOX_LEVEL, sandbox=True)
+    elif path is not None:
+        app.open_level(path)
+    return app.run()

@@ -1,0 +1,298 @@
+"""The animation control panel (paper Figure 3) and the active object panel (Figure 4).
+
+Panels build pygame_gui widgets and turn their events into calls on the play screen (which
+turns them into commands); they hold no world state of their own.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import pygame
+import pygame_gui
+from pygame_gui.elements import UICheckBox, UIDropDownMenu, UIImage, UIPanel
+
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row
+
+if TYPE_CHECKING:
+    from vehicles.frontend.screens.play import PlayScreen
+
+CONTROL_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP + 2  # pixels
+INSPECTOR_WIDTH = 330  # pixels
+TOGGLES = (
+    ("trails", "Trails", "T"),
+    ("sensor_lines", "Sensor lines", "S"),
+    ("effector_lines", "Effector lines", "E"),
+    ("ranges", "Ranges", "G"),
+    ("labels", "Labels", "L"),
+)
+REFRESH_SECONDS = 0.2  # how often the live values are redrawn
+INFO_LINES = 15  # lines of live values in the active object panel
+INFO_LINE = 20  # pixels per line
+INFO_FONT = str(Path(pygame_gui.__file__).parent / "data" / "NotoSans-Regular.ttf")
+INFO_FONT_SIZE = 14  # points
+INFO_COLOUR = (224, 226, 234)
+
+
+class ControlPanel:
+    """Run/stop, step, reset, speed, the clocks, the present time and the display toggles."""
+
+    def __init__(self, screen: PlayScreen, rect: pygame.Rect) -> None:
+        self.screen = screen
+        m = screen.app.manager
+        self.panel = UIPanel(rect, manager=m)
+        row = Row(m, self.panel, GAP, GAP)
+        self.run = row.button("Run", 70, "Run or stop the world (Space)")
+        self.step = row.button("Step", 60, "One motion step (.)")
+        self.reset = row.button("Reset", 60, "Back to the start (R)")
+        self.slower = row.button("-", 30, "Slower (-)")
+        self.speed = row.label("1x", 46)
+        self.faster = row.button("+", 30, "Faster (+)")
+        self.time = row.label("t = 0.00 s", 110)
+        row.label("step s", 48)
+        spec = screen.world.spec
+        self.time_step = row.entry(f"{spec.time_step:g}", 64)
+        row.label("ticks", 40)
+        self.ticks = row.entry(str(spec.ticks_per_step), 40)
+        self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
+        self.menu = row.button("Levels", 64, "Back to level select (Esc)")
+        row = Row(m, self.panel, GAP, GAP * 2 + ROW_HEIGHT)
+        self.toggles: dict[str, UICheckBox] = {}
+        for key, text, shortcut in TOGGLES:
+            box = UICheckBox(
+                row.rect(18),
+                text,
+                m,
+                container=self.panel,
+                initial_state=getattr(screen.view.options, key),
+                tool_tip_text=f"{text} ({shortcut})",
+            )
+            row.x += 8 * len(text) + 8
+            self.toggles[key] = box
+        self.tools: dict[str, object] = {}
+        if screen.editable:
+            self.tools["obstacle"] = row.button("+ Obstacle", 90, "Click in the world to place")
+            self.tools["prop"] = row.button("+ Prop", 64, "Click in the world to place")
+            blueprints = sorted(screen.world.level.blueprints) or ["(none)"]
+            self.blueprint = UIDropDownMenu(
+                blueprints, blueprints[0], row.rect(110), m, container=self.panel
+            )
+            self.tools["vehicle"] = row.button("+ Vehicle", 80, "Click in the world to place")
+            self.tools["delete"] = row.button("Delete", 60, "Delete the active object (Del)")
+            self.save_path = row.entry(screen.save_path, 170)
+            self.tools["save"] = row.button("Save", 50, "Save the world as a level (Ctrl+S)")
+            self.tools["open"] = row.button("Open", 50, "Open the level file named")
+        self.message = row.label("", max(rect.width - row.x - GAP, 40), object_id="#message")
+
+    def kill(self) -> None:
+        self.panel.kill()
+
+    def refresh(self) -> None:
+        clock, world = self.screen.clock, self.screen.world
+        self.run.set_text("Run" if clock.paused else "Stop")
+        speed = clock.speed
+        self.speed.set_text(f"{speed:g}x" if speed >= 1 else f"1/{round(1 / speed)}x")
+        self.time.set_text(f"t = {world.time:.2f} s")
+        for key, box in self.toggles.items():
+            want = getattr(self.screen.view.options, key)
+            if box.is_checked != want:
+                box.set_state(want)
+
+    def say(self, text: str, refused: bool = False) -> None:
+        self.message.change_object_id("#refused" if refused else "#message")
+        self.message.set_text(text)
+
+    def handle(self, event: pygame.event.Event) -> bool:
+        s = self.screen
+        if event.type == pygame_gui.UI_BUTTON_PRESSED:
+            actions = {
+                self.run: s.toggle_run,
+                self.step: s.single_step,
+                self.reset: s.reset,
+                self.slower: s.clock.slower,
+                self.faster: s.clock.faster,
+                self.help: s.toggle_help,
+                self.menu: s.back_to_menu,
+            }
+            actions.update({b: (lambda k=k: s.tool(k)) for k, b in self.tools.items()})
+            action = actions.get(event.ui_element)
+            if action is not None:
+                action()
+                return True
+        if event.type in (pygame_gui.UI_CHECK_BOX_CHECKED, pygame_gui.UI_CHECK_BOX_UNCHECKED):
+            for key, box in self.toggles.items():
+                if event.ui_element is box:
+                    setattr(s.view.options, key, event.type == pygame_gui.UI_CHECK_BOX_CHECKED)
+                    return True
+        if event.type == pygame_gui.UI_TEXT_ENTRY_FINISHED:
+            if event.ui_element is self.time_step:
+                s.retime(time_step=event.text)
+                return True
+            if event.ui_element is self.ticks:
+                s.retime(ticks=event.text)
+                return True
+        return False
+
+
+class Inspector:
+    """The active object: what it is, where, how fast, what it senses and does, live; fields
+    to change its pose, colour and its blueprint's sensor and effector parameters."""
+
+    def __init__(self, screen: PlayScreen, rect: pygame.Rect) -> None:
+        self.screen = screen
+        m = screen.app.manager
+        self.panel = UIPanel(rect, manager=m)
+        width = rect.width - 2 * GAP - 4
+        self.title = Row(m, self.panel, GAP, GAP).label("Click an object", width)
+        top = GAP * 2 + ROW_HEIGHT
+        self.info_size = (width, INFO_LINES * INFO_LINE)
+        self.info = UIImage(
+            pygame.Rect((GAP, top), self.info_size),
+            pygame.Surface(self.info_size, pygame.SRCALPHA),
+            m,
+            container=self.panel,
+        )
+        self.font = pygame.font.Font(INFO_FONT, INFO_FONT_SIZE)
+        self._lines: list[str] = []
+        y = top + INFO_LINES * INFO_LINE + GAP
+        row = Row(m, self.panel, GAP, y)
+        row.label("x", 14)
+        self.x = row.entry("", 70)
+        row.label("y", 14)
+        self.y = row.entry("", 70)
+        row.label("deg", 30)
+        self.heading = row.entry("", 60)
+        row = Row(m, self.panel, GAP, y + ROW_HEIGHT + GAP)
+        row.label("colour", 50)
+        self.colour = row.entry("", 90)
+        self.apply = row.button("Apply", 70, "Move, turn and recolour the active object")
+        row = Row(m, self.panel, GAP, y + 2 * (ROW_HEIGHT + GAP))
+        self.part = UIDropDownMenu(["(none)"], "(none)", row.rect(150), m, container=self.panel)
+        self.field = UIDropDownMenu(
+            ["(none)"], "(none)", row.rect(width - 156), m, container=self.panel
+        )
+        row = Row(m, self.panel, GAP, y + 3 * (ROW_HEIGHT + GAP))
+        self.value = row.entry("", width - 76)
+        self.set = row.button("Set", 70, "Change this parameter for the whole blueprint")
+        row = Row(m, self.panel, GAP, y + 4 * (ROW_HEIGHT + GAP))
+        self.message = row.label("", width, object_id="#message")
+        self._shown: str | None = None
+        self._since = math.inf
+
+    def kill(self) -> None:
+        self.panel.kill()
+
+    def say(self, text: str, refused: bool = False) -> None:
+        self.message.change_object_id("#refused" if refused else "#message")
+        self.message.set_text(text)
+
+    def show(self, name: str | None) -> None:
+        """Make an object the active one (None: nothing)."""
+        self._shown = name
+        self._since = math.inf
+        world = self.screen.world
+        if name is None or name not in world.by_name:
+            self.title.set_text("Click an object")
+            self._set_lines([])
+            return
+        obj = world.by_name[name]
+        self.title.set_text(f"{obj.name}  ({obj.role})")
+        (x, y), heading = world.pose(name)
+        heading = (heading + 180.0) % 360.0 - 180.0
+        self.x.set_text(f"{x:.1f}")
+        self.y.set_text(f"{y:.1f}")
+        self.heading.set_text(f"{heading:.1f}")
+        self.colour.set_text(obj.colour)
+        parts = [f"sensor:{s.name}" for s in obj.sensors]
+        parts += [f"effector:{e.name}" for e in obj.effectors] if obj.blueprint else []
+        self._rebuild_menu("part", parts or ["(none)"])
+        self._choose_part(parts[0] if parts else "(none)")
+
+    def _rebuild_menu(self, which: str, options: list[str]) -> None:
+        old = getattr(self, which)
+        rect = old.relative_rect
+        old.kill()
+        menu = UIDropDownMenu(
+            options, options[0], rect, self.screen.app.manager, container=self.panel
+        )
+        setattr(self, which, menu)
+
+    def _choose_part(self, part: str) -> None:
+        spec = self.screen.part_spec(self._shown, part)
+        fields = []
+        if spec is not None:
+            fields = [
+                k
+                for k, v in spec.model_dump(mode="json").items()
+                if k != "name" and k != "kind" and not isinstance(v, dict)
+            ]
+        self._rebuild_menu("field", fields or ["(none)"])
+        self._choose_field(fields[0] if fields else "(none)")
+
+    def _choose_field(self, field: str) -> None:
+        spec = self.screen.part_spec(
+            self._shown,
+            self.part.selected_option[0]
+            if isinstance(self.part.selected_option, tuple)
+            else self.part.selected_option,
+        )
+        value = spec.model_dump(mode="json").get(field, "") if spec is not None else ""
+        self.value.set_text("" if value is None else _shown(value))
+
+    def update(self, seconds: float) -> None:
+        self._since += seconds
+        if self._since < REFRESH_SECONDS or self._shown is None:
+            return
+        self._since = 0.0
+        self._set_lines(self.screen.describe(self._shown))
+
+    def _set_lines(self, lines: list[str]) -> None:
+        """Draw the live values with a plain font: pygame_gui labels cost a millisecond or more
+        each to re-render, and these change every refresh."""
+        if len(lines) > INFO_LINES:
+            lines = [*lines[: INFO_LINES - 1], f"... and {len(lines) - INFO_LINES + 1} more"]
+        if lines == self._lines:
+            return
+        self._lines = lines
+        image = pygame.Surface(self.info_size, pygame.SRCALPHA)
+        for k, text in enumerate(lines):
+            image.blit(self.font.render(text, True, INFO_COLOUR), (2, k * INFO_LINE))
+        self.info.set_image(image)
+
+    def handle(self, event: pygame.event.Event) -> bool:
+        s = self.screen
+        if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.apply:
+            s.edit_pose(
+                self._shown,
+                self.x.get_text(),
+                self.y.get_text(),
+                self.heading.get_text(),
+                self.colour.get_text(),
+            )
+            return True
+        if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.set:
+            s.edit_part(self._shown, _option(self.part), _option(self.field), self.value.get_text())
+            return True
+        if event.type == pygame_gui.UI_DROP_DOWN_MENU_CHANGED:
+            if event.ui_element is self.part:
+                self._choose_part(event.text)
+                return True
+            if event.ui_element is self.field:
+                self._choose_field(event.text)
+                return True
+        return False
+
+
+def _option(menu: UIDropDownMenu) -> str:
+    chosen = menu.selected_option
+    return chosen[0] if isinstance(chosen, tuple) else chosen
+
+
+def _shown(value: object) -> str:
+    if isinstance(value, list):
+        return ", ".join(_shown(v) for v in value)
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)

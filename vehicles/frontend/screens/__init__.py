@@ -1,0 +1,1 @@
+"""The game's screens: level select, playing a level, and a bad level's error."""

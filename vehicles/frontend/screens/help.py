@@ -1,0 +1,34 @@
+"""The help window: every keyboard and mouse shortcut."""
+
+from __future__ import annotations
+
+import pygame
+from pygame_gui.elements import UITextBox, UIWindow
+
+SHORTCUTS = (
+    ("Space", "run or stop the world"),
+    (".", "one motion step"),
+    ("R", "reset the level"),
+    ("+ / -", "faster / slower (1/4x to 8x)"),
+    ("T, S, E, G, L", "trails, sensor lines, effector lines, ranges, labels"),
+    ("Home", "fit the world in the view"),
+    ("Arrow keys", "pan"),
+    ("Mouse wheel", "zoom around the pointer"),
+    ("Right or middle drag", "pan"),
+    ("Click", "make an object active"),
+    ("Drag", "move a vehicle or prop, also while running"),
+    ("Delete", "delete the active object (where editing is allowed)"),
+    ("Ctrl+S", "save the world as a level"),
+    ("F1 or ?", "this help"),
+    ("Esc", "close this help; otherwise back to level select"),
+)
+HELP_SIZE = (460, 470)  # pixels
+
+
+def help_window(manager, size: tuple[int, int]) -> UIWindow:
+    w, h = HELP_SIZE
+    rect = pygame.Rect((size[0] - w) // 2, (size[1] - h) // 2, w, h)
+    window = UIWindow(rect, manager, "Keyboard and mouse")
+    rows = "".join(f"<b>{key}</b>: {what}<br>" for key, what in SHORTCUTS)
+    UITextBox(rows, pygame.Rect(0, 0, w - 32, h - 70), manager, container=window)
+    return window

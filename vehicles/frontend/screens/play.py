@@ -1,0 +1,423 @@
+"""Playing a level: the graphics view with the control and active object panels.
+
+Input becomes commands (:mod:`vehicles.commands`) before it reaches the world; building
+commands (adding and deleting objects) rebuild the world from the level it would save as.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pygame
+
+from vehicles.commands import CommandError, Move, Retime, SetColour, SetEffector, SetSensor
+from vehicles.errors import InputError
+from vehicles.frontend.camera import Camera
+from vehicles.frontend.clock import SimulationClock
+from vehicles.frontend.panels import CONTROL_HEIGHT, INSPECTOR_WIDTH, ControlPanel, Inspector
+from vehicles.frontend.screens.base import Screen
+from vehicles.frontend.screens.help import help_window
+from vehicles.frontend.view import WorldView
+from vehicles.frontend.widgets import parse_number
+from vehicles.level.io import level_from_data, load_level, save_level
+from vehicles.level.schema import LevelSpec
+from vehicles.world import World
+from vehicles.world.snapshot import level_of
+
+PAN_PIXELS = 40  # per arrow key press
+NEW_OBSTACLE = {"shape": {"box": [40.0, 40.0]}}
+NEW_PROP = {"shape": {"box": [24.0, 24.0]}, "mass": 1.0}
+DEFAULT_SAVE = "my-level.toml"
+TOGGLE_KEYS = {
+    pygame.K_t: "trails",
+    pygame.K_s: "sensor_lines",
+    pygame.K_e: "effector_lines",
+    pygame.K_g: "ranges",
+    pygame.K_l: "labels",
+}
+
+
+class PlayScreen(Screen):
+    """One level, running.
+
+    Args:
+        app: the application.
+        level: the validated level.
+        source: where it came from (for saving next to it).
+    """
+
+    def __init__(self, app, level: LevelSpec, source: str = "") -> None:
+        super().__init__(app)
+        self.start_level = level
+        self.source = source
+        self.editable = level.editable
+        self.save_path = str(Path(source).with_name(DEFAULT_SAVE)) if source else DEFAULT_SAVE
+        self.world = World(level)
+        self.camera = Camera()
+        self.view = WorldView(self.world, self.camera)
+        self.clock = SimulationClock(level.world.time_step)
+        self.control: ControlPanel | None = None
+        self.inspector: Inspector | None = None
+        self.help = None
+        self.placing: str | None = None
+        self.dragging: str | None = None
+        self.panning = False
+        self._fitted = False
+        self._size = (0, 0)
+
+    # -- layout --------------------------------------------------------------------------
+
+    def layout(self, size: tuple[int, int]) -> None:
+        w, h = size
+        self._size = size
+        self.camera.viewport = (0, 0, max(w - INSPECTOR_WIDTH, 100), max(h - CONTROL_HEIGHT, 100))
+        if not self._fitted:
+            self.camera.fit(self.world.spec.size)
+            self._fitted = True
+        self._build_panels()
+
+    def _build_panels(self) -> None:
+        w, h = self._size
+        if self.control is not None:
+            self.control.kill()
+            self.inspector.kill()
+        self.control = ControlPanel(self, pygame.Rect(0, h - CONTROL_HEIGHT, w, CONTROL_HEIGHT))
+        self.inspector = Inspector(
+            self, pygame.Rect(w - INSPECTOR_WIDTH, 0, INSPECTOR_WIDTH, h - CONTROL_HEIGHT)
+        )
+        self.inspector.show(self.view.selected)
+
+    def close(self) -> None:
+        if self.control is not None:
+            self.control.kill()
+            self.inspector.kill()
+        if self.help is not None:
+            self.help.kill()
+
+    # -- the loop ------------------------------------------------------------------------
+
+    def update(self, seconds: float) -> None:
+        for _ in range(self.clock.advance(seconds)):
+            self.view.before_step()
+            self.world.step()
+            self.view.after_step()
+        self.control.refresh()
+        self.inspector.update(seconds)
+
+    def draw(self, surface: pygame.Surface) -> None:
+        surface.fill((18, 20, 28))
+        self.view.draw(surface, self.clock.fraction)
+
+    # -- input ---------------------------------------------------------------------------
+
+    def handle(self, event: pygame.event.Event) -> None:
+        if self.control.handle(event) or self.inspector.handle(event):
+            return
+        if event.type == pygame.KEYDOWN:
+            self._key(event)
+        elif event.type == pygame.MOUSEBUTTONDOWN:
+            self._press(event)
+        elif event.type == pygame.MOUSEBUTTONUP:
+            self.dragging = None
+            self.panning = False
+        elif event.type == pygame.MOUSEMOTION:
+            self._motion(event)
+        elif event.type == pygame.MOUSEWHEEL:
+            self.camera.zoom_at(pygame.mouse.get_pos(), event.precise_y or event.y)
+
+    def in_view(self, pixel: tuple[int, int]) -> bool:
+        return pygame.Rect(self.camera.viewport).collidepoint(pixel)
+
+    def _key(self, event: pygame.event.Event) -> None:
+        key, mods = event.key, event.mod
+        if key == pygame.K_SPACE:
+            self.toggle_run()
+        elif key == pygame.K_PERIOD:
+            self.single_step()
+        elif key == pygame.K_r:
+            self.reset()
+        elif key in TOGGLE_KEYS:
+            name = TOGGLE_KEYS[key]
+            setattr(self.view.options, name, not getattr(self.view.options, name))
+        elif key in (pygame.K_PLUS, pygame.K_EQUALS, pygame.K_KP_PLUS):
+            self.clock.faster()
+        elif key in (pygame.K_MINUS, pygame.K_KP_MINUS):
+            self.clock.slower()
+        elif key == pygame.K_HOME:
+            self.camera.fit(self.world.spec.size)
+        elif key in (pygame.K_LEFT, pygame.K_RIGHT, pygame.K_UP, pygame.K_DOWN):
+            dx = {pygame.K_LEFT: PAN_PIXELS, pygame.K_RIGHT: -PAN_PIXELS}.get(key, 0)
+            dy = {pygame.K_UP: PAN_PIXELS, pygame.K_DOWN: -PAN_PIXELS}.get(key, 0)
+            self.camera.pan_pixels(dx, dy)
+        elif key == pygame.K_F1 or event.unicode == "?":
+            self.toggle_help()
+        elif key == pygame.K_DELETE and self.editable:
+            self.tool("delete")
+        elif key == pygame.K_s and mods & pygame.KMOD_CTRL and self.editable:
+            self.tool("save")
+        elif key == pygame.K_ESCAPE:
+            if self.help is not None:
+                self.toggle_help()
+            elif self.placing is not None:
+                self.placing = None
+                self.control.say("")
+            else:
+                self.back_to_menu()
+
+    def _press(self, event: pygame.event.Event) -> None:
+        if not self.in_view(event.pos):
+            return
+        if event.button in (2, 3):
+            self.panning = True
+            return
+        if event.button != 1:
+            return
+        if self.placing is not None:
+            self._place(self.camera.to_world(event.pos))
+            return
+        name = self.view.pick(event.pos)
+        self.select(name)
+        if name is not None and self.world.by_name[name].body_index >= 0:
+            self.dragging = name
+
+    def _motion(self, event: pygame.event.Event) -> None:
+        if self.panning:
+            self.camera.pan_pixels(*event.rel)
+        elif self.dragging is not None:
+            try:
+                Move(self.dragging, self.camera.to_world(event.pos)).apply(self.world)
+            except CommandError as exc:
+                self.control.say(exc.reason, refused=True)
+            else:
+                self.view.before_step()
+
+    # -- actions -------------------------------------------------------------------------
+
+    def select(self, name: str | None) -> None:
+        self.view.selected = name
+        self.inspector.show(name)
+
+    def toggle_run(self) -> None:
+        self.clock.toggle()
+
+    def single_step(self) -> None:
+        self.clock.paused = True
+        self.clock.request_step()
+
+    def reset(self) -> None:
+        self._rebuild(self.start_level)
+        self.clock.paused = True
+        self.control.say("Reset")
+
+    def back_to_menu(self) -> None:
+        self.app.show_title()
+
+    def toggle_help(self) -> None:
+        if self.help is not None and self.help.alive():
+            self.help.kill()
+            self.help = None
+        else:
+            self.help = help_window(self.app.manager, self._size)
+
+    def retime(self, time_step: str | None = None, ticks: str | None = None) -> None:
+        try:
+            if time_step is not None:
+                command = Retime(time_step=parse_number(time_step, low=1e-4, high=1.0))
+            else:
+                command = Retime(ticks_per_step=parse_number(ticks, 1, 64, whole=True))
+            command.apply(self.world)
+        except (ValueError, CommandError) as exc:
+            self.control.say(f"Refused: {getattr(exc, 'reason', exc)}", refused=True)
+            self.control.time_step.set_text(f"{self.world.spec.time_step:g}")
+            self.control.ticks.set_text(str(self.world.spec.ticks_per_step))
+            return
+        self.clock.time_step = self.world.spec.time_step
+        self.control.say("Clock changed")
+
+    def edit_pose(self, name: str | None, x: str, y: str, heading: str, colour: str) -> None:
+        if name is None:
+            return
+        obj = self.world.by_name[name]
+        if obj.body_index < 0:
+            self.inspector.say("Fixed objects stay where the level puts them", refused=True)
+            return
+        try:
+            position = (parse_number(x), parse_number(y))
+            turn = parse_number(heading)
+            Move(name, position, turn).apply(self.world)
+            if colour != obj.colour:
+                SetColour(name, colour.strip()).apply(self.world)
+        except ValueError as exc:
+            self.inspector.say(f"Refused: {exc}", refused=True)
+            return
+        except CommandError as exc:
+            self.inspector.say(f"Refused: {exc.reason}", refused=True)
+            return
+        self.view.before_step()
+        self.inspector.say("Changed")
+
+    def part_spec(self, name: str | None, part: str):
+        """The sensor or effector spec a ``sensor:NAME`` / ``effector:NAME`` entry names."""
+        if name is None or ":" not in part:
+            return None
+        obj = self.world.by_name[name]
+        kind, _, part_name = part.partition(":")
+        specs = obj.sensors if kind == "sensor" else obj.effectors
+        return next((s for s in specs if s.name == part_name), None)
+
+    def edit_part(self, name: str | None, part: str, field: str, text: str) -> None:
+        spec = self.part_spec(name, part)
+        obj = self.world.by_name.get(name or "")
+        if spec is None or obj is None or obj.blueprint is None:
+            self.inspector.say("Only a vehicle's sensors and effectors can be set", refused=True)
+            return
+        current = spec.model_dump(mode="json").get(field)
+        try:
+            value = _typed(text, current)
+            kind, _, _ = part.partition(":")
+            specs = obj.sensors if kind == "sensor" else obj.effectors
+            index = [s.name for s in specs].index(spec.name)
+            command = (SetSensor if kind == "sensor" else SetEffector)(
+                obj.blueprint, index, field, value
+            )
+            command.apply(self.world)
+        except ValueError as exc:
+            self.inspector.say(f"Refused: {exc}", refused=True)
+            return
+        except CommandError as exc:
+            self.inspector.say(f"Refused: {exc.reason}", refused=True)
+            return
+        self.inspector.say(f"{part} {field} set for every {obj.blueprint}")
+
+    def describe(self, name: str) -> list[str]:
+        """The live values of an object, line by line, as the active object panel shows them."""
+        w = self.world
+        if name not in w.by_name:
+            return []
+        obj = w.by_name[name]
+        (x, y), heading = w.pose(name)
+        heading = (heading + 180.0) % 360.0 - 180.0
+        lines = []
+        if obj.blueprint:
+            lines.append(f"blueprint: {obj.blueprint}")
+        lines.append(f"position: {x:.1f}, {y:.1f}")
+        lines.append(f"heading: {heading:.1f} deg")
+        if obj.body_index >= 0:
+            v = w.bodies.velocity[obj.body_index]
+            spin = math.degrees(w.bodies.angular_velocity[obj.body_index])
+            lines.append(f"velocity: {v[0]:.1f}, {v[1]:.1f} ({np.hypot(*v):.1f}/s)")
+            lines.append(f"angular velocity: {spin:.1f} deg/s")
+        tags = ", ".join(f"{k}={v:g}" for k, v in obj.tags.items())
+        lines.append(f"qualities: {obj.colour}" + (f", {tags}" if tags else ""))
+        if obj.sensors:
+            lines.append("sensors:")
+            lines += [f"    {k}: {v:.3f}" for k, v in w.sensor_values(name).items()]
+        if obj.effectors:
+            lines.append("effectors:")
+            lines += [f"    {k}: {v:.3f}" for k, v in w.effector_values(name).items()]
+        return lines
+
+    # -- building ------------------------------------------------------------------------
+
+    def tool(self, which: str) -> None:
+        if not self.editable:
+            return
+        if which in ("obstacle", "prop", "vehicle"):
+            self.placing = which
+            self.control.say(f"Click in the world to place a {which} (Esc to stop)")
+        elif which == "delete":
+            self._delete(self.view.selected)
+        elif which == "save":
+            self._save(self.control.save_path.get_text())
+        elif which == "open":
+            self.app.open_level(Path(self.control.save_path.get_text()))
+
+    def _place(self, where: tuple[float, float]) -> None:
+        kind = self.placing
+        data = level_of(self.world).model_dump(mode="json", by_alias=True, exclude_none=True)
+        taken = {o.name for o in self.world.objects}
+        base = kind if kind != "vehicle" else self.control.blueprint.selected_option
+        base = base[0] if isinstance(base, tuple) else base
+        number = 1
+        while f"{base}{number}" in taken:
+            number += 1
+        name = f"{base}{number}"
+        placed = {"name": name, "position": [where[0], where[1]]}
+        if kind == "obstacle":
+            data.setdefault("obstacles", []).append({**placed, **NEW_OBSTACLE})
+        elif kind == "prop":
+            data.setdefault("props", []).append({**placed, **NEW_PROP})
+        else:
+            if base not in self.world.level.blueprints:
+                self.control.say("This level has no blueprints to build from", refused=True)
+                return
+            data.setdefault("vehicles", []).append({**placed, "blueprint": base})
+        if self._rebuild_from(data):
+            self.select(name)
+            self.control.say(f"Placed {name}")
+
+    def _delete(self, name: str | None) -> None:
+        if name is None:
+            self.control.say("Click an object first", refused=True)
+            return
+        data = level_of(self.world).model_dump(mode="json", by_alias=True, exclude_none=True)
+        found = False
+        for table in ("obstacles", "props", "regions", "vehicles"):
+            kept = [o for o in data.get(table, []) if o["name"] != name]
+            found |= len(kept) != len(data.get(table, []))
+            data[table] = kept
+        if found and self._rebuild_from(data):
+            self.select(None)
+            self.control.say(f"Deleted {name}")
+
+    def _rebuild_from(self, data: dict) -> bool:
+        try:
+            level = level_from_data(data, "<sandbox>")
+        except InputError as exc:
+            self.control.say(f"Refused: {exc.problems[0].render('').lstrip(': ')}", refused=True)
+            return False
+        self._rebuild(level)
+        return True
+
+    def _rebuild(self, level: LevelSpec) -> None:
+        selected = self.view.selected
+        options = self.view.options
+        self.world = World(level)
+        self.view = WorldView(self.world, self.camera)
+        self.view.options = options
+        self.view.selected = selected if selected in self.world.by_name else None
+        self.clock.time_step = level.world.time_step
+        self._build_panels()
+
+    def _save(self, path_text: str) -> None:
+        path = Path(path_text.strip() or DEFAULT_SAVE)
+        if path.suffix != ".toml":
+            self.control.say("Refused: a level file name ends in .toml", refused=True)
+            return
+        level = level_of(self.world)
+        try:
+            save_level(level, path)
+            load_level(path)
+        except (OSError, InputError) as exc:
+            self.control.say(f"Refused: cannot save {path}: {exc}", refused=True)
+            return
+        self.control.say(f"Saved {path}")
+
+
+def _typed(text: str, current: object) -> object:
+    """The player's text as a value of the same kind as the current one."""
+    text = text.strip()
+    if isinstance(current, bool):
+        if text.lower() not in ("true", "false"):
+            raise ValueError(f"{text!r} is not true or false")
+        return text.lower() == "true"
+    if isinstance(current, int | float):
+        return parse_number(text)
+    if isinstance(current, list):
+        parts = [p.strip() for p in text.replace("[", "").replace("]", "").split(",")]
+        if len(parts) != len(current):
+            raise ValueError(f"expected {len(current)} values separated by commas")
+        return [_typed(p, c) for p, c in zip(parts, current, strict=True)]
+    return text

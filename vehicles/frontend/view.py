@@ -1,0 +1,275 @@
+"""Drawing the world (paper 3, Figure 2): shapes, icons, intensity lines, trails and ranges.
+
+Every vehicle shows an icon for each sensor (a dot) and each effector (a small square); a line
+leaves each icon whose length and brightness show the current intensity: along the sensor's
+axis for the stimulus it feels, and backward from a motor (like a jet) for the push it gives.
+Intensities are 0 to 1: a proximity or quality sensor's reading, a distance sensor's nearness
+``1 - reading / maximum range``, a motor's ``|value| / limit``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pygame
+
+from vehicles.frontend.camera import Camera
+from vehicles.frontend.trails import TrailLayer, Trails
+from vehicles.sensing.bank import DISTANCE
+from vehicles.world.world import World
+
+BACKGROUND = (18, 20, 28)
+BORDER = (90, 94, 110)
+SENSOR_COLOUR = np.array([120, 220, 255])
+EFFECTOR_COLOUR = np.array([255, 150, 60])
+RANGE_COLOUR = (120, 220, 255, 40)
+SELECTED_COLOUR = (255, 255, 255)
+LABEL_COLOUR = (220, 220, 230)
+LINE_LENGTH = 28.0  # world units of a line at full intensity
+MIN_BRIGHTNESS = 0.25  # of a line at zero intensity
+ICON_MIN_ZOOM = 0.6  # below this zoom, icons are left out (they would be a pixel)
+WEDGE_SEGMENTS = 24  # segments of a drawn range wedge's arcs
+
+
+@dataclass
+class DisplayOptions:
+    """What the view draws besides the objects (the paper's display characteristics)."""
+
+    trails: bool = True
+    sensor_lines: bool = True
+    effector_lines: bool = True
+    ranges: bool = True
+    labels: bool = False
+
+
+class WorldView:
+    """Draws one world through a camera.
+
+    Args:
+        world: the world to draw.
+        camera: where to draw it.
+    """
+
+    def __init__(self, world: World, camera: Camera) -> None:
+        self.world = world
+        self.camera = camera
+        self.options = DisplayOptions()
+        self.trails = Trails(len(world.moving))
+        self.trail_layer = TrailLayer()
+        self.previous = (world.bodies.position.copy(), world.bodies.angle.copy())
+        self.selected: str | None = None
+        self._font: pygame.font.Font | None = None
+        self._labels: dict[str, pygame.Surface] = {}
+
+    def before_step(self) -> None:
+        """Remember the poses before a step, to interpolate between them."""
+        self.previous = (self.world.bodies.position.copy(), self.world.bodies.angle.copy())
+
+    def after_step(self) -> None:
+        self.trails.record(self.world.bodies.position)
+
+    def poses(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
+        """Moving bodies' positions and angles, interpolated ``fraction`` of the way from the
+        last step's start to its end."""
+        p0, a0 = self.previous
+        p1, a1 = self.world.bodies.position, self.world.bodies.angle
+        if p0.shape != p1.shape:
+            return p1, a1
+        turn = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
+        return p0 + (p1 - p0) * fraction, a0 + turn * fraction
+
+    # -- drawing -------------------------------------------------------------------------
+
+    def draw(self, surface: pygame.Surface, fraction: float = 1.0) -> None:
+        cam = self.camera
+        clip = pygame.Rect(cam.viewport)
+        surface.set_clip(clip)
+        surface.fill(BACKGROUND, clip)
+        position, angle = self.poses(fraction)
+        self._draw_border(surface)
+        for obj in self.world.objects:
+            if obj.role in ("obstacle", "region"):
+                self._draw_fixed(surface, obj)
+        if self.options.trails:
+            self._draw_trails(surface)
+        if self.options.ranges and self.selected in self.world.by_name:
+            self._draw_ranges(surface, position, angle)
+        self._draw_moving(surface, position, angle)
+        if self.options.sensor_lines or self.options.effector_lines:
+            self._draw_lines(surface, position, angle)
+        if self.options.labels:
+            self._draw_labels(surface, position)
+        surface.set_clip(None)
+
+    def _draw_border(self, surface: pygame.Surface) -> None:
+        w, h = self.world.spec.size
+        corners = self.camera.to_screen(np.array([[0, 0], [w, 0], [w, h], [0, h]]))
+        pygame.draw.lines(surface, BORDER, True, corners.tolist(), 2)
+
+    def _outline(self, shape, position, heading) -> list | None:
+        """Screen polygon of a polygon shape at a pose (radians); None for a circle."""
+        verts = shape.vertices()
+        if not verts:
+            return None
+        c, s = math.cos(heading), math.sin(heading)
+        world = [(position[0] + c * x - s * y, position[1] + s * x + c * y) for x, y in verts]
+        return self.camera.to_screen(np.array(world)).tolist()
+
+    def _draw_fixed(self, surface: pygame.Surface, obj) -> None:
+        colour = pygame.Color(obj.colour)
+        region = obj.role == "region"
+        polygon = self._outline(obj.shape, obj.position, math.radians(obj.heading))
+        width = 2 if region else 0
+        if polygon is None:
+            centre = self.camera.point_to_screen(obj.position)
+            radius = max(obj.shape.circle * self.camera.zoom, 1)
+            pygame.draw.circle(surface, colour, centre, radius, width)
+        else:
+            pygame.draw.polygon(surface, colour, polygon, width)
+        if obj.name == self.selected:
+            self._highlight(surface, obj.position, obj.shape.bounding_radius())
+
+    def _highlight(self, surface, position, radius) -> None:
+        centre = self.camera.point_to_screen(tuple(position))
+        pygame.draw.circle(surface, SELECTED_COLOUR, centre, radius * self.camera.zoom + 5, 1)
+
+    def _draw_moving(self, surface: pygame.Surface, position, angle) -> None:
+        cam = self.camera
+        moving = self.world.moving
+        radius = np.array([o.shape.bounding_radius() for o in moving])
+        nose = position + np.stack((np.cos(angle), np.sin(angle)), axis=1) * radius[:, None]
+        centres = cam.to_screen(position).tolist()
+        noses = cam.to_screen(nose).tolist()
+        pixels = np.maximum(radius * cam.zoom, 2.0).tolist()
+        circle, line, polygon = pygame.draw.circle, pygame.draw.line, pygame.draw.polygon
+        for obj, centre, tip, r in zip(moving, centres, noses, pixels, strict=True):
+            colour = obj.colour
+            if obj.shape.circle is not None:
+                circle(surface, colour, centre, r)
+                line(surface, BACKGROUND, centre, tip, 2)
+            else:
+                i = obj.body_index
+                polygon(surface, colour, self._outline(obj.shape, position[i], angle[i]))
+        if self.selected in self.world.by_name:
+            obj = self.world.by_name[self.selected]
+            if obj.body_index >= 0:
+                self._highlight(surface, position[obj.body_index], obj.shape.bounding_radius())
+
+    def _draw_lines(self, surface: pygame.Surface, position, angle) -> None:
+        cam = self.camera
+        icons = cam.zoom >= ICON_MIN_ZOOM
+        bank, eff = self.world.sensors, self.world.effectors
+        if self.options.sensor_lines and bank.count:
+            origin, axis = _parts(position, angle, bank.body, bank.local_position)
+            axis = axis + bank.orientation
+            value = bank.values
+            nearness = 1.0 - value / bank.range_max
+            intensity = np.clip(np.where(bank.kind == DISTANCE, nearness, value), 0.0, 1.0)
+            self._rays(surface, origin, axis, intensity, SENSOR_COLOUR, icons, square=False)
+        if self.options.effector_lines and eff.count:
+            origin, heading = _parts(position, angle, eff.body, eff.local_position)
+            direction = heading + np.arctan2(eff.local_direction[:, 1], eff.local_direction[:, 0])
+            motor = eff.motor
+            intensity = np.where(motor, np.abs(eff.values) / eff.limit, 0.0)
+            back = direction + np.where(eff.values >= 0, math.pi, 0.0)
+            self._rays(
+                surface,
+                origin[motor],
+                back[motor],
+                np.clip(intensity[motor], 0, 1),
+                EFFECTOR_COLOUR,
+                icons,
+                square=True,
+            )
+
+    def _rays(self, surface, origin, axis, intensity, colour, icons, square) -> None:
+        cam = self.camera
+        tips = (
+            origin
+            + np.stack((np.cos(axis), np.sin(axis)), axis=1) * (LINE_LENGTH * intensity)[:, None]
+        )
+        start = cam.to_screen(origin).tolist()
+        end = cam.to_screen(tips).tolist()
+        shade = colour[None, :] * (MIN_BRIGHTNESS + (1 - MIN_BRIGHTNESS) * intensity)[:, None]
+        shades = shade.astype(int).tolist()
+        lit = (intensity > 0).tolist()
+        line = pygame.draw.line
+        for a, b, c, on in zip(start, end, shades, lit, strict=True):
+            if on:
+                line(surface, c, a, b, 2)
+        if icons:
+            icon = colour.tolist()
+            if square:
+                for a in start:
+                    surface.fill(icon, (a[0] - 2, a[1] - 2, 4, 4))
+            else:
+                for a in start:
+                    pygame.draw.circle(surface, icon, a, 2)
+
+    def _draw_trails(self, surface: pygame.Surface) -> None:
+        self.trail_layer.draw(surface, self.trails, self.camera, self.world.moving)
+
+    def _draw_ranges(self, surface: pygame.Surface, position, angle) -> None:
+        obj = self.world.by_name[self.selected]
+        if not obj.sensors:
+            return
+        overlay = pygame.Surface(surface.get_size(), pygame.SRCALPHA)
+        i = obj.body_index
+        for k, sensor in enumerate(obj.sensors):
+            origin, axis = _parts(position, angle, np.array([i]), np.array([sensor.position]))
+            centre, heading = origin[0], axis[0] + math.radians(sensor.orientation)
+            half = math.radians(sensor.angle)
+            arc = np.linspace(heading - half, heading + half, WEDGE_SEGMENTS)
+            near, far = sensor.range
+            outer = centre + far * np.stack((np.cos(arc), np.sin(arc)), axis=1)
+            inner = centre + near * np.stack((np.cos(arc[::-1]), np.sin(arc[::-1])), axis=1)
+            if near <= 0:
+                inner = centre[None, :]
+            ring = np.concatenate((outer, inner)) if half < math.pi else outer
+            pygame.draw.polygon(overlay, RANGE_COLOUR, self.camera.to_screen(ring).tolist())
+            del k
+        surface.blit(overlay, (0, 0))
+
+    def _draw_labels(self, surface: pygame.Surface, position) -> None:
+        if self._font is None:
+            self._font = pygame.font.Font(None, 18)
+        for obj in self.world.objects:
+            if obj.role == "wall":
+                continue
+            label = self._labels.get(obj.name)
+            if label is None:
+                label = self._font.render(obj.name, True, LABEL_COLOUR)
+                self._labels[obj.name] = label
+            where = position[obj.body_index] if obj.body_index >= 0 else obj.position
+            x, y = self.camera.point_to_screen(tuple(where))
+            radius = obj.shape.bounding_radius() * self.camera.zoom if obj.shape else 0
+            surface.blit(label, (x - label.get_width() / 2, y - radius - 16))
+
+    # -- picking -------------------------------------------------------------------------
+
+    def pick(self, pixel: tuple[float, float]) -> str | None:
+        """The name of the object under a screen pixel, moving objects first."""
+        wx, wy = self.camera.to_world(pixel)
+        slack = 4.0 / self.camera.zoom  # a few pixels of grace
+        best, best_d = None, math.inf
+        position = self.world.bodies.position
+        for obj in self.world.objects:
+            if obj.role == "wall" or obj.shape is None:
+                continue
+            centre = position[obj.body_index] if obj.body_index >= 0 else obj.position
+            d = math.hypot(wx - centre[0], wy - centre[1]) - obj.shape.bounding_radius()
+            rank = d - (1000.0 if obj.body_index >= 0 else 0.0) * (d <= slack)
+            if d <= slack and rank < best_d:
+                best, best_d = obj.name, rank
+        return best
+
+
+def _parts(position, angle, body, local) -> tuple[np.ndarray, np.ndarray]:
+    """World positions of body-frame points on bodies, and those bodies' headings."""
+    a = angle[body]
+    c, s = np.cos(a), np.sin(a)
+    lx, ly = local[:, 0], local[:, 1]
+    origin = position[body] + np.stack((c * lx - s * ly, s * lx + c * ly), axis=1)
+    return origin, a
