@@ -20,11 +20,11 @@ import time
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from benchmarks.scenes import crowd_level  # noqa: E402
-from vehicles.frontend.app import App  # noqa: E402
-from vehicles.frontend.screens.play import PlayScreen  # noqa: E402
+from benchmarks.scenes import crowd_level
+from vehicles.frontend.app import App
+from vehicles.frontend.screens.play import PlayScreen
 
 FRAME_SECONDS = 1 / 60
 SCREEN = (1280, 720)
