@@ -58,6 +58,7 @@ class ControlPanel:
         self.ticks = row.entry(str(spec.ticks_per_step), 40)
         self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
         self.menu = row.button("Levels", 64, "Back to level select (Esc)")
+        self.message = row.label("", max(rect.width - row.x - GAP, 40), object_id="#message")
         row = Row(m, self.panel, GAP, GAP * 2 + ROW_HEIGHT)
         self.toggles: dict[str, UICheckBox] = {}
         for key, text, shortcut in TOGGLES:
@@ -84,7 +85,6 @@ class ControlPanel:
             self.save_path = row.entry(screen.save_path, 170)
             self.tools["save"] = row.button("Save", 50, "Save the world as a level (Ctrl+S)")
             self.tools["open"] = row.button("Open", 50, "Open the level file named")
-        self.message = row.label("", max(rect.width - row.x - GAP, 40), object_id="#message")
 
     def kill(self) -> None:
         self.panel.kill()

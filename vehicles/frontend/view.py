@@ -24,7 +24,8 @@ BACKGROUND = (18, 20, 28)
 BORDER = (90, 94, 110)
 SENSOR_COLOUR = np.array([120, 220, 255])
 EFFECTOR_COLOUR = np.array([255, 150, 60])
-RANGE_COLOUR = (120, 220, 255, 40)
+RANGE_COLOUR = (120, 220, 255, 28)
+RANGE_EDGE = (120, 220, 255, 110)
 SELECTED_COLOUR = (255, 255, 255)
 LABEL_COLOUR = (220, 220, 230)
 LINE_LENGTH = 28.0  # world units of a line at full intensity
@@ -217,7 +218,7 @@ class WorldView:
             return
         overlay = pygame.Surface(surface.get_size(), pygame.SRCALPHA)
         i = obj.body_index
-        for k, sensor in enumerate(obj.sensors):
+        for sensor in obj.sensors:
             origin, axis = _parts(position, angle, np.array([i]), np.array([sensor.position]))
             centre, heading = origin[0], axis[0] + math.radians(sensor.orientation)
             half = math.radians(sensor.angle)
@@ -228,8 +229,9 @@ class WorldView:
             if near <= 0:
                 inner = centre[None, :]
             ring = np.concatenate((outer, inner)) if half < math.pi else outer
-            pygame.draw.polygon(overlay, RANGE_COLOUR, self.camera.to_screen(ring).tolist())
-            del k
+            outline = self.camera.to_screen(ring).tolist()
+            pygame.draw.polygon(overlay, RANGE_COLOUR, outline)
+            pygame.draw.polygon(overlay, RANGE_EDGE, outline, 1)
         surface.blit(overlay, (0, 0))
 
     def _draw_labels(self, surface: pygame.Surface, position) -> None:

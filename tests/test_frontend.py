@@ -1,0 +1,234 @@
+"""The game window, driven headless with real pygame events."""
+
+import numpy as np
+import pygame
+import pytest
+
+from tests.conftest import DATA, LEVELS
+from tests.frontend_util import click, drag, frame, key, press, type_into
+from vehicles.frontend.app import App
+from vehicles.frontend.screens.error import ErrorScreen
+from vehicles.frontend.screens.play import PlayScreen
+from vehicles.frontend.screens.title import TitleScreen
+from vehicles.level import load_level
+from vehicles.world.snapshot import level_of
+
+SIZE = (1280, 720)
+
+
+@pytest.fixture
+def app():
+    application = App(SIZE)
+    yield application
+    application.screen.close()
+    pygame.quit()
+
+
+def play(app, name="paper-path-finding.toml") -> PlayScreen:
+    app.open_level(LEVELS / name)
+    assert isinstance(app.screen, PlayScreen)
+    return app.screen
+
+
+def test_the_title_screen_lists_the_levels_and_opens_the_sandbox(app):
+    title = app.screen
+    assert isinstance(title, TitleScreen)
+    assert any("Path finding" in t for t in title.titles)
+    assert not any("sandbox.toml" in t for t in title.titles)
+    press(app, title.sandbox)
+    assert isinstance(app.screen, PlayScreen) and app.screen.editable
+    assert app.screen.world.level.name == "Sandbox"
+
+
+def test_a_bad_level_opens_an_error_screen_with_a_way_back(app):
+    app.open_level(DATA / "bad_range.toml")
+    screen = app.screen
+    assert isinstance(screen, ErrorScreen)
+    assert "blueprints.seeker.sensors[0].range" in screen.error.render()
+    press(app, screen.back)
+    assert isinstance(app.screen, TitleScreen)
+
+
+def test_space_runs_and_stops_and_dot_steps_once(app):
+    screen = play(app)
+    assert screen.clock.paused
+    key(app, pygame.K_PERIOD, ".")
+    assert screen.world.step_count == 1
+    key(app, pygame.K_SPACE, " ")
+    assert not screen.clock.paused
+    for _ in range(30):
+        frame(app)
+    assert screen.world.step_count > 20
+    key(app, pygame.K_SPACE, " ")
+    count = screen.world.step_count
+    frame(app)
+    assert screen.world.step_count == count
+    key(app, pygame.K_r, "r")
+    assert screen.world.step_count == 0
+
+
+def test_keys_toggle_the_display_and_the_help(app):
+    screen = play(app)
+    assert screen.view.options.trails
+    key(app, pygame.K_t, "t")
+    assert not screen.view.options.trails
+    assert not screen.control.toggles["trails"].is_checked
+    key(app, pygame.K_F1)
+    assert screen.help is not None and screen.help.alive()
+    key(app, pygame.K_ESCAPE)
+    assert screen.help is None
+    assert isinstance(app.screen, PlayScreen)
+
+
+def test_the_wheel_zooms_around_the_pointer_and_home_fits(app):
+    screen = play(app)
+    cam = screen.camera
+    pointer = (300, 200)
+    before = cam.to_world(pointer)
+    zoom = cam.zoom
+    pygame.mouse.set_pos(pointer)
+    frame(
+        app,
+        pygame.event.Event(
+            pygame.MOUSEWHEEL, x=0, y=2, precise_x=0.0, precise_y=2.0, flipped=False
+        ),
+    )
+    assert cam.zoom > zoom
+    assert cam.to_world(pointer) == pytest.approx(before, abs=1e-6)
+    key(app, pygame.K_LEFT)
+    assert cam.to_world(pointer)[0] < before[0]
+    key(app, pygame.K_HOME)
+    assert cam.zoom == pytest.approx(zoom)
+
+
+def test_clicking_a_vehicle_makes_it_active_and_the_panel_shows_it(app):
+    screen = play(app)
+    where = screen.camera.point_to_screen(screen.world.pose("seeker2")[0])
+    click(app, where)
+    assert screen.view.selected == "seeker2"
+    assert screen.inspector.title.text.startswith("seeker2")
+    key(app, pygame.K_PERIOD, ".")
+    screen.inspector.update(1.0)
+    lines = screen.describe("seeker2")
+    assert any(line.startswith("blueprint: seeker") for line in lines)
+    assert any("left_blue" in line for line in lines)
+
+
+def test_dragging_moves_a_vehicle_even_while_running(app):
+    screen = play(app)
+    key(app, pygame.K_SPACE, " ")
+    start = screen.camera.point_to_screen(screen.world.pose("seeker1")[0])
+    end = (start[0] + 120, start[1] - 80)
+    drag(app, start, end)
+    x, y = screen.world.pose("seeker1")[0]
+    target = screen.camera.to_world(end)
+    assert abs(x - target[0]) < 15 and abs(y - target[1]) < 15
+    assert not screen.clock.paused
+
+
+def test_a_non_number_in_a_field_is_refused_with_a_reason_and_changes_nothing(app):
+    screen = play(app)
+    type_into(app, screen.control.time_step, "fast")
+    assert screen.world.spec.time_step == 0.02
+    assert "Refused" in screen.control.message.text and "'fast'" in screen.control.message.text
+    type_into(app, screen.control.time_step, "5")
+    assert screen.world.spec.time_step == 0.02
+    assert "above 1" in screen.control.message.text
+    type_into(app, screen.control.time_step, "0.01")
+    assert screen.world.spec.time_step == 0.01
+
+
+def test_the_active_object_fields_change_the_world(app):
+    screen = play(app)
+    click(app, screen.camera.point_to_screen(screen.world.pose("seeker3")[0]))
+    ins = screen.inspector
+    ins.x.set_text("500")
+    ins.y.set_text("300")
+    ins.heading.set_text("45")
+    ins.colour.set_text("#ff0000")
+    press(app, ins.apply)
+    assert screen.world.pose("seeker3") == ((500.0, 300.0), pytest.approx(45.0))
+    assert screen.world.by_name["seeker3"].colour == "#ff0000"
+    ins.x.set_text("far away")
+    press(app, ins.apply)
+    assert "Refused" in ins.message.text
+    assert screen.world.pose("seeker3")[0] == (500.0, 300.0)
+
+
+def test_a_frame_shows_objects_where_the_world_says_and_lines_only_when_on(app):
+    screen = play(app, "braitenberg-2b.toml")
+    screen.view.options.trails = False
+    key(app, pygame.K_PERIOD, ".")
+    world, cam = screen.world, screen.camera
+    cam.zoom = 4.0
+    cam.centre = world.pose("vehicle")[0]
+    frame(app)
+    surface = app.window
+    centre = cam.point_to_screen(world.pose("vehicle")[0])
+    body = surface.get_at((int(centre[0]) - 3, int(centre[1]) + 3))[:3]
+    assert body == pygame.Color(world.by_name["vehicle"].colour)[:3]
+    light = cam.point_to_screen(world.level.regions[0].position)
+    bank = world.sensors
+    # a point two thirds of the way along the left eye's line
+    value = bank.values[0]
+    origin = bank.world_position[0]
+    axis = bank.world_axis[0]
+    tip = origin + np.array([np.cos(axis), np.sin(axis)]) * 28.0 * value * 0.66
+    pixel = tuple(int(v) for v in cam.point_to_screen(tip))
+    lit = surface.get_at(pixel)[:3]
+    assert lit[2] > 120 and lit[1] > 80  # the cyan of a sensor line
+    key(app, pygame.K_s, "s")
+    frame(app)
+    assert surface.get_at(pixel)[:3] != lit
+    del light
+
+
+def test_speed_and_frame_rate_never_change_the_run(app):
+    hashes = {}
+    for speed_index, frame_seconds in ((2, 1 / 60), (4, 1 / 23), (0, 1 / 144)):
+        screen = play(app)
+        screen.clock.speed_index = speed_index
+        record = []
+        world = screen.world
+        step = world.step
+
+        def recording_step(count=1, step=step, record=record, world=world):
+            step(count)
+            record.append(world.state_hash())
+
+        world.step = recording_step
+        screen.clock.paused = False
+        while len(record) < 120:
+            screen.update(frame_seconds)
+        hashes[(speed_index, frame_seconds)] = record[:120]
+    runs = list(hashes.values())
+    assert runs[0] == runs[1] == runs[2]
+
+
+def test_sandbox_building_saves_a_level_that_loads_back_unchanged(app, tmp_path):
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    screen = app.screen
+    press(app, screen.control.tools["vehicle"])
+    click(app, screen.camera.point_to_screen((300, 400)))
+    assert "coward1" in screen.world.by_name  # the first blueprint in the menu
+    press(app, screen.control.tools["obstacle"])
+    click(app, screen.camera.point_to_screen((600, 400)))
+    assert "obstacle1" in screen.world.by_name
+    key(app, pygame.K_ESCAPE)  # stop placing
+    click(app, screen.camera.point_to_screen((600, 400)))
+    assert screen.view.selected == "obstacle1"
+    key(app, pygame.K_DELETE)
+    assert "obstacle1" not in screen.world.by_name
+    path = tmp_path / "built.toml"
+    screen.control.save_path.set_text(str(path))
+    press(app, screen.control.tools["save"])
+    assert "Saved" in screen.control.message.text
+    assert load_level(path) == level_of(screen.world)
+
+
+def test_the_layout_follows_the_window_size(app):
+    screen = play(app)
+    frame(app, pygame.event.Event(pygame.VIDEORESIZE, size=(1000, 640), w=1000, h=640))
+    app.resize((1000, 640))
+    assert screen.camera.viewport[2] == 1000 - 330
+    assert screen.control.panel.rect.width == 1000
