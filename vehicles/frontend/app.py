@@ -36,7 +36,8 @@ class App:
     """
 
     def __init__(self, size: tuple[int, int] = WINDOW_SIZE) -> None:
-        pygame.init()
+        pygame.display.init()  # no mixer: the game makes no sound, and audio set-up is noisy
+        pygame.font.init()
         pygame.display.set_caption(TITLE)
         self.window = pygame.display.set_mode(size, pygame.RESIZABLE)
         self.manager = pygame_gui.UIManager(size, THEME)
