@@ -78,6 +78,22 @@ class ReferenceEvaluator:
         self.outputs = [dict() for _ in range(vehicles)]
         self.output_push = self._output_push()
 
+    @classmethod
+    def for_controllers(
+        cls, controllers: Sequence, registry: Mapping[str, NodeType], max_pulses: int
+    ) -> ReferenceEvaluator:
+        """A reference for controllers that all share the first one's network and layout."""
+        first = controllers[0]
+        return cls(
+            first.network,
+            first.sensors,
+            first.effectors,
+            first.effector_push,
+            registry,
+            max_pulses,
+            len(controllers),
+        )
+
     def _only(self, name: str, side: str) -> str:
         for node in self.nodes:
             if node[0] == name:
@@ -215,8 +231,8 @@ class ReferenceEvaluator:
             scratch[node_id] = 0.0
             return [(0.0, d) for _, d in inputs]
         bearing = math.atan2(sy, sx)
-        if kind != "love":
-            bearing = math.atan2(math.sin(bearing + math.pi), math.cos(bearing + math.pi))
+        if kind != "love":  # half a circle round, kept within (-pi, pi]
+            bearing = bearing - math.pi if bearing > 0 else bearing + math.pi
         previous = memory[node_id]
         threshold = math.radians(params.angular_threshold)
         if previous != 0 and abs(bearing) > math.pi - BEHIND:

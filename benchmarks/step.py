@@ -72,16 +72,7 @@ def compare_with_reference(world: World) -> tuple[float, float]:
         readings.append((world.sensors.values.copy(), world.sensors.directions.copy()))
     controllers = world.evaluator.controllers
     shared = Evaluator(controllers, NODE_TYPES, world.spec.max_pulses)
-    first = controllers[0]
-    reference = ReferenceEvaluator(
-        first.network,
-        first.sensors,
-        first.effectors,
-        first.effector_push,
-        NODE_TYPES,
-        world.spec.max_pulses,
-        len(controllers),
-    )
+    reference = ReferenceEvaluator.for_controllers(controllers, NODE_TYPES, world.spec.max_pulses)
     sensor_index = np.array([c.sensor_index for c in controllers])
     effector_index = np.array([c.effector_index for c in controllers])
     rng = np.random.default_rng(0)

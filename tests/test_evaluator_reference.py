@@ -20,16 +20,7 @@ def test_the_shared_evaluator_matches_the_reference_loop(max_pulses):
         readings.append((world.sensors.values.copy(), world.sensors.directions.copy()))
     controllers = world.evaluator.controllers
     shared = Evaluator(controllers, NODE_TYPES, max_pulses)
-    first = controllers[0]
-    reference = ReferenceEvaluator(
-        first.network,
-        first.sensors,
-        first.effectors,
-        first.effector_push,
-        NODE_TYPES,
-        max_pulses,
-        len(controllers),
-    )
+    reference = ReferenceEvaluator.for_controllers(controllers, NODE_TYPES, max_pulses)
     sensors = np.array([c.sensor_index for c in controllers])
     effectors = np.array([c.effector_index for c in controllers])
     out = np.zeros(world.effectors.count)

@@ -264,7 +264,7 @@ def _input_directions(
     magnitude each contributes, normalised (zero where nothing with a direction arrives)."""
     weighted = np.abs(outputs)[:, :, None] * directions
     summed = np.einsum("vsk,si->vik", weighted, weight)
-    norm = np.linalg.norm(summed, axis=2, keepdims=True)
+    norm = np.sqrt(summed[:, :, 0] ** 2 + summed[:, :, 1] ** 2)[:, :, None]
     return np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
 
 

@@ -90,6 +90,30 @@ def moment_for(spec: ShapeSpec, mass: float) -> float:
     return pymunk.moment_for_poly(mass, list(spec.vertices()))
 
 
+def _add_fixed(space: pymunk.Space, spec) -> pymunk.Shape:
+    """A static body and shape for an obstacle or region, added to the space."""
+    body = pymunk.Body(body_type=pymunk.Body.STATIC)
+    body.position = spec.position
+    body.angle = math.radians(spec.heading)
+    shape = make_shape(body, spec.shape)
+    space.add(body, shape)
+    return shape
+
+
+def _fixed_object(spec, role: Role, shape: pymunk.Shape) -> WorldObject:
+    return WorldObject(
+        spec.name,
+        role,
+        spec.shape,
+        spec.colour,
+        dict(spec.tags),
+        spec.position,
+        spec.heading,
+        pm_body=shape.body,
+        pm_shape=shape,
+    )
+
+
 def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
     """Create every object's pymunk body and shape, in the fixed order, and return them."""
     world = level.world
@@ -120,46 +144,14 @@ def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
             WorldObject(name, "wall", None, world.wall_colour, {"wall": 1.0}, pm_shape=shape)
         )
     for spec in level.obstacles:
-        body = pymunk.Body(body_type=pymunk.Body.STATIC)
-        body.position = spec.position
-        body.angle = math.radians(spec.heading)
-        shape = make_shape(body, spec.shape)
+        shape = _add_fixed(space, spec)
         shape.elasticity = contact_elasticity(world, spec.collision, spec.restitution)
         shape.friction = friction
-        space.add(body, shape)
-        objects.append(
-            WorldObject(
-                spec.name,
-                "obstacle",
-                spec.shape,
-                spec.colour,
-                dict(spec.tags),
-                spec.position,
-                spec.heading,
-                pm_body=body,
-                pm_shape=shape,
-            )
-        )
+        objects.append(_fixed_object(spec, "obstacle", shape))
     for spec in level.regions:
-        body = pymunk.Body(body_type=pymunk.Body.STATIC)
-        body.position = spec.position
-        body.angle = math.radians(spec.heading)
-        shape = make_shape(body, spec.shape)
-        shape.sensor = True
-        space.add(body, shape)
-        objects.append(
-            WorldObject(
-                spec.name,
-                "region",
-                spec.shape,
-                spec.colour,
-                dict(spec.tags),
-                spec.position,
-                spec.heading,
-                pm_body=body,
-                pm_shape=shape,
-            )
-        )
+        shape = _add_fixed(space, spec)
+        shape.sensor = True  # passed through, seen only by quality sensors
+        objects.append(_fixed_object(spec, "region", shape))
     movers = [(p, p, "prop", None, (), p.colour, p.network) for p in level.props] + [
         (
             v,

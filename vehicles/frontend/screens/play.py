@@ -222,14 +222,14 @@ class PlayScreen(Screen):
             self.help = help_window(self.app.manager, self._size)
 
     def retime(self, time_step: str | None = None, ticks: str | None = None) -> None:
-        try:
+        def change() -> None:
             if time_step is not None:
                 command = Retime(time_step=parse_number(time_step, low=1e-4, high=1.0))
             else:
                 command = Retime(ticks_per_step=parse_number(ticks, 1, 64, whole=True))
             command.apply(self.world)
-        except (ValueError, CommandError) as exc:
-            self.control.say(f"Refused: {getattr(exc, 'reason', exc)}", refused=True)
+
+        if not _attempt(self.control, change):
             self.control.time_step.set_text(f"{self.world.spec.time_step:g}")
             self.control.ticks.set_text(str(self.world.spec.ticks_per_step))
             return
@@ -243,20 +243,17 @@ class PlayScreen(Screen):
         if obj.body_index < 0:
             self.inspector.say("Fixed objects stay where the level puts them", refused=True)
             return
-        try:
+
+        def change() -> None:
             position = (parse_number(x), parse_number(y))
             turn = parse_number(heading)
             Move(name, position, turn).apply(self.world)
             if colour != obj.colour:
                 SetColour(name, colour.strip()).apply(self.world)
-        except ValueError as exc:
-            self.inspector.say(f"Refused: {exc}", refused=True)
-            return
-        except CommandError as exc:
-            self.inspector.say(f"Refused: {exc.reason}", refused=True)
-            return
-        self.view.before_step()
-        self.inspector.say("Changed")
+
+        if _attempt(self.inspector, change):
+            self.view.before_step()
+            self.inspector.say("Changed")
 
     def part_spec(self, name: str | None, part: str):
         """The sensor or effector spec a ``sensor:NAME`` / ``effector:NAME`` entry names."""
@@ -274,7 +271,8 @@ class PlayScreen(Screen):
             self.inspector.say("Only a vehicle's sensors and effectors can be set", refused=True)
             return
         current = spec.model_dump(mode="json").get(field)
-        try:
+
+        def change() -> None:
             value = _typed(text, current)
             kind, _, _ = part.partition(":")
             specs = obj.sensors if kind == "sensor" else obj.effectors
@@ -283,13 +281,9 @@ class PlayScreen(Screen):
                 obj.blueprint, index, field, value
             )
             command.apply(self.world)
-        except ValueError as exc:
-            self.inspector.say(f"Refused: {exc}", refused=True)
-            return
-        except CommandError as exc:
-            self.inspector.say(f"Refused: {exc.reason}", refused=True)
-            return
-        self.inspector.say(f"{part} {field} set for every {obj.blueprint}")
+
+        if _attempt(self.inspector, change):
+            self.inspector.say(f"{part} {field} set for every {obj.blueprint}")
 
     def describe(self, name: str) -> list[str]:
         """The live values of an object, line by line, as the active object panel shows them."""
@@ -404,6 +398,20 @@ class PlayScreen(Screen):
             self.control.say(f"Refused: cannot save {path}: {exc}", refused=True)
             return
         self.control.say(f"Saved {path}")
+
+
+def _attempt(panel, change) -> bool:
+    """Run a change the player asked for; a bad value or a refused command is shown on the
+    panel with its reason, and nothing changes."""
+    try:
+        change()
+    except ValueError as exc:
+        panel.say(f"Refused: {exc}", refused=True)
+        return False
+    except CommandError as exc:
+        panel.say(f"Refused: {exc.reason}", refused=True)
+        return False
+    return True
 
 
 def _typed(text: str, current: object) -> object:

@@ -107,6 +107,6 @@ class Arbitrate(NodeType):
         weight = np.where(rank == winner[:, None], 1.0, 0.0)
         weight = np.where(rank > winner[:, None], prepared.pass_through, weight)
         weight = weight * active.any(axis=1, keepdims=True)
-        out = np.einsum("vg,vgp->vp", weight, grouped)
+        out = (weight[:, :, None] * grouped).sum(axis=1)
         dirs = directions.reshape(v, -1, prepared.ports, 2)[:, prepared.order][np.arange(v), winner]
         return out, dirs

@@ -111,10 +111,10 @@ class SteeringNode(NodeType):
 
     def pulse(self, prepared, values, directions, state):  # type: ignore[override]
         strength = self.strength(prepared, values)
-        summed = np.einsum("vn,vnk->vk", strength, directions)
+        summed = (strength[:, :, None] * directions).sum(axis=1)
         bearing = np.arctan2(summed[:, 1], summed[:, 0])
         if prepared.away:
-            bearing = np.angle(np.exp(1j * (bearing + math.pi)))
+            bearing = opposite(bearing)
         urgency = self.urgency(prepared, values, strength)
         sensed = (urgency > 0) & (np.hypot(summed[:, 0], summed[:, 1]) > 0)
         turn = _relay(bearing, state[:, 0], prepared.threshold)
@@ -126,6 +126,11 @@ class SteeringNode(NodeType):
             p.revolute_scale * urgency[:, None] * helps
         )
         return out * sensed[:, None], directions
+
+
+def opposite(bearing: np.ndarray) -> np.ndarray:
+    """The bearing turned half a circle, kept within (-pi, pi]."""
+    return np.where(bearing > 0, bearing - math.pi, bearing + math.pi)
 
 
 def _relay(error: np.ndarray, previous: np.ndarray, threshold: float) -> np.ndarray:
