@@ -39,7 +39,7 @@ from vehicles.world import World
 
 DEFAULT_VEHICLES = (100, 1000, 5000)
 REFERENCE_N = 1000
-COMPARED_TICKS = 5  # network ticks compared with the reference
+COMPARED_TICKS = 20  # network ticks compared with the reference (and timed)
 AGREEMENT = 1e-9  # largest difference in an effector input that still counts as the same
 
 

@@ -7,12 +7,13 @@ changes nothing) and is a frozen dataclass, so a later replay recorder can log i
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from pydantic import ValidationError
 
 from vehicles.errors import InputError, Problem
+from vehicles.network.edits import Edit, EditError, Wiring
 from vehicles.network.model import Network
 from vehicles.network.registry import problems_from_validation
 from vehicles.schema_types import Colour, Spec
@@ -122,6 +123,62 @@ class SetNetwork:
             world.set_network(self.name, self.network, self.scope)
         except InputError as exc:
             raise CommandError(_reasons(exc.problems)) from None
+
+
+@dataclass(frozen=True)
+class EditNetwork:
+    """One edit (:mod:`vehicles.network.edits`) to a vehicle's network, for the vehicle alone
+    (it gets a private copy) or for every vehicle sharing its network."""
+
+    name: str
+    edit: Edit
+    scope: Literal["vehicle", "blueprint"] = "vehicle"
+
+    def apply(self, world: World) -> tuple[Network, Network]:
+        """Apply the edit; returns the network before and after it."""
+        obj = world.by_name[self.name]
+        before = world.network_of(self.name)
+        wiring = Wiring(
+            tuple(s.name for s in obj.sensors),
+            tuple(e.name for e in obj.effectors),
+            world.evaluator.registry,
+        )
+        try:
+            after = self.edit.apply(before, wiring)
+        except EditError as exc:
+            raise CommandError(exc.reason) from None
+        SetNetwork(self.name, after, self.scope).apply(world)
+        return before, after
+
+
+@dataclass
+class EditHistory:
+    """Undo and redo of network edits, exactly: each entry keeps the networks before and
+    after, and undoing puts the one from before back (itself a :class:`SetNetwork`)."""
+
+    done: list[tuple[EditNetwork, Network, Network]] = field(default_factory=list)
+    undone: list[tuple[EditNetwork, Network, Network]] = field(default_factory=list)
+
+    def do(self, command: EditNetwork, world: World) -> None:
+        before, after = command.apply(world)
+        self.done.append((command, before, after))
+        self.undone.clear()
+
+    def undo(self, world: World) -> bool:
+        if not self.done:
+            return False
+        command, before, after = self.done.pop()
+        SetNetwork(command.name, before, command.scope).apply(world)
+        self.undone.append((command, before, after))
+        return True
+
+    def redo(self, world: World) -> bool:
+        if not self.undone:
+            return False
+        command, before, after = self.undone.pop()
+        SetNetwork(command.name, after, command.scope).apply(world)
+        self.done.append((command, before, after))
+        return True
 
 
 def _reasons(problems: list[Problem]) -> str:

@@ -18,10 +18,14 @@ from vehicles.network.registry import NodeType
 TUNNELLING_MARGIN = 0.5
 
 
-def check_level(level: LevelSpec, registry: Mapping[str, NodeType]) -> list[Problem]:
+def check_level(
+    level: LevelSpec, registry: Mapping[str, NodeType], pairs: bool = True
+) -> list[Problem]:
+    """Every cross-table problem of a level; ``pairs=False`` lets one-to-one nodes be half
+    wired (an autosave of work in progress)."""
     problems: list[Problem] = []
     problems += _check_names(level)
-    problems += _check_blueprints(level, registry)
+    problems += _check_blueprints(level, registry, pairs)
     problems += _check_bounds(level)
     problems += _check_goal(level)
     problems += _check_speed(level)
@@ -34,9 +38,10 @@ def check_network(
     effectors: Iterable[str],
     registry: Mapping[str, NodeType],
     path: tuple[PathPart, ...],
+    pairs: bool = True,
 ) -> list[Problem]:
     """Problems of one network wired to the given sensors and effectors."""
-    return PortMap(network, list(sensors), list(effectors), registry, path).problems
+    return PortMap(network, list(sensors), list(effectors), registry, path, pairs).problems
 
 
 def _placed(level: LevelSpec) -> Iterable[tuple[str, int, Placed]]:
@@ -79,7 +84,9 @@ def _unique(names: Iterable[str], table: str, path: tuple[PathPart, ...]) -> lis
     return problems
 
 
-def _check_blueprints(level: LevelSpec, registry: Mapping[str, NodeType]) -> list[Problem]:
+def _check_blueprints(
+    level: LevelSpec, registry: Mapping[str, NodeType], pairs: bool
+) -> list[Problem]:
     problems: list[Problem] = []
     for name, blueprint in level.blueprints.items():
         path: tuple[PathPart, ...] = ("blueprints", name)
@@ -93,7 +100,7 @@ def _check_blueprints(level: LevelSpec, registry: Mapping[str, NodeType]) -> lis
                     Problem((*path, "effectors", i, "name"), f"{effector!r} also names a sensor")
                 )
         problems += check_network(
-            blueprint.network, sensors, effectors, registry, (*path, "network")
+            blueprint.network, sensors, effectors, registry, (*path, "network"), pairs
         )
     for i, vehicle in enumerate(level.vehicles):
         blueprint = level.blueprints.get(vehicle.blueprint)
@@ -104,11 +111,14 @@ def _check_blueprints(level: LevelSpec, registry: Mapping[str, NodeType]) -> lis
                 [e.name for e in blueprint.effectors],
                 registry,
                 ("vehicles", i, "network"),
+                pairs,
             )
     for i, prop in enumerate(level.props):
         effectors = [e.name for e in prop.effectors]
         problems += _unique(effectors, "effectors", ("props", i))
-        problems += check_network(prop.network, [], effectors, registry, ("props", i, "network"))
+        problems += check_network(
+            prop.network, [], effectors, registry, ("props", i, "network"), pairs
+        )
     return problems
 
 

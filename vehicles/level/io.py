@@ -18,7 +18,9 @@ from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import NodeType, problems_from_validation
 
 
-def load_level(path: str | Path, registry: Mapping[str, NodeType] = NODE_TYPES) -> LevelSpec:
+def load_level(
+    path: str | Path, registry: Mapping[str, NodeType] = NODE_TYPES, pairs: bool = True
+) -> LevelSpec:
     """Read, validate and cross-check a level file.
 
     Raises:
@@ -31,28 +33,34 @@ def load_level(path: str | Path, registry: Mapping[str, NodeType] = NODE_TYPES) 
     except (OSError, UnicodeDecodeError) as exc:
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
         raise InputError(source, [Problem((), f"cannot read the file: {reason}")]) from None
-    return parse_level(text, source, registry)
+    return parse_level(text, source, registry, pairs)
 
 
 def parse_level(
-    text: str, source: str = "<string>", registry: Mapping[str, NodeType] = NODE_TYPES
+    text: str,
+    source: str = "<string>",
+    registry: Mapping[str, NodeType] = NODE_TYPES,
+    pairs: bool = True,
 ) -> LevelSpec:
     """Validate level text; ``source`` names it in errors."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(source, [Problem((), f"not valid TOML: {exc}")]) from None
-    return level_from_data(data, source, registry)
+    return level_from_data(data, source, registry, pairs)
 
 
 def level_from_data(
-    data: Mapping[str, Any], source: str, registry: Mapping[str, NodeType] = NODE_TYPES
+    data: Mapping[str, Any],
+    source: str,
+    registry: Mapping[str, NodeType] = NODE_TYPES,
+    pairs: bool = True,
 ) -> LevelSpec:
     try:
         level = LevelSpec.model_validate(dict(data))
     except ValidationError as exc:
         raise InputError(source, problems_from_validation(exc)) from None
-    problems = check_level(level, registry)
+    problems = check_level(level, registry, pairs)
     if problems:
         raise InputError(source, problems)
     return level

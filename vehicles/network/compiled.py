@@ -56,7 +56,7 @@ class CompiledNetwork:
         registry: Mapping[str, NodeType],
         effector_push: np.ndarray | None = None,
     ) -> None:
-        ports = PortMap(network, sensors, effectors, registry, ("network",))
+        ports = PortMap(network, sensors, effectors, registry, ("network",), pairs=False)
         if not ports.ok:
             raise InputError("<network>", ports.problems)
         if effector_push is None:

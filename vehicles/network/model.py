@@ -67,10 +67,15 @@ class Connection(Spec):
 
 
 class Network(Spec):
-    """The nodes and connections of one blueprint's (or one vehicle's private) network."""
+    """The nodes and connections of one blueprint's (or one vehicle's private) network.
+
+    ``layout`` keeps where the network editor draws the sensors and effectors (editor units,
+    by name); nodes keep theirs in ``at``. Neither affects behaviour.
+    """
 
     nodes: tuple[Node, ...] = ()
     connections: tuple[Connection, ...] = ()
+    layout: dict[Name, Vec2] = Field(default_factory=dict)
 
     def node(self, node_id: str) -> Node:
         for node in self.nodes:

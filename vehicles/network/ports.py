@@ -44,6 +44,8 @@ class PortMap:
         effectors: effector names, in blueprint order.
         registry: node types by name.
         path: where the network sits in its file, for problem paths.
+        pairs: check that one-to-one nodes have input i wired exactly when output i is (files
+            must; a network being wired up in the editor passes through states that do not).
     """
 
     def __init__(
@@ -53,6 +55,7 @@ class PortMap:
         effectors: Sequence[str],
         registry: Mapping[str, NodeType],
         path: tuple[PathPart, ...] = (),
+        pairs: bool = True,
     ) -> None:
         self.problems: list[Problem] = []
         self.sensors = tuple(sensors)
@@ -115,7 +118,8 @@ class PortMap:
             target = self._input_slot(connection.target, (*conn_path, "to"))
             if source is not None and target is not None:
                 self.wires.append((source, target, connection.scale, connection.offset))
-        self._check_pairs(network, path)
+        if pairs:
+            self._check_pairs(network, path)
 
     def _check_pairs(self, network: Network, path: tuple[PathPart, ...]) -> None:
         """One-to-one node types: input i is wired exactly when output i is."""

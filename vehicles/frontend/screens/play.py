@@ -21,7 +21,7 @@ from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import help_window
 from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import parse_number
-from vehicles.level.io import level_from_data, load_level, save_level
+from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import LevelSpec
 from vehicles.world import World
 from vehicles.world.snapshot import level_of
@@ -368,7 +368,7 @@ class PlayScreen(Screen):
 
     def _rebuild_from(self, data: dict) -> bool:
         try:
-            level = level_from_data(data, "<sandbox>")
+            level = level_from_data(data, "<sandbox>", pairs=False)
         except InputError as exc:
             self.control.say(f"Refused: {exc.problems[0].render('').lstrip(': ')}", refused=True)
             return False
@@ -392,10 +392,15 @@ class PlayScreen(Screen):
             return
         level = level_of(self.world)
         try:
+            check = level.model_dump(mode="json", by_alias=True, exclude_none=True)
+            level_from_data(check, str(path))  # refuse before writing anything
             save_level(level, path)
-            load_level(path)
-        except (OSError, InputError) as exc:
-            self.control.say(f"Refused: cannot save {path}: {exc}", refused=True)
+        except InputError as exc:
+            first = exc.problems[0].render("").lstrip(": ")
+            self.control.say(f"Refused: not saved, {first}", refused=True)
+            return
+        except OSError as exc:
+            self.control.say(f"Refused: cannot save {path}: {exc.strerror}", refused=True)
             return
         self.control.say(f"Saved {path}")
 

@@ -1,0 +1,62 @@
+"""Autosave: the player's work on each level, kept after every edit in the user's data folder.
+
+Each level has one autosave file, the edited world as a level (so it is checked like any level
+when offered back). It is written atomically (a temporary file, then a rename), so a game closed
+or killed mid-write leaves the previous autosave whole. An autosave that cannot be read is
+moved aside (``.corrupt`` added to its name) and reported, never loaded.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import platformdirs
+
+from vehicles.atomic import write_atomic
+from vehicles.errors import InputError
+from vehicles.level.io import level_to_toml, load_level
+from vehicles.level.schema import LevelSpec
+
+APP_NAME = "vehicles"
+CORRUPT_SUFFIX = ".corrupt"
+
+
+class Autosaves:
+    """Autosave files in one folder (the user's data folder unless given)."""
+
+    def __init__(self, folder: str | Path | None = None) -> None:
+        self.folder = (
+            Path(folder)
+            if folder is not None
+            else (Path(platformdirs.user_data_dir(APP_NAME)) / "autosave")
+        )
+
+    def path_for(self, level_source: str) -> Path:
+        """The autosave of a level file (named after it, with a digest of its full path)."""
+        source = Path(level_source).resolve() if level_source else Path("untitled")
+        digest = hashlib.sha256(str(source).encode()).hexdigest()[:10]
+        return self.folder / f"{source.stem}-{digest}.toml"
+
+    def save(self, level_source: str, level: LevelSpec) -> Path:
+        path = self.path_for(level_source)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(path, level_to_toml(level))
+        return path
+
+    def find(self, level_source: str) -> tuple[LevelSpec | None, str]:
+        """The autosaved level, if there is one that reads, and a message for the player."""
+        path = self.path_for(level_source)
+        if not path.exists():
+            return None, ""
+        try:
+            return load_level(
+                path, pairs=False
+            ), f"Your last edits of this level were kept in {path}"
+        except InputError as exc:
+            aside = path.with_name(path.name + CORRUPT_SUFFIX)
+            path.replace(aside)
+            return None, f"An autosave could not be read and was set aside: {exc.first_line}"
+
+    def discard(self, level_source: str) -> None:
+        self.path_for(level_source).unlink(missing_ok=True)

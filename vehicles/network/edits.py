@@ -1,0 +1,218 @@
+"""Edits to a network, as command objects: each turns one network into the next.
+
+Every edit is checked against the blueprint it is wired to (its sensors and effectors) with the
+same rules as a level file (:class:`~vehicles.network.ports.PortMap`); an edit the network does
+not allow raises :class:`EditError` with the reason, and the network is left as it was.
+Networks are immutable, so undoing an edit is putting the network from before it back.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from vehicles.network.model import Connection, Network, Node, split_port
+from vehicles.network.ports import PortMap
+from vehicles.network.registry import NodeParamsError, NodeType
+
+
+class EditError(Exception):
+    """An edit the network does not allow; ``reason`` says why, for the player."""
+
+    def __init__(self, reason: str) -> None:
+        self.reason = reason
+        super().__init__(reason)
+
+
+@dataclass(frozen=True)
+class Wiring:
+    """What an edit is checked against: the blueprint's sensors and effectors, the registry."""
+
+    sensors: tuple[str, ...]
+    effectors: tuple[str, ...]
+    registry: Mapping[str, NodeType]
+
+    def check(self, network: Network) -> Network:
+        ports = PortMap(network, self.sensors, self.effectors, self.registry, pairs=False)
+        if ports.problems:
+            raise EditError(ports.problems[0].render("").lstrip(": "))
+        return network
+
+
+class Edit:
+    """Base of network edits: ``apply`` gives the edited network or raises EditError."""
+
+    def apply(self, network: Network, wiring: Wiring) -> Network:
+        return wiring.check(self.change(network, wiring))
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        raise NotImplementedError
+
+
+def fresh_id(network: Network, wiring: Wiring, base: str) -> str:
+    """A node id not yet used in the network or by its sensors and effectors."""
+    taken = {n.id for n in network.nodes} | set(wiring.sensors) | set(wiring.effectors)
+    number = 1
+    while f"{base}{number}" in taken:
+        number += 1
+    return f"{base}{number}"
+
+
+@dataclass(frozen=True)
+class AddNode(Edit):
+    """A new node of a registered type, with default parameters unless given."""
+
+    type: str
+    id: str = ""
+    at: tuple[float, float] | None = None
+    params: dict[str, Any] = field(default_factory=dict)
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        if self.type not in wiring.registry:
+            raise EditError(f"there is no node type {self.type!r}")
+        node_id = self.id or fresh_id(network, wiring, self.type)
+        if any(n.id == node_id for n in network.nodes):
+            raise EditError(f"a node named {node_id!r} is already there")
+        node = Node(id=node_id, type=self.type, params=dict(self.params), at=self.at)
+        return network.model_copy(update={"nodes": (*network.nodes, node)})
+
+
+@dataclass(frozen=True)
+class RemoveNode(Edit):
+    """A node and every wire touching it."""
+
+    id: str
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        if not any(n.id == self.id for n in network.nodes):
+            raise EditError(f"there is no node {self.id!r}")
+        return network.without_node(self.id)
+
+
+@dataclass(frozen=True)
+class Connect(Edit):
+    """A wire from an output (``name`` or ``name.port``) to an input."""
+
+    source: str
+    target: str
+    scale: float = 1.0
+    offset: float = 0.0
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        wire = Connection(
+            source=self.source, target=self.target, scale=self.scale, offset=self.offset
+        )
+        return network.with_connection(wire)
+
+
+@dataclass(frozen=True)
+class Disconnect(Edit):
+    index: int
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        if not 0 <= self.index < len(network.connections):
+            raise EditError(f"there is no wire {self.index}")
+        return network.without_connection(self.index)
+
+
+@dataclass(frozen=True)
+class SetWire(Edit):
+    """A wire's scale and offset."""
+
+    index: int
+    scale: float
+    offset: float
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        if not 0 <= self.index < len(network.connections):
+            raise EditError(f"there is no wire {self.index}")
+        wires = list(network.connections)
+        wires[self.index] = wires[self.index].model_copy(
+            update={"scale": float(self.scale), "offset": float(self.offset)}
+        )
+        return network.model_copy(update={"connections": tuple(wires)})
+
+
+@dataclass(frozen=True)
+class SetParams(Edit):
+    """Some of a node's parameters, checked against its type's bounds."""
+
+    id: str
+    params: dict[str, Any]
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        try:
+            node = network.node(self.id)
+        except KeyError:
+            raise EditError(f"there is no node {self.id!r}") from None
+        merged = {**node.params, **self.params}
+        try:
+            wiring.registry[node.type].parse(merged)
+        except NodeParamsError as exc:
+            raise EditError(exc.problems[0].render("").lstrip(": ")) from None
+        return network.with_params(self.id, **self.params)
+
+
+@dataclass(frozen=True)
+class MoveIcon(Edit):
+    """Where the editor draws a node, sensor or effector (editor units)."""
+
+    name: str
+    at: tuple[float, float]
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        at = (float(self.at[0]), float(self.at[1]))
+        for node in network.nodes:
+            if node.id == self.name:
+                return network.with_node(node.model_copy(update={"at": at}))
+        if self.name in wiring.sensors or self.name in wiring.effectors:
+            return network.model_copy(update={"layout": {**network.layout, self.name: at}})
+        raise EditError(f"there is nothing named {self.name!r} to move")
+
+
+@dataclass(frozen=True)
+class Paste(Edit):
+    """Copies of nodes and the wires among them, under fresh ids, shifted by ``offset``."""
+
+    nodes: tuple[Node, ...]
+    connections: tuple[Connection, ...]
+    offset: tuple[float, float] = (40.0, 40.0)
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        renamed: dict[str, str] = {}
+        nodes = list(network.nodes)
+        for node in self.nodes:
+            scratch = network.model_copy(update={"nodes": tuple(nodes)})
+            new_id = fresh_id(scratch, wiring, node.type)
+            renamed[node.id] = new_id
+            at = node.at or (0.0, 0.0)
+            nodes.append(
+                node.model_copy(
+                    update={"id": new_id, "at": (at[0] + self.offset[0], at[1] + self.offset[1])}
+                )
+            )
+        wires = list(network.connections)
+        for wire in self.connections:
+            (sn, sp), (tn, tp) = split_port(wire.source), split_port(wire.target)
+            wires.append(
+                wire.model_copy(
+                    update={
+                        "source": renamed[sn] + (f".{sp}" if sp else ""),
+                        "target": renamed[tn] + (f".{tp}" if tp else ""),
+                    }
+                )
+            )
+        return network.model_copy(update={"nodes": tuple(nodes), "connections": tuple(wires)})
+
+
+def copy_nodes(network: Network, ids: Sequence[str]) -> Paste:
+    """A paste of the given nodes with the wires running between them only."""
+    chosen = set(ids)
+    nodes = tuple(n for n in network.nodes if n.id in chosen)
+    inner = tuple(
+        c
+        for c in network.connections
+        if split_port(c.source)[0] in chosen and split_port(c.target)[0] in chosen
+    )
+    return Paste(nodes, inner)
