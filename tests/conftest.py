@@ -4,6 +4,10 @@ import os
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+import tempfile
+
+# Autosaves go to a scratch folder, never the user's data folder.
+os.environ["VEHICLES_DATA_DIR"] = tempfile.mkdtemp(prefix="vehicles-test-data-")
 
 import copy
 from pathlib import Path

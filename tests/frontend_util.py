@@ -7,10 +7,18 @@ from vehicles.frontend.app import App
 FRAME = 1 / 60
 
 
+UI_ROUNDS = 4  # frames at most for the events the UI posts in answer to events it posted
+
+
 def frame(app: App, *events: pygame.event.Event, seconds: float = FRAME) -> None:
-    """One frame with the given events, then one more for the events the UI posted."""
+    """One frame with the given events, then frames for the events the UI posts in reply
+    (a button press, then a dialog's answer to it)."""
     app.frame(seconds, list(events))
-    app.frame(0.0, pygame.event.get())
+    for _ in range(UI_ROUNDS):
+        posted = pygame.event.get()
+        if not posted:
+            break
+        app.frame(0.0, posted)
 
 
 def key(app: App, code: int, unicode: str = "", mod: int = 0) -> None:

@@ -9,6 +9,7 @@ moved aside (``.corrupt`` added to its name) and reported, never loaded.
 from __future__ import annotations
 
 import hashlib
+import os
 from pathlib import Path
 
 import platformdirs
@@ -22,15 +23,18 @@ APP_NAME = "vehicles"
 CORRUPT_SUFFIX = ".corrupt"
 
 
+DATA_DIR_VARIABLE = "VEHICLES_DATA_DIR"  # overrides the user's data folder (tests use it)
+
+
 class Autosaves:
-    """Autosave files in one folder (the user's data folder unless given)."""
+    """Autosave files in one folder: given, or ``$VEHICLES_DATA_DIR/autosave``, or the user's
+    data folder (platformdirs)."""
 
     def __init__(self, folder: str | Path | None = None) -> None:
-        self.folder = (
-            Path(folder)
-            if folder is not None
-            else (Path(platformdirs.user_data_dir(APP_NAME)) / "autosave")
-        )
+        if folder is None:
+            base = os.environ.get(DATA_DIR_VARIABLE) or platformdirs.user_data_dir(APP_NAME)
+            folder = Path(base) / "autosave"
+        self.folder = Path(folder)
 
     def path_for(self, level_source: str) -> Path:
         """The autosave of a level file (named after it, with a digest of its full path)."""

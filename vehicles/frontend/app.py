@@ -76,7 +76,9 @@ class App:
             return
         if sandbox:
             level = level.model_copy(update={"editable": True})
-        self.switch(PlayScreen(self, level, str(path)))
+        screen = PlayScreen(self, level, str(path))
+        self.switch(screen)
+        screen.offer_autosave()
 
     # -- the loop ------------------------------------------------------------------------
 

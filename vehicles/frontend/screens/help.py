@@ -18,11 +18,15 @@ SHORTCUTS = (
     ("Click", "make an object active"),
     ("Drag", "move a vehicle or prop, also while running"),
     ("Delete", "delete the active object (where editing is allowed)"),
+    ("N or double-click", "open the active vehicle's network editor"),
+    ("In the editor", "drag boxes; drag output to input to wire; Delete removes"),
+    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo a network edit (also Ctrl+Y)"),
+    ("Ctrl+C / Ctrl+V", "copy / paste nodes with their inner wires"),
     ("Ctrl+S", "save the world as a level"),
     ("F1 or ?", "this help"),
     ("Esc", "close this help; otherwise back to level select"),
 )
-HELP_SIZE = (460, 470)  # pixels
+HELP_SIZE = (500, 560)  # pixels
 
 
 def help_window(manager, size: tuple[int, int]) -> UIWindow:

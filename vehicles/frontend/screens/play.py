@@ -11,11 +11,23 @@ from pathlib import Path
 
 import numpy as np
 import pygame
+import pygame_gui
+from pygame_gui.windows import UIConfirmationDialog
 
-from vehicles.commands import CommandError, Move, Retime, SetColour, SetEffector, SetSensor
+from vehicles.autosave import Autosaves
+from vehicles.commands import (
+    CommandError,
+    EditHistory,
+    Move,
+    Retime,
+    SetColour,
+    SetEffector,
+    SetSensor,
+)
 from vehicles.errors import InputError
 from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
+from vehicles.frontend.editor.overlay import NetworkEditor
 from vehicles.frontend.panels import CONTROL_HEIGHT, INSPECTOR_WIDTH, ControlPanel, Inspector
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import help_window
@@ -27,6 +39,7 @@ from vehicles.world import World
 from vehicles.world.snapshot import level_of
 
 PAN_PIXELS = 40  # per arrow key press
+DOUBLE_CLICK_MS = 400  # two clicks on one object within this make a double-click
 NEW_OBSTACLE = {"shape": {"box": [40.0, 40.0]}}
 NEW_PROP = {"shape": {"box": [24.0, 24.0]}, "mass": 1.0}
 DEFAULT_SAVE = "my-level.toml"
@@ -61,6 +74,12 @@ class PlayScreen(Screen):
         self.control: ControlPanel | None = None
         self.inspector: Inspector | None = None
         self.help = None
+        self.editor: NetworkEditor | None = None
+        self.history = EditHistory()
+        self.autosaves = Autosaves()
+        self.restore_dialog = None
+        self.restorable: LevelSpec | None = None
+        self._last_click: tuple[str | None, int] = (None, -10_000)
         self.placing: str | None = None
         self.dragging: str | None = None
         self.panning = False
@@ -95,6 +114,55 @@ class PlayScreen(Screen):
             self.inspector.kill()
         if self.help is not None:
             self.help.kill()
+        self.close_editor()
+
+    # -- the network editor and autosaves --------------------------------------------------
+
+    def open_editor(self, name: str | None = None) -> None:
+        name = name or self.view.selected
+        obj = self.world.by_name.get(name or "")
+        if obj is None or obj.controller < 0:
+            self.control.say("Make a vehicle active first (click it), then press N", refused=True)
+            return
+        self.close_editor()
+        x, y, w, h = self.camera.viewport
+        self.editor = NetworkEditor(
+            lambda: self.world,
+            obj.name,
+            self.app.manager,
+            pygame.Rect(x, y, w, h),
+            self.history,
+            self.autosave,
+        )
+
+    def close_editor(self) -> None:
+        if self.editor is not None:
+            self.editor.close()
+            self.editor = None
+
+    def autosave(self) -> None:
+        """Keep the player's work after every edit (atomically, in the user's data folder)."""
+        try:
+            self.autosaves.save(self.source, level_of(self.world))
+        except OSError as exc:
+            self.control.say(f"Could not autosave: {exc.strerror}", refused=True)
+
+    def offer_autosave(self) -> None:
+        """If earlier work on this level was autosaved, offer it back."""
+        level, message = self.autosaves.find(self.source)
+        if level is None:
+            if message:
+                self.control.say(message, refused=True)
+            return
+        self.restorable = level
+        w, h = self._size
+        self.restore_dialog = UIConfirmationDialog(
+            pygame.Rect((w - 420) // 2, (h - 200) // 2, 420, 200),
+            f"{message}. Restore them?",
+            self.app.manager,
+            window_title="Restore your work?",
+            action_short_name="Restore",
+        )
 
     # -- the loop ------------------------------------------------------------------------
 
@@ -109,12 +177,32 @@ class PlayScreen(Screen):
     def draw(self, surface: pygame.Surface) -> None:
         surface.fill((18, 20, 28))
         self.view.draw(surface, self.clock.fraction)
+        if self.editor is not None:
+            self.editor.draw(surface, 0.0)
 
     # -- input ---------------------------------------------------------------------------
 
     def handle(self, event: pygame.event.Event) -> None:
+        if event.type == pygame_gui.UI_CONFIRMATION_DIALOG_CONFIRMED and (
+            event.ui_element is self.restore_dialog
+        ):
+            self._rebuild(self.restorable)
+            self.control.say("Your work is back")
+            return
         if self.control.handle(event) or self.inspector.handle(event):
             return
+        if self.editor is not None:
+            if (
+                event.type == pygame.KEYDOWN
+                and event.key in (pygame.K_n, pygame.K_ESCAPE)
+                and (not event.mod & pygame.KMOD_CTRL)
+            ):
+                self.close_editor()
+                return
+            if self.editor.handle(event):
+                if self.editor.wants_close:
+                    self.close_editor()
+                return
         if event.type == pygame.KEYDOWN:
             self._key(event)
         elif event.type == pygame.MOUSEBUTTONDOWN:
@@ -153,6 +241,8 @@ class PlayScreen(Screen):
             self.camera.pan_pixels(dx, dy)
         elif key == pygame.K_F1 or event.unicode == "?":
             self.toggle_help()
+        elif key == pygame.K_n:
+            self.open_editor()
         elif key == pygame.K_DELETE and self.editable:
             self.tool("delete")
         elif key == pygame.K_s and mods & pygame.KMOD_CTRL and self.editable:
@@ -178,7 +268,17 @@ class PlayScreen(Screen):
             self._place(self.camera.to_world(event.pos))
             return
         name = self.view.pick(event.pos)
+        now = pygame.time.get_ticks()
+        double = (
+            name is not None
+            and self._last_click[0] == name
+            and (now - self._last_click[1] <= DOUBLE_CLICK_MS)
+        )
+        self._last_click = (name, now)
         self.select(name)
+        if double and self.world.by_name[name].controller >= 0:
+            self.open_editor(name)
+            return
         if name is not None and self.world.by_name[name].body_index >= 0:
             self.dragging = name
 
@@ -376,6 +476,8 @@ class PlayScreen(Screen):
         return True
 
     def _rebuild(self, level: LevelSpec) -> None:
+        editing = self.editor.vehicle if self.editor is not None else None
+        self.close_editor()
         selected = self.view.selected
         options = self.view.options
         self.world = World(level)
@@ -384,6 +486,8 @@ class PlayScreen(Screen):
         self.view.selected = selected if selected in self.world.by_name else None
         self.clock.time_step = level.world.time_step
         self._build_panels()
+        if editing in self.world.by_name:
+            self.open_editor(editing)
 
     def _save(self, path_text: str) -> None:
         path = Path(path_text.strip() or DEFAULT_SAVE)

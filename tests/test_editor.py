@@ -1,0 +1,225 @@
+"""The network editor overlay, driven headless with real pygame events."""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+
+import pygame
+import pytest
+
+from tests.conftest import LEVELS, ROOT
+from tests.frontend_util import click, drag, frame, key, press
+from vehicles.autosave import Autosaves
+from vehicles.frontend.app import App
+from vehicles.frontend.editor.diagram import diagram
+
+LEVEL = LEVELS / "braitenberg-2a.toml"
+
+
+@pytest.fixture
+def app(tmp_path, monkeypatch):
+    monkeypatch.setenv("VEHICLES_DATA_DIR", str(tmp_path / "data"))
+    application = App((1280, 720))
+    yield application
+    application.screen.close()
+    pygame.quit()
+
+
+def open_editor(app):
+    app.open_level(LEVEL)
+    screen = app.screen
+    where = screen.camera.point_to_screen(screen.world.pose("vehicle")[0])
+    click(app, where)
+    key(app, pygame.K_n, "n")
+    assert screen.editor is not None
+    return screen, screen.editor
+
+
+def boxes(editor):
+    return {b.name: b for b in diagram(editor.ports(), editor.network())}
+
+
+def port(editor, name, side, k=0):
+    box = boxes(editor)[name]
+    return editor.to_screen(*(box.output_at(k) if side == "out" else box.input_at(k)))
+
+
+def centre(editor, name):
+    box = boxes(editor)[name]
+    return editor.to_screen(box.x + 40, box.y + 10)
+
+
+def wire_up_love(app, editor):
+    """Replace the fear wiring with a love node, by mouse and keys."""
+    for node in ("left_wire", "right_wire"):
+        click(app, centre(editor, node))
+        key(app, pygame.K_DELETE)
+    love_button = next(b for b, t in editor.palette.items() if t == "love")
+    press(app, love_button)
+    assert any(n.type == "love" for n in editor.network().nodes)
+    love = next(n.id for n in editor.network().nodes if n.type == "love")
+    for source, target, k in (("left_eye", love, 0), ("right_eye", love, 1)):
+        drag(app, port(editor, source, "out"), port(editor, target, "in", k))
+    for k, motor in ((0, "left_motor"), (1, "right_motor")):
+        drag(app, port(editor, love, "out", k), port(editor, motor, "in"))
+    return love
+
+
+def test_n_or_a_double_click_opens_the_editor_and_a_lone_n_asks_for_a_vehicle(app):
+    app.open_level(LEVEL)
+    screen = app.screen
+    key(app, pygame.K_n, "n")
+    assert screen.editor is None and "Make a vehicle active" in screen.control.message.text
+    where = screen.camera.point_to_screen(screen.world.pose("vehicle")[0])
+    click(app, where)
+    click(app, where)
+    assert screen.editor is not None and screen.editor.vehicle == "vehicle"
+    key(app, pygame.K_ESCAPE)
+    assert screen.editor is None
+
+
+def test_wiring_a_love_node_by_mouse_changes_the_vehicle_s_path(app):
+    screen, editor = open_editor(app)
+    love = wire_up_love(app, editor)
+    wires = {(c.source, c.target) for c in editor.network().connections}
+    assert wires == {
+        ("left_eye", f"{love}.in0"),
+        ("right_eye", f"{love}.in1"),
+        (f"{love}.out0", "left_motor"),
+        (f"{love}.out1", "right_motor"),
+    }
+    light = screen.world.level.regions[0].position
+    start = math.dist(screen.world.pose("vehicle")[0], light)
+    screen.clock.paused = False
+    for _ in range(240):
+        frame(app)
+    assert math.dist(screen.world.pose("vehicle")[0], light) < start - 150  # it goes to the light
+
+
+def test_undo_restores_the_network_exactly_and_redo_brings_the_edit_back(app):
+    screen, editor = open_editor(app)
+    original = editor.network()
+    wire_up_love(app, editor)
+    edited = editor.network()
+    for _ in range(len(screen.history.done)):
+        key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
+    assert editor.network() == original
+    assert editor.network().model_dump() == original.model_dump()
+    for _ in range(len(screen.history.undone)):
+        key(app, pygame.K_y, "y", mod=pygame.KMOD_CTRL)
+    assert editor.network() == edited
+
+
+def test_a_refused_connection_is_shown_and_leaves_the_network_unchanged(app):
+    _screen, editor = open_editor(app)
+    before = editor.network()
+    drag(app, port(editor, "left_wire", "out"), centre(editor, "left_eye"))
+    assert "sensors have no inputs" in editor.message.text
+    drag(app, port(editor, "left_wire", "out"), port(editor, "right_wire", "out"))
+    assert "Refused" in editor.message.text
+    assert editor.network() is before
+
+
+def test_a_selected_wire_gets_a_new_scale_and_offset(app):
+    _screen, editor = open_editor(app)
+    a, b = port(editor, "left_eye", "out"), port(editor, "left_wire", "in")
+    click(app, ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2))
+    assert editor.selected_wire == 0
+    editor.param_fields["scale"][0].set_text("2.5")
+    editor.param_fields["offset"][0].set_text("abc")
+    press(app, editor.apply_button)
+    assert "Refused" in editor.message.text
+    editor.param_fields["offset"][0].set_text("-0.5")
+    press(app, editor.apply_button)
+    wire = editor.network().connections[0]
+    assert (wire.scale, wire.offset) == (2.5, -0.5)
+
+
+def test_the_transfer_graph_adds_and_removes_points(app):
+    _screen, editor = open_editor(app)
+    click(app, centre(editor, "left_wire"))
+    frame(app)
+    graph = editor.graph
+    assert graph is not None
+    click(app, graph.to_screen(0.5, 0.9))
+    points = editor.network().node("left_wire").params["points"]
+    assert len(points) == 3 and points[1][0] == pytest.approx(0.5, abs=0.02)
+    frame(app)
+    click(app, editor.graph.to_screen(*points[1]), button=3)
+    assert len(editor.network().node("left_wire").params["points"]) == 2
+
+
+def test_copy_and_paste_nodes_with_their_inner_wires(app):
+    _screen, editor = open_editor(app)
+    click(app, centre(editor, "left_wire"))
+    key(app, pygame.K_c, "c", mod=pygame.KMOD_CTRL)
+    key(app, pygame.K_v, "v", mod=pygame.KMOD_CTRL)
+    assert [n.id for n in editor.network().nodes][-1] == "transfer1"
+
+
+def test_edits_for_the_whole_blueprint_and_forks(app):
+    app.open_level(LEVELS / "paper-path-finding.toml")
+    screen = app.screen
+    screen.open_editor("seeker1")
+    editor = screen.editor
+    press(app, editor.scope_button)
+    assert editor.scope == "blueprint" and "whole blueprint" in editor.scope_button.text
+    click(app, centre(editor, "avoid"))
+    key(app, pygame.K_DELETE)
+    assert screen.world.network_of("seeker1") is screen.world.network_of("seeker3")
+    press(app, editor.fork)
+    assert screen.world.network_of("seeker1") is not screen.world.network_of("seeker3")
+
+
+def test_a_network_file_saves_and_a_bad_one_is_refused_keeping_the_network(app, tmp_path):
+    _screen, editor = open_editor(app)
+    path = tmp_path / "net.toml"
+    editor.path.set_text(str(path))
+    press(app, editor.save_button)
+    assert path.exists() and "Saved" in editor.message.text
+    path.write_text(path.read_text().replace('"left_motor"', '"left_eye"'))
+    before = editor.network()
+    press(app, editor.load_button)
+    assert "Refused" in editor.message.text and str(path) in editor.message.text
+    assert editor.network() is before
+
+
+KILLED_AFTER_EDIT = """
+import os, signal, sys
+sys.path.insert(0, {root!r})
+os.environ["SDL_VIDEODRIVER"] = "dummy"
+from vehicles.frontend.app import App
+from vehicles.network.edits import AddNode
+app = App((1280, 720))
+app.open_level({level!r})
+screen = app.screen
+screen.open_editor("vehicle")
+screen.editor.apply(AddNode("hate", id="afraid"))
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+
+
+def test_work_survives_the_game_being_killed_and_is_offered_back(app, tmp_path):
+    env = {**os.environ, "VEHICLES_DATA_DIR": str(tmp_path / "data")}
+    script = KILLED_AFTER_EDIT.format(root=str(ROOT), level=str(LEVEL))
+    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True)
+    assert out.returncode == -signal.SIGKILL
+    app.open_level(LEVEL)
+    screen = app.screen
+    assert screen.restore_dialog is not None
+    press(app, screen.restore_dialog.confirm_button)
+    assert "afraid" in [n.id for n in screen.world.network_of("vehicle").nodes]
+
+
+def test_a_corrupt_autosave_is_reported_and_set_aside(app, tmp_path):
+    saves = Autosaves()
+    path = saves.path_for(str(LEVEL))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("this is not a level [[[")
+    app.open_level(LEVEL)
+    screen = app.screen
+    assert screen.restore_dialog is None
+    assert "set aside" in screen.control.message.text
+    assert not path.exists() and path.with_name(path.name + ".corrupt").exists()

@@ -1,0 +1,86 @@
+"""Where the editor draws a network: boxes for sensors, nodes and effectors, and their ports.
+
+Editor units are pixels at zoom 1, with y pointing down. Sensors stand in a column on the
+left, effectors on the right (paper 3), nodes between them; anything the network's layout (or a
+node's ``at``) places is drawn there instead.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from vehicles.network.ports import PortMap
+
+BOX_WIDTH = 130.0  # editor units
+PORT_SPACING = 18.0  # editor units between ports
+HEADER = 22.0  # editor units of a box above its first port
+COLUMN_GAP = 260.0  # editor units between the sensor column, the nodes and the effectors
+ROW_GAP = 24.0  # editor units between boxes in a column
+PORT_RADIUS = 6.0  # editor units: how close a click must be to a port
+
+
+@dataclass(frozen=True)
+class Box:
+    """One icon: a sensor, node or effector, with its ports' slots."""
+
+    name: str
+    kind: str  # "sensor", "node" or "effector"
+    label: str
+    x: float
+    y: float
+    inputs: tuple[str, ...]  # port names ("" for an effector's single input)
+    outputs: tuple[str, ...]  # port names ("" for a sensor's single output)
+    input_slots: tuple[int, ...]
+    output_slots: tuple[int, ...]
+
+    @property
+    def height(self) -> float:
+        return HEADER + PORT_SPACING * max(len(self.inputs), len(self.outputs), 1)
+
+    def contains(self, x: float, y: float) -> bool:
+        return self.x <= x <= self.x + BOX_WIDTH and self.y <= y <= self.y + self.height
+
+    def input_at(self, k: int) -> tuple[float, float]:
+        return self.x, self.y + HEADER + PORT_SPACING * (k + 0.5)
+
+    def output_at(self, k: int) -> tuple[float, float]:
+        return self.x + BOX_WIDTH, self.y + HEADER + PORT_SPACING * (k + 0.5)
+
+    def reference(self, port: str) -> str:
+        """How a connection names one of this box's ports."""
+        return self.name if not port else f"{self.name}.{port}"
+
+
+def diagram(ports: PortMap, network) -> list[Box]:
+    """Boxes for every sensor, node and effector of a wired network."""
+    boxes: list[Box] = []
+    y = 0.0
+    for k, name in enumerate(ports.sensors):
+        x, y0 = network.layout.get(name, (0.0, y))
+        box = Box(name, "sensor", name, x, y0, (), ("",), (), (k,))
+        boxes.append(box)
+        y += box.height + ROW_GAP
+    y = 0.0
+    for slots in ports.nodes:
+        node = network.node(slots.node_id)
+        x, y0 = node.at if node.at is not None else (COLUMN_GAP, y)
+        box = Box(
+            slots.node_id,
+            "node",
+            f"{slots.node_id}: {node.type}",
+            x,
+            y0,
+            slots.inputs,
+            slots.outputs,
+            tuple(range(slots.input_start, slots.input_start + len(slots.inputs))),
+            tuple(range(slots.output_start, slots.output_start + len(slots.outputs))),
+        )
+        boxes.append(box)
+        y += box.height + ROW_GAP
+    y = 0.0
+    for k, name in enumerate(ports.effectors):
+        x, y0 = network.layout.get(name, (2 * COLUMN_GAP, y))
+        box = Box(name, "effector", name, x, y0, ("",), (), (ports.node_input_count + k,), ())
+        boxes.append(box)
+        y += box.height + ROW_GAP
+    return boxes

@@ -1,0 +1,740 @@
+"""The network editor overlay: the active vehicle's network, rewired while the world runs.
+
+Sensors stand on the left, effectors on the right, nodes between; wires are drawn with a
+thickness and colour from the value they carry (warm for positive, cool for negative). Drag a
+box to move it; drag from an output port (right edge) to an input port (left edge) to connect;
+click a wire or a box to select it, Delete to remove it. The palette adds nodes; the selection
+row edits a node's parameters (entries and sliders within the type's bounds) or a wire's scale
+and offset. A transfer function's points are edited on a graph with a live dot at the current
+input and output; a scope plots the selected node's first output over the last seconds.
+
+Every edit is an :class:`~vehicles.commands.EditNetwork` command kept in an
+:class:`~vehicles.commands.EditHistory` (Ctrl+Z undo, Ctrl+Shift+Z or Ctrl+Y redo); Ctrl+C and
+Ctrl+V copy and paste nodes with the wires among them. Edits apply to the vehicle alone or to
+every vehicle sharing its network, as the scope button shows.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pygame
+import pygame_gui
+from pygame_gui.elements import UIHorizontalSlider, UIPanel, UITextEntryLine
+
+from vehicles.commands import CommandError, EditHistory, EditNetwork, SetNetwork
+from vehicles.errors import InputError
+from vehicles.frontend.editor.diagram import BOX_WIDTH, PORT_RADIUS, Box, diagram
+from vehicles.frontend.editor.transfer_graph import TransferGraph
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, parse_number
+from vehicles.network.edits import (
+    AddNode,
+    Connect,
+    Disconnect,
+    Edit,
+    MoveIcon,
+    Paste,
+    RemoveNode,
+    SetParams,
+    SetWire,
+    copy_nodes,
+)
+from vehicles.network.files import load_network, save_network
+from vehicles.network.model import split_port
+from vehicles.network.ports import PortMap
+
+if TYPE_CHECKING:
+    from vehicles.world.world import World
+
+SHADE = (12, 14, 20, 225)  # the overlay's background over the world
+NOTICE = (240, 192, 64)
+REFUSED = (255, 128, 128)
+BOX_COLOURS = {"sensor": (40, 70, 90), "node": (55, 55, 75), "effector": (90, 60, 40)}
+SELECTED = (255, 255, 255)
+TEXT = (225, 228, 236)
+WIRE_POSITIVE = np.array([255, 170, 60])
+WIRE_NEGATIVE = np.array([90, 160, 255])
+WIRE_IDLE = (110, 112, 125)
+WIRE_PICK_PIXELS = 6.0  # how close a click must be to a wire
+MAX_WIRE_WIDTH = 6  # pixels, for a strong signal
+SCOPE_SECONDS = 5.0  # of history in the scope
+SCOPE_SIZE = (260, 110)  # pixels
+TOOLBAR_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP  # pixels
+SELECTION_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP  # pixels
+MAX_PARAM_FIELDS = 6  # parameters shown in the selection row
+
+
+@dataclass(frozen=True)
+class Message:
+    text: str = ""
+    refused: bool = False
+
+
+class NetworkEditor:
+    """The overlay for one vehicle.
+
+    Args:
+        world_of: gives the current world (the play screen may rebuild it).
+        vehicle: the vehicle whose network is edited.
+        manager: the UI manager for the editor's widgets.
+        rect: the screen rectangle the overlay covers.
+        history: the edit history (kept by the play screen across openings).
+        on_edit: called after every applied edit (the play screen autosaves).
+    """
+
+    def __init__(
+        self,
+        world_of: Callable[[], World],
+        vehicle: str,
+        manager: pygame_gui.UIManager,
+        rect: pygame.Rect,
+        history: EditHistory,
+        on_edit: Callable[[], None],
+    ) -> None:
+        self.world_of = world_of
+        self.vehicle = vehicle
+        self.manager = manager
+        self.rect = pygame.Rect(rect)
+        self.history = history
+        self.on_edit = on_edit
+        self.scope = "vehicle"
+        self.zoom = 1.0
+        self.pan = (-40.0, -20.0)  # editor units at the top-left of the drawing area
+        self.selected: set[str] = set()
+        self.selected_wire: int | None = None
+        self.clipboard: Paste | None = None
+        self.dragging: tuple[str, tuple[float, float], tuple[float, float]] | None = None
+        self.wiring_from: tuple[Box, int] | None = None
+        self.panning = False
+        self.pointer = (0, 0)
+        self.trace: deque[float] = deque(maxlen=int(SCOPE_SECONDS * 60))
+        self.font = pygame.font.Font(None, 18)
+        self.graph: TransferGraph | None = None
+        self.widgets: list[Any] = []
+        self.param_fields: dict[str, tuple[UITextEntryLine, UIHorizontalSlider | None]] = {}
+        self.wants_close = False
+        self._build_toolbar()
+        self._build_selection()
+
+    # -- what is being edited --------------------------------------------------------------
+
+    @property
+    def world(self) -> World:
+        return self.world_of()
+
+    def network(self):
+        return self.world.network_of(self.vehicle)
+
+    def ports(self) -> PortMap:
+        obj = self.world.by_name[self.vehicle]
+        return PortMap(
+            self.network(),
+            [s.name for s in obj.sensors],
+            [e.name for e in obj.effectors],
+            self.world.evaluator.registry,
+            pairs=False,
+        )
+
+    def signals(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """This vehicle's output slots, node input slots and effector inputs, now."""
+        group, row = self.world.evaluator.group_of(self.world.by_name[self.vehicle].controller)
+        return group.outputs[row], group.inputs[row], group.effector_inputs[row]
+
+    def apply(self, edit: Edit) -> bool:
+        try:
+            self.history.do(EditNetwork(self.vehicle, edit, self.scope), self.world)
+        except CommandError as exc:
+            self.say(f"Refused: {exc.reason}", refused=True)
+            return False
+        self.say("")
+        self.on_edit()
+        self._build_selection()
+        return True
+
+    # -- widgets ---------------------------------------------------------------------------
+
+    def _build_toolbar(self) -> None:
+        m = self.manager
+        r = self.rect
+        self.toolbar = UIPanel(
+            pygame.Rect(r.x, r.y, r.width, TOOLBAR_HEIGHT), starting_height=5, manager=m
+        )
+        self.widgets.append(self.toolbar)
+        row = Row(m, self.toolbar, GAP, GAP)
+        self.palette = {}
+        for name, node_type in self.world.evaluator.registry.items():
+            self.palette[row.button(f"+ {name}", 78, node_type.description)] = name
+        row = Row(m, self.toolbar, GAP, 2 * GAP + ROW_HEIGHT)
+        self.scope_button = row.button(
+            "Edits: this vehicle", 160, "Who an edit touches: this vehicle, or its whole group"
+        )
+        self.fork = row.button("Fork", 50, "Give this vehicle a private copy of its network")
+        self.undo_button = row.button("Undo", 56, "Undo (Ctrl+Z)")
+        self.redo_button = row.button("Redo", 56, "Redo (Ctrl+Shift+Z or Ctrl+Y)")
+        self.path = row.entry(f"{self.vehicle}-network.toml", 180)
+        self.save_button = row.button("Save", 50, "Save this network as a file")
+        self.load_button = row.button("Load", 50, "Load a network file into this vehicle")
+        self.close_button = row.button("Close", 56, "Close the editor (N or Esc)")
+        self.message = Message()
+
+    def _build_selection(self) -> None:
+        """The row that edits the selected node's parameters or wire's scale and offset."""
+        for entry, slider in self.param_fields.values():
+            entry.kill()
+            if slider is not None:
+                slider.kill()
+        if getattr(self, "selection_panel", None) is not None:
+            self.selection_panel.kill()
+        r = self.rect
+        m = self.manager
+        self.selection_panel = UIPanel(
+            pygame.Rect(r.x, r.bottom - SELECTION_HEIGHT, r.width, SELECTION_HEIGHT),
+            starting_height=5,
+            manager=m,
+        )
+        self.param_fields = {}
+        self.apply_button = None
+        row = Row(m, self.selection_panel, GAP, GAP)
+        network = self.network()
+        node = next((n for n in network.nodes if n.id in self.selected), None)
+        if self.selected_wire is not None and self.selected_wire < len(network.connections):
+            wire = network.connections[self.selected_wire]
+            self.describe = row.label(f"wire {wire.source} -> {wire.target}", 360)
+            for name, value in (("scale", wire.scale), ("offset", wire.offset)):
+                row.label(name, 44)
+                self.param_fields[name] = (row.entry(f"{value:g}", 70), None)
+        elif node is not None and len(self.selected) == 1:
+            node_type = self.world.evaluator.registry[node.type]
+            self.describe = row.label(
+                f"{node.id} ({node.type}): {node_type.description}", r.width - 2 * GAP
+            )
+            row = Row(m, self.selection_panel, GAP, 2 * GAP + ROW_HEIGHT)
+            params = node_type.parse(node.params).model_dump(mode="json")
+            bounds = _bounds(node_type.Params)
+            for name, value in list(params.items())[:MAX_PARAM_FIELDS]:
+                row.label(name, 8 * len(name) + 8)
+                entry = row.entry(_text(value), 90 if not isinstance(value, list) else 150)
+                slider = None
+                if name in bounds and isinstance(value, int | float):
+                    low, high = bounds[name]
+                    slider = UIHorizontalSlider(
+                        row.rect(80), float(value), (low, high), m, container=self.selection_panel
+                    )
+                self.param_fields[name] = (entry, slider)
+        else:
+            self.describe = row.label("Select a node or a wire to edit it", 360)
+            return
+        self.apply_button = row.button("Apply", 60, "Apply the values typed")
+
+    def say(self, text: str, refused: bool = False) -> None:
+        """Tell the player what happened; drawn across the top of the diagram (it may be long,
+        a path for example, so it is not squeezed into a widget)."""
+        self.message = Message(text, refused)
+
+    def close(self) -> None:
+        for widget in self.widgets:
+            widget.kill()
+        self.selection_panel.kill()
+        if self.graph is not None:
+            self.graph = None
+
+    # -- drawing ---------------------------------------------------------------------------
+
+    def area(self) -> pygame.Rect:
+        """Where the diagram is drawn: the overlay between the toolbar and the selection row."""
+        r = self.rect
+        return pygame.Rect(
+            r.x, r.y + TOOLBAR_HEIGHT, r.width, r.height - TOOLBAR_HEIGHT - SELECTION_HEIGHT
+        )
+
+    def to_screen(self, x: float, y: float) -> tuple[float, float]:
+        a = self.area()
+        return a.x + (x - self.pan[0]) * self.zoom, a.y + (y - self.pan[1]) * self.zoom
+
+    def to_editor(self, pixel: tuple[float, float]) -> tuple[float, float]:
+        a = self.area()
+        return self.pan[0] + (pixel[0] - a.x) / self.zoom, self.pan[1] + (
+            pixel[1] - a.y
+        ) / self.zoom
+
+    def draw(self, surface: pygame.Surface, seconds: float) -> None:
+        shade = pygame.Surface(self.rect.size, pygame.SRCALPHA)
+        shade.fill(SHADE)
+        surface.blit(shade, self.rect.topleft)
+        area = self.area()
+        surface.set_clip(area)
+        ports = self.ports()
+        network = self.network()
+        boxes = {b.name: b for b in diagram(ports, network)}
+        outputs, inputs, effector_inputs = self.signals()
+        self._draw_wires(surface, network, ports, boxes, outputs)
+        for box in boxes.values():
+            self._draw_box(surface, box, outputs, inputs, effector_inputs, ports)
+        if self.wiring_from is not None:
+            box, k = self.wiring_from
+            pygame.draw.line(surface, SELECTED, self.to_screen(*box.output_at(k)), self.pointer, 2)
+        self._draw_hover(surface, boxes, network, outputs, inputs, effector_inputs, ports)
+        if self.message.text:
+            colour = REFUSED if self.message.refused else NOTICE
+            surface.blit(
+                self.font.render(self.message.text, True, colour), (area.x + 8, area.y + 6)
+            )
+        node = self._single_node()
+        if node is not None:
+            self._draw_scope(surface, node, ports, outputs, seconds)
+            if node.type == "transfer":
+                self._transfer_graph(node, ports, outputs, inputs).draw(surface)
+            else:
+                self.graph = None
+        surface.set_clip(None)
+
+    def _draw_box(self, surface, box: Box, outputs, inputs, effector_inputs, ports) -> None:
+        x, y = self.to_screen(box.x, box.y)
+        rect = pygame.Rect(x, y, BOX_WIDTH * self.zoom, box.height * self.zoom)
+        pygame.draw.rect(surface, BOX_COLOURS[box.kind], rect, border_radius=4)
+        border = SELECTED if box.name in self.selected else (90, 95, 115)
+        pygame.draw.rect(surface, border, rect, 1, border_radius=4)
+        surface.blit(self.font.render(box.label, True, TEXT), (x + 4, y + 4))
+        for k, _ in enumerate(box.inputs):
+            pygame.draw.circle(surface, TEXT, self.to_screen(*box.input_at(k)), 4)
+        for k, _ in enumerate(box.outputs):
+            pygame.draw.circle(surface, TEXT, self.to_screen(*box.output_at(k)), 4)
+        del outputs, inputs, effector_inputs, ports
+
+    def _wire_ends(self, wire, boxes) -> tuple[tuple[float, float], tuple[float, float]] | None:
+        (sn, sp), (tn, tp) = split_port(wire.source), split_port(wire.target)
+        source, target = boxes.get(sn), boxes.get(tn)
+        if source is None or target is None:
+            return None
+        try:
+            k = source.outputs.index(sp or source.outputs[0])
+            j = target.inputs.index(tp or target.inputs[0])
+        except (ValueError, IndexError):
+            return None
+        return source.output_at(k), target.input_at(j)
+
+    def _wire_value(self, wire, boxes, outputs) -> float:
+        (sn, sp) = split_port(wire.source)
+        box = boxes.get(sn)
+        if box is None or not box.outputs:
+            return 0.0
+        k = box.outputs.index(sp or box.outputs[0])
+        return wire.scale * float(outputs[box.output_slots[k]]) + wire.offset
+
+    def _draw_wires(self, surface, network, ports, boxes, outputs) -> None:
+        for i, wire in enumerate(network.connections):
+            ends = self._wire_ends(wire, boxes)
+            if ends is None:
+                continue
+            value = self._wire_value(wire, boxes, outputs)
+            strength = min(abs(value), 1.0)
+            base = WIRE_POSITIVE if value >= 0 else WIRE_NEGATIVE
+            colour = tuple(int(c) for c in (np.array(WIRE_IDLE) * (1 - strength) + base * strength))
+            width = 1 + round((MAX_WIRE_WIDTH - 1) * min(abs(value) / 2.0, 1.0))
+            if i == self.selected_wire:
+                colour, width = SELECTED, width + 2
+            a, b = self.to_screen(*ends[0]), self.to_screen(*ends[1])
+            pygame.draw.line(surface, colour, a, b, width)
+
+    def _draw_hover(self, surface, boxes, network, outputs, inputs, effector_inputs, ports):
+        text = None
+        hit = self._port_at(self.pointer, boxes)
+        if hit is not None:
+            box, side, k = hit
+            if side == "out":
+                text = f"{box.reference(box.outputs[k])} = {outputs[box.output_slots[k]]:.3f}"
+            else:
+                slot = box.input_slots[k]
+                n = ports.node_input_count
+                value = inputs[slot] if slot < n else effector_inputs[slot - n]
+                text = f"{box.reference(box.inputs[k])} = {value:.3f}"
+        else:
+            wire = self._wire_at(self.pointer, network, boxes)
+            if wire is not None:
+                w = network.connections[wire]
+                text = f"{w.source} -> {w.target}: {self._wire_value(w, boxes, outputs):.3f}"
+        if text:
+            label = self.font.render(text, True, (255, 240, 160), (20, 20, 28))
+            surface.blit(label, (self.pointer[0] + 14, self.pointer[1] + 10))
+
+    def _single_node(self):
+        if len(self.selected) != 1:
+            return None
+        (name,) = self.selected
+        return next((n for n in self.network().nodes if n.id == name), None)
+
+    def _draw_scope(self, surface, node, ports, outputs, seconds) -> None:
+        slots = next((s for s in ports.nodes if s.node_id == node.id), None)
+        if slots is None or not slots.outputs:
+            return
+        self.trace.append(float(outputs[slots.output_start]))
+        a = self.area()
+        rect = pygame.Rect(a.x + GAP, a.bottom - SCOPE_SIZE[1] - GAP, *SCOPE_SIZE)
+        pygame.draw.rect(surface, (25, 28, 38), rect)
+        pygame.draw.rect(surface, (90, 95, 115), rect, 1)
+        values = np.array(self.trace)
+        low, high = min(values.min(), 0.0), max(values.max(), 1e-9)
+        xs = rect.x + np.linspace(0, rect.width, len(values))
+        ys = rect.bottom - (values - low) / (high - low) * rect.height
+        if len(values) > 1:
+            pygame.draw.lines(surface, (120, 220, 255), False, np.stack((xs, ys), 1).tolist(), 1)
+        caption = f"{node.id}.{slots.outputs[0]}  {values[-1]:.3f}  (last {SCOPE_SECONDS:g} s)"
+        surface.blit(self.font.render(caption, True, TEXT), (rect.x + 4, rect.y + 4))
+        del seconds
+
+    def _transfer_graph(self, node, ports, outputs, inputs) -> TransferGraph:
+        slots = next(s for s in ports.nodes if s.node_id == node.id)
+        a = self.area()
+        rect = pygame.Rect(a.right - 300 - GAP, a.bottom - 200 - GAP, 300, 200)
+        points = node.params.get("points", [[0, 0], [1, 1]])
+        if self.graph is None or self.graph.node_id != node.id:
+            self.graph = TransferGraph(node.id, rect, points)
+        self.graph.rect = rect
+        self.graph.points = (
+            [list(p) for p in points] if not self.graph.dragging else self.graph.points
+        )
+        self.graph.live = (float(inputs[slots.input_start]), float(outputs[slots.output_start]))
+        return self.graph
+
+    # -- picking ---------------------------------------------------------------------------
+
+    def _boxes(self) -> dict[str, Box]:
+        return {b.name: b for b in diagram(self.ports(), self.network())}
+
+    def _port_at(self, pixel, boxes):
+        for box in boxes.values():
+            for k in range(len(box.outputs)):
+                if (
+                    math.dist(self.to_screen(*box.output_at(k)), pixel)
+                    <= PORT_RADIUS * self.zoom + 2
+                ):
+                    return box, "out", k
+            for k in range(len(box.inputs)):
+                if (
+                    math.dist(self.to_screen(*box.input_at(k)), pixel)
+                    <= PORT_RADIUS * self.zoom + 2
+                ):
+                    return box, "in", k
+        return None
+
+    def _box_at(self, pixel, boxes) -> Box | None:
+        x, y = self.to_editor(pixel)
+        for box in reversed(list(boxes.values())):
+            if box.contains(x, y):
+                return box
+        return None
+
+    def _wire_at(self, pixel, network, boxes) -> int | None:
+        best, best_d = None, WIRE_PICK_PIXELS
+        for i, wire in enumerate(network.connections):
+            ends = self._wire_ends(wire, boxes)
+            if ends is None:
+                continue
+            d = _segment_distance(pixel, self.to_screen(*ends[0]), self.to_screen(*ends[1]))
+            if d < best_d:
+                best, best_d = i, d
+        return best
+
+    # -- input -----------------------------------------------------------------------------
+
+    def handle(self, event: pygame.event.Event) -> bool:
+        """Use an event; True when it was the editor's."""
+        if event.type == pygame_gui.UI_BUTTON_PRESSED:
+            return self._button(event.ui_element)
+        if event.type == pygame_gui.UI_HORIZONTAL_SLIDER_MOVED:
+            for entry, slider in self.param_fields.values():
+                if slider is event.ui_element:
+                    entry.set_text(f"{event.value:g}")
+                    return True
+        if event.type == pygame.KEYDOWN:
+            return self._key(event)
+        if event.type == pygame.MOUSEMOTION:
+            self.pointer = event.pos
+            return self._motion(event)
+        if event.type == pygame.MOUSEBUTTONDOWN and self.area().collidepoint(event.pos):
+            return self._press(event)
+        if event.type == pygame.MOUSEBUTTONUP:
+            return self._release(event)
+        if event.type == pygame.MOUSEWHEEL and self.area().collidepoint(pygame.mouse.get_pos()):
+            before = self.to_editor(pygame.mouse.get_pos())
+            self.zoom = float(np.clip(self.zoom * 1.15**event.y, 0.3, 3.0))
+            after = self.to_editor(pygame.mouse.get_pos())
+            self.pan = (self.pan[0] + before[0] - after[0], self.pan[1] + before[1] - after[1])
+            return True
+        return self.area().collidepoint(getattr(event, "pos", (-1, -1)))
+
+    def _button(self, element) -> bool:
+        if element in self.palette:
+            x, y = self.to_editor(self.area().center)
+            return self.apply(AddNode(self.palette[element], at=(x - BOX_WIDTH / 2, y)))
+        if element is self.scope_button:
+            self.scope = "blueprint" if self.scope == "vehicle" else "vehicle"
+            self.scope_button.set_text(
+                "Edits: whole blueprint" if self.scope == "blueprint" else "Edits: this vehicle"
+            )
+            return True
+        if element is self.fork:
+            SetNetwork(self.vehicle, self.network().model_copy(), "vehicle").apply(self.world)
+            self.say("This vehicle now has a network of its own")
+            self.on_edit()
+            return True
+        if element is self.undo_button:
+            self.undo()
+            return True
+        if element is self.redo_button:
+            self.redo()
+            return True
+        if element is self.save_button:
+            self._save()
+            return True
+        if element is self.load_button:
+            self._load()
+            return True
+        if element is self.apply_button and element is not None:
+            self._apply_fields()
+            return True
+        if element is self.close_button:
+            self.wants_close = True
+            return True
+        return False
+
+    def undo(self) -> None:
+        if self.history.undo(self.world):
+            self.say("Undone")
+            self.on_edit()
+            self._build_selection()
+
+    def redo(self) -> None:
+        if self.history.redo(self.world):
+            self.say("Redone")
+            self.on_edit()
+            self._build_selection()
+
+    def _key(self, event) -> bool:
+        ctrl = event.mod & pygame.KMOD_CTRL
+        shift = event.mod & pygame.KMOD_SHIFT
+        if ctrl and event.key == pygame.K_z:
+            self.redo() if shift else self.undo()
+            return True
+        if ctrl and event.key == pygame.K_y:
+            self.redo()
+            return True
+        if ctrl and event.key == pygame.K_c and self.selected:
+            self.clipboard = copy_nodes(self.network(), sorted(self.selected))
+            self.say(f"Copied {len(self.clipboard.nodes)} node(s)")
+            return True
+        if ctrl and event.key == pygame.K_v and self.clipboard is not None:
+            self.apply(self.clipboard)
+            return True
+        if event.key == pygame.K_DELETE:
+            if self.selected_wire is not None:
+                index, self.selected_wire = self.selected_wire, None
+                self.apply(Disconnect(index))
+            elif self.graph is not None and self.graph.selected is not None:
+                self._graph_edit(self.graph.remove_selected())
+            else:
+                for name in sorted(self.selected):
+                    if any(n.id == name for n in self.network().nodes):
+                        self.apply(RemoveNode(name))
+                self.selected = set()
+                self._build_selection()
+            return True
+        return False
+
+    def _press(self, event) -> bool:
+        if self.graph is not None and self.graph.rect.collidepoint(event.pos):
+            self._graph_edit(self.graph.press(event.pos, event.button))
+            return True
+        if event.button in (2, 3):
+            self.panning = True
+            return True
+        if event.button != 1:
+            return True
+        boxes = self._boxes()
+        hit = self._port_at(event.pos, boxes)
+        if hit is not None and hit[1] == "out":
+            self.wiring_from = (hit[0], hit[2])
+            return True
+        box = self._box_at(event.pos, boxes)
+        if box is not None:
+            if event.mod & pygame.KMOD_SHIFT if hasattr(event, "mod") else False:
+                self.selected ^= {box.name}
+            else:
+                self.selected = {box.name}
+            self.selected_wire = None
+            self.dragging = (box.name, self.to_editor(event.pos), (box.x, box.y))
+            self._build_selection()
+            return True
+        self.selected_wire = self._wire_at(event.pos, self.network(), boxes)
+        self.selected = set()
+        self._build_selection()
+        return True
+
+    def _motion(self, event) -> bool:
+        if self.graph is not None and self.graph.dragging is not None:
+            self.graph.drag(event.pos)
+            return True
+        if self.panning:
+            self.pan = (
+                self.pan[0] - event.rel[0] / self.zoom,
+                self.pan[1] - event.rel[1] / self.zoom,
+            )
+            return True
+        return self.dragging is not None or self.wiring_from is not None
+
+    def _release(self, event) -> bool:
+        if self.graph is not None and self.graph.dragging is not None:
+            self._graph_edit(self.graph.release())
+            return True
+        self.panning = False
+        if self.wiring_from is not None:
+            source, k = self.wiring_from
+            self.wiring_from = None
+            hit = self._port_at(event.pos, self._boxes())
+            if hit is None:
+                box = self._box_at(event.pos, self._boxes())
+                if box is not None and box.kind == "sensor":
+                    self.say(
+                        f"Refused: {box.name!r} is a sensor; sensors have no inputs", refused=True
+                    )
+                return True
+            target, side, j = hit
+            if side != "in":
+                self.say(
+                    f"Refused: {target.reference(target.outputs[j])} is an output;"
+                    " wire an output to an input",
+                    refused=True,
+                )
+                return True
+            self.apply(
+                Connect(source.reference(source.outputs[k]), target.reference(target.inputs[j]))
+            )
+            return True
+        if self.dragging is not None:
+            name, start, origin = self.dragging
+            self.dragging = None
+            end = self.to_editor(event.pos)
+            if math.dist(start, end) > 2:
+                at = (origin[0] + end[0] - start[0], origin[1] + end[1] - start[1])
+                self.apply(MoveIcon(name, at))
+            return True
+        return False
+
+    def _graph_edit(self, points: list[list[float]] | None) -> None:
+        node = self._single_node()
+        if points is not None and node is not None:
+            self.apply(SetParams(node.id, {"points": points}))
+
+    def _apply_fields(self) -> None:
+        network = self.network()
+        try:
+            values = {}
+            for name, (entry, _) in self.param_fields.items():
+                values[name] = _typed(entry.get_text())
+        except ValueError as exc:
+            self.say(f"Refused: {exc}", refused=True)
+            return
+        if self.selected_wire is not None:
+            scale, offset = values.get("scale"), values.get("offset")
+            if not isinstance(scale, int | float) or not isinstance(offset, int | float):
+                self.say("Refused: scale and offset are numbers", refused=True)
+                return
+            self.apply(SetWire(self.selected_wire, scale, offset))
+            return
+        node = self._single_node()
+        if node is not None:
+            current = self.world.evaluator.registry[node.type].parse(node.params)
+            changed = {
+                k: v
+                for k, v in values.items()
+                if _text(current.model_dump(mode="json").get(k)) != _text(v)
+            }
+            if changed:
+                self.apply(SetParams(node.id, changed))
+        del network
+
+    def _save(self) -> None:
+        path = self.path.get_text().strip()
+        try:
+            save_network(self.network(), path)
+        except OSError as exc:
+            self.say(f"Refused: cannot save {path}: {exc.strerror}", refused=True)
+            return
+        self.say(f"Saved {path}")
+
+    def _load(self) -> None:
+        path = self.path.get_text().strip()
+        obj = self.world.by_name[self.vehicle]
+        try:
+            network = load_network(
+                path,
+                [s.name for s in obj.sensors],
+                [e.name for e in obj.effectors],
+                self.world.evaluator.registry,
+            )
+        except InputError as exc:
+            self.say(f"Refused: {exc.first_line}", refused=True)
+            return
+        before = self.network()
+        SetNetwork(self.vehicle, network, self.scope).apply(self.world)
+        self.history.done.append(
+            (EditNetwork(self.vehicle, Paste((), ()), self.scope), before, network)
+        )
+        self.history.undone.clear()
+        self.on_edit()
+        self.say(f"Loaded {path}")
+
+
+def _segment_distance(p, a, b) -> float:
+    ax, ay = a
+    bx, by = b
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / length2))
+    return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
+
+
+def _bounds(params_model) -> dict[str, tuple[float, float]]:
+    """Parameters with both a lower and an upper bound in their schema."""
+    bounds = {}
+    for name, info in params_model.model_json_schema().get("properties", {}).items():
+        low = info.get("minimum", info.get("exclusiveMinimum"))
+        high = info.get("maximum", info.get("exclusiveMaximum"))
+        if low is not None and high is not None:
+            bounds[name] = (float(low), float(high))
+    return bounds
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(_text(v) for v in value) + "]"
+    if isinstance(value, float):
+        return f"{value:g}"
+    if value is None:
+        return ""
+    return str(value)
+
+
+def _typed(text: str) -> Any:
+    """A parameter typed by the player: a number, true/false, a list in brackets, or text."""
+    text = text.strip()
+    if text.startswith("["):
+        try:
+            return json.loads(text)
+        except json.JSONDecodeError:
+            raise ValueError(f"{text!r} is not a list like [[0, 0], [1, 1]]") from None
+    if text.lower() in ("true", "false"):
+        return text.lower() == "true"
+    try:
+        number = parse_number(text)
+    except ValueError:
+        if not text:
+            raise ValueError("a value is needed") from None
+        return text
+    return int(number) if float(number).is_integer() and "." not in text else number

@@ -1,0 +1,131 @@
+"""The transfer-function editor (paper Figure 1): the function's points on a cartesian grid.
+
+Click empty space to add a point, drag a point to move it, right-click (or select and press
+Delete) to remove it; a dot shows the node's current input and output on the curve. Points keep
+increasing x: a point dragged past a neighbour stops just short of it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pygame
+
+GRID = (45, 48, 60)
+AXES = (100, 104, 120)
+CURVE = (240, 200, 80)
+POINT = (255, 255, 255)
+LIVE = (120, 220, 255)
+PICK_PIXELS = 8.0  # how close a click must be to a point
+MIN_GAP = 1e-3  # smallest x step between neighbouring points
+MARGIN = 0.25  # of the points' span added round the view
+
+
+class TransferGraph:
+    """The points of one transfer node, drawn in a screen rectangle.
+
+    Edits are reported as the new list of points (``press``/``release``/``remove_selected``
+    return it, or None when nothing changed); the caller turns it into a SetParams edit.
+    """
+
+    def __init__(self, node_id: str, rect: pygame.Rect, points: list) -> None:
+        self.node_id = node_id
+        self.rect = pygame.Rect(rect)
+        self.points = [list(map(float, p)) for p in points]
+        self.live: tuple[float, float] = (0.0, 0.0)
+        self.dragging: int | None = None
+        self.selected: int | None = None
+        self._view = self._fit()
+
+    def _fit(self) -> tuple[float, float, float, float]:
+        xs = [p[0] for p in self.points] + [0.0, 1.0]
+        ys = [p[1] for p in self.points] + [0.0, 1.0]
+        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+        dx, dy = (x1 - x0) * MARGIN or 1.0, (y1 - y0) * MARGIN or 1.0
+        return x0 - dx, x1 + dx, y0 - dy, y1 + dy
+
+    def to_screen(self, x: float, y: float) -> tuple[float, float]:
+        x0, x1, y0, y1 = self._view
+        r = self.rect
+        return (r.x + (x - x0) / (x1 - x0) * r.width, r.bottom - (y - y0) / (y1 - y0) * r.height)
+
+    def to_graph(self, pixel) -> tuple[float, float]:
+        x0, x1, y0, y1 = self._view
+        r = self.rect
+        return (
+            x0 + (pixel[0] - r.x) / r.width * (x1 - x0),
+            y0 + (r.bottom - pixel[1]) / r.height * (y1 - y0),
+        )
+
+    def _nearest(self, pixel) -> int | None:
+        best, best_d = None, PICK_PIXELS
+        for i, (x, y) in enumerate(self.points):
+            d = math.dist(self.to_screen(x, y), pixel)
+            if d < best_d:
+                best, best_d = i, d
+        return best
+
+    def press(self, pixel, button: int) -> list | None:
+        hit = self._nearest(pixel)
+        if button == 3:
+            if hit is not None and len(self.points) > 1:
+                del self.points[hit]
+                self.selected = None
+                return self.points
+            return None
+        if hit is not None:
+            self.dragging = self.selected = hit
+            return None
+        x, y = self.to_graph(pixel)
+        if any(abs(x - p[0]) < MIN_GAP for p in self.points):
+            return None
+        self.points.append([x, y])
+        self.points.sort(key=lambda p: p[0])
+        self.selected = next(i for i, p in enumerate(self.points) if p == [x, y])
+        return self.points
+
+    def drag(self, pixel) -> None:
+        i = self.dragging
+        x, y = self.to_graph(pixel)
+        low = self.points[i - 1][0] + MIN_GAP if i > 0 else -math.inf
+        high = self.points[i + 1][0] - MIN_GAP if i + 1 < len(self.points) else math.inf
+        self.points[i] = [min(max(x, low), high), y]
+
+    def release(self) -> list | None:
+        self.dragging = None
+        self._view = self._fit()
+        return self.points
+
+    def remove_selected(self) -> list | None:
+        if self.selected is None or len(self.points) <= 1:
+            return None
+        del self.points[self.selected]
+        self.selected = None
+        return self.points
+
+    def draw(self, surface: pygame.Surface) -> None:
+        r = self.rect
+        pygame.draw.rect(surface, (22, 24, 32), r)
+        x0, x1, y0, y1 = self._view
+        for gx in range(math.floor(x0), math.ceil(x1) + 1):
+            a = self.to_screen(gx, y0)
+            pygame.draw.line(surface, GRID, (a[0], r.top), (a[0], r.bottom))
+        for gy in range(math.floor(y0), math.ceil(y1) + 1):
+            a = self.to_screen(x0, gy)
+            pygame.draw.line(surface, GRID, (r.left, a[1]), (r.right, a[1]))
+        ox, oy = self.to_screen(0, 0)
+        pygame.draw.line(surface, AXES, (ox, r.top), (ox, r.bottom))
+        pygame.draw.line(surface, AXES, (r.left, oy), (r.right, oy))
+        first, last = self.points[0], self.points[-1]
+        line = [
+            self.to_screen(x0, first[1]),
+            *(self.to_screen(*p) for p in self.points),
+            self.to_screen(x1, last[1]),
+        ]
+        pygame.draw.lines(surface, CURVE, False, line, 2)
+        for i, p in enumerate(self.points):
+            pygame.draw.circle(surface, POINT, self.to_screen(*p), 5 if i == self.selected else 4)
+        lx, ly = self.live
+        if x0 <= lx <= x1 and y0 <= ly <= y1:
+            pygame.draw.circle(surface, LIVE, self.to_screen(lx, ly), 5)
+        pygame.draw.rect(surface, AXES, r, 1)
