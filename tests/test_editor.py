@@ -223,3 +223,26 @@ def test_a_corrupt_autosave_is_reported_and_set_aside(app, tmp_path):
     assert screen.restore_dialog is None
     assert "set aside" in screen.control.message.text
     assert not path.exists() and path.with_name(path.name + ".corrupt").exists()
+
+
+def test_the_diagram_and_the_transfer_graph_zoom_and_pan(app):
+    screen, editor = open_editor(app)
+    camera = screen.camera.centre
+    key(app, pygame.K_RIGHT)
+    assert editor.pan[0] > -40 and screen.camera.centre == camera  # the diagram, not the world
+    click(app, centre(editor, "left_wire"))
+    frame(app)
+    graph = editor.graph
+    before = graph.to_graph(graph.rect.center)
+    span = graph._view[1] - graph._view[0]
+    pygame.mouse.set_pos(graph.rect.center)
+    frame(
+        app,
+        pygame.event.Event(
+            pygame.MOUSEWHEEL, x=0, y=2, precise_x=0.0, precise_y=2.0, flipped=False
+        ),
+    )
+    assert graph._view[1] - graph._view[0] < span
+    assert graph.to_graph(graph.rect.center) == pytest.approx(before)
+    drag(app, graph.rect.center, (graph.rect.centerx + 30, graph.rect.centery), button=2)
+    assert graph.to_graph(graph.rect.center)[0] < before[0]

@@ -14,7 +14,7 @@ from vehicles.network.ports import PortMap
 BOX_WIDTH = 130.0  # editor units
 PORT_SPACING = 18.0  # editor units between ports
 HEADER = 22.0  # editor units of a box above its first port
-COLUMN_GAP = 260.0  # editor units between the sensor column, the nodes and the effectors
+COLUMN_GAP = 220.0  # editor units from one column of boxes to the next
 ROW_GAP = 24.0  # editor units between boxes in a column
 PORT_RADIUS = 6.0  # editor units: how close a click must be to a port
 
@@ -51,19 +51,53 @@ class Box:
         return self.name if not port else f"{self.name}.{port}"
 
 
+def depths(ports: PortMap) -> dict[str, int]:
+    """Each node's column: 1 plus the deepest node feeding it (sensors are column 0); a
+    cycle is cut where it closes."""
+    owner = {}
+    for slots in ports.nodes:
+        for k in range(len(slots.outputs)):
+            owner[slots.output_start + k] = slots.node_id
+    feeders: dict[str, set[str]] = {s.node_id: set() for s in ports.nodes}
+    for source, target, _, _ in ports.wires:
+        for slots in ports.nodes:
+            feeds = slots.input_start <= target < slots.input_start + len(slots.inputs)
+            if feeds and source in owner:
+                feeders[slots.node_id].add(owner[source])
+    depth: dict[str, int] = {}
+
+    def column(node: str, seen: frozenset[str]) -> int:
+        if node in depth:
+            return depth[node]
+        if node in seen:
+            return 0
+        value = 1 + max((column(f, seen | {node}) for f in feeders[node]), default=0)
+        depth[node] = value
+        return value
+
+    for node in feeders:
+        column(node, frozenset())
+    return depth
+
+
 def diagram(ports: PortMap, network) -> list[Box]:
-    """Boxes for every sensor, node and effector of a wired network."""
+    """Boxes for every sensor, node and effector of a wired network: sensors in the first
+    column, each node one column after the deepest node feeding it, effectors last."""
     boxes: list[Box] = []
+    columns = depths(ports)
+    last = max(columns.values(), default=0) + 1
     y = 0.0
     for k, name in enumerate(ports.sensors):
         x, y0 = network.layout.get(name, (0.0, y))
         box = Box(name, "sensor", name, x, y0, (), ("",), (), (k,))
         boxes.append(box)
         y += box.height + ROW_GAP
-    y = 0.0
+    heights: dict[int, float] = {}
     for slots in ports.nodes:
         node = network.node(slots.node_id)
-        x, y0 = node.at if node.at is not None else (COLUMN_GAP, y)
+        col = columns.get(slots.node_id, 1)
+        y = heights.get(col, 0.0)
+        x, y0 = node.at if node.at is not None else (COLUMN_GAP * col, y)
         box = Box(
             slots.node_id,
             "node",
@@ -76,10 +110,10 @@ def diagram(ports: PortMap, network) -> list[Box]:
             tuple(range(slots.output_start, slots.output_start + len(slots.outputs))),
         )
         boxes.append(box)
-        y += box.height + ROW_GAP
+        heights[col] = y + box.height + ROW_GAP
     y = 0.0
     for k, name in enumerate(ports.effectors):
-        x, y0 = network.layout.get(name, (2 * COLUMN_GAP, y))
+        x, y0 = network.layout.get(name, (last * COLUMN_GAP, y))
         box = Box(name, "effector", name, x, y0, ("",), (), (ports.node_input_count + k,), ())
         boxes.append(box)
         y += box.height + ROW_GAP

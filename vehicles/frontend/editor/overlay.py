@@ -54,6 +54,7 @@ if TYPE_CHECKING:
 
 SHADE = (12, 14, 20, 225)  # the overlay's background over the world
 NOTICE = (240, 192, 64)
+PORT_TEXT = (160, 165, 185)
 REFUSED = (255, 128, 128)
 BOX_COLOURS = {"sensor": (40, 70, 90), "node": (55, 55, 75), "effector": (90, 60, 40)}
 SELECTED = (255, 255, 255)
@@ -66,8 +67,14 @@ MAX_WIRE_WIDTH = 6  # pixels, for a strong signal
 SCOPE_SECONDS = 5.0  # of history in the scope
 SCOPE_SIZE = (260, 110)  # pixels
 TOOLBAR_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP  # pixels
-SELECTION_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP  # pixels
+SELECTION_HEIGHT = 3 * ROW_HEIGHT + 4 * GAP  # pixels: a description row, two rows of fields
 MAX_PARAM_FIELDS = 6  # parameters shown in the selection row
+ARROW_PAN = {  # pixels the diagram scrolls per arrow key press
+    pygame.K_LEFT: (-40, 0),
+    pygame.K_RIGHT: (40, 0),
+    pygame.K_UP: (0, -40),
+    pygame.K_DOWN: (0, 40),
+}
 
 
 @dataclass(frozen=True)
@@ -115,10 +122,12 @@ class NetworkEditor:
         self.pointer = (0, 0)
         self.trace: deque[float] = deque(maxlen=int(SCOPE_SECONDS * 60))
         self.font = pygame.font.Font(None, 18)
+        self.small = pygame.font.Font(None, 15)
         self.graph: TransferGraph | None = None
         self.widgets: list[Any] = []
         self.param_fields: dict[str, tuple[UITextEntryLine, UIHorizontalSlider | None]] = {}
         self.wants_close = False
+        self.graph_panning = False
         self._build_toolbar()
         self._build_selection()
 
@@ -212,21 +221,30 @@ class NetworkEditor:
         elif node is not None and len(self.selected) == 1:
             node_type = self.world.evaluator.registry[node.type]
             self.describe = row.label(
-                f"{node.id} ({node.type}): {node_type.description}", r.width - 2 * GAP
+                f"{node.id} ({node.type}): {node_type.description}", r.width - 2 * GAP - 70
             )
-            row = Row(m, self.selection_panel, GAP, 2 * GAP + ROW_HEIGHT)
+            self.apply_button = row.button("Apply", 60, "Apply the values typed")
             params = node_type.parse(node.params).model_dump(mode="json")
             bounds = _bounds(node_type.Params)
+            line = 1
+            row = Row(m, self.selection_panel, GAP, GAP + line * (GAP + ROW_HEIGHT))
             for name, value in list(params.items())[:MAX_PARAM_FIELDS]:
+                wide = isinstance(value, list)
+                slider_wanted = name in bounds and isinstance(value, int | float)
+                needed = 8 * len(name) + 8 + (150 if wide else 80) + (86 if slider_wanted else 0)
+                if row.x + needed > r.width - GAP and line < 2:
+                    line += 1
+                    row = Row(m, self.selection_panel, GAP, GAP + line * (GAP + ROW_HEIGHT))
                 row.label(name, 8 * len(name) + 8)
-                entry = row.entry(_text(value), 90 if not isinstance(value, list) else 150)
+                entry = row.entry(_text(value), 150 if wide else 80)
                 slider = None
-                if name in bounds and isinstance(value, int | float):
+                if slider_wanted:
                     low, high = bounds[name]
                     slider = UIHorizontalSlider(
                         row.rect(80), float(value), (low, high), m, container=self.selection_panel
                     )
                 self.param_fields[name] = (entry, slider)
+            return
         else:
             self.describe = row.label("Select a node or a wire to edit it", 360)
             return
@@ -301,10 +319,17 @@ class NetworkEditor:
         border = SELECTED if box.name in self.selected else (90, 95, 115)
         pygame.draw.rect(surface, border, rect, 1, border_radius=4)
         surface.blit(self.font.render(box.label, True, TEXT), (x + 4, y + 4))
-        for k, _ in enumerate(box.inputs):
-            pygame.draw.circle(surface, TEXT, self.to_screen(*box.input_at(k)), 4)
-        for k, _ in enumerate(box.outputs):
-            pygame.draw.circle(surface, TEXT, self.to_screen(*box.output_at(k)), 4)
+        for k, name in enumerate(box.inputs):
+            px, py = self.to_screen(*box.input_at(k))
+            pygame.draw.circle(surface, TEXT, (px, py), 4)
+            if name:
+                surface.blit(self.small.render(name, True, PORT_TEXT), (px + 7, py - 6))
+        for k, name in enumerate(box.outputs):
+            px, py = self.to_screen(*box.output_at(k))
+            pygame.draw.circle(surface, TEXT, (px, py), 4)
+            if name:
+                label = self.small.render(name, True, PORT_TEXT)
+                surface.blit(label, (px - 7 - label.get_width(), py - 6))
         del outputs, inputs, effector_inputs, ports
 
     def _wire_ends(self, wire, boxes) -> tuple[tuple[float, float], tuple[float, float]] | None:
@@ -461,6 +486,13 @@ class NetworkEditor:
             return self._press(event)
         if event.type == pygame.MOUSEBUTTONUP:
             return self._release(event)
+        if (
+            event.type == pygame.MOUSEWHEEL
+            and self.graph is not None
+            and (self.graph.rect.collidepoint(pygame.mouse.get_pos()))
+        ):
+            self.graph.zoom(pygame.mouse.get_pos(), event.y)
+            return True
         if event.type == pygame.MOUSEWHEEL and self.area().collidepoint(pygame.mouse.get_pos()):
             before = self.to_editor(pygame.mouse.get_pos())
             self.zoom = float(np.clip(self.zoom * 1.15**event.y, 0.3, 3.0))
@@ -532,6 +564,10 @@ class NetworkEditor:
         if ctrl and event.key == pygame.K_v and self.clipboard is not None:
             self.apply(self.clipboard)
             return True
+        if event.key in ARROW_PAN:
+            dx, dy = ARROW_PAN[event.key]
+            self.pan = (self.pan[0] + dx / self.zoom, self.pan[1] + dy / self.zoom)
+            return True
         if event.key == pygame.K_DELETE:
             if self.selected_wire is not None:
                 index, self.selected_wire = self.selected_wire, None
@@ -549,7 +585,10 @@ class NetworkEditor:
 
     def _press(self, event) -> bool:
         if self.graph is not None and self.graph.rect.collidepoint(event.pos):
-            self._graph_edit(self.graph.press(event.pos, event.button))
+            if event.button == 2:
+                self.graph_panning = True
+            else:
+                self._graph_edit(self.graph.press(event.pos, event.button))
             return True
         if event.button in (2, 3):
             self.panning = True
@@ -577,6 +616,9 @@ class NetworkEditor:
         return True
 
     def _motion(self, event) -> bool:
+        if self.graph is not None and self.graph_panning:
+            self.graph.pan(*event.rel)
+            return True
         if self.graph is not None and self.graph.dragging is not None:
             self.graph.drag(event.pos)
             return True
@@ -589,6 +631,7 @@ class NetworkEditor:
         return self.dragging is not None or self.wiring_from is not None
 
     def _release(self, event) -> bool:
+        self.graph_panning = False
         if self.graph is not None and self.graph.dragging is not None:
             self._graph_edit(self.graph.release())
             return True

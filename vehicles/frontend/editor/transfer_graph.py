@@ -1,7 +1,8 @@
 """The transfer-function editor (paper Figure 1): the function's points on a cartesian grid.
 
 Click empty space to add a point, drag a point to move it, right-click (or select and press
-Delete) to remove it; a dot shows the node's current input and output on the curve. Points keep
+Delete) to remove it; the wheel zooms and a middle-button drag pans; a dot shows the node's
+current input and output on the curve. Points keep
 increasing x: a point dragged past a neighbour stops just short of it.
 """
 
@@ -19,6 +20,7 @@ LIVE = (120, 220, 255)
 PICK_PIXELS = 8.0  # how close a click must be to a point
 MIN_GAP = 1e-3  # smallest x step between neighbouring points
 MARGIN = 0.25  # of the points' span added round the view
+ZOOM_STEP = 1.2  # one wheel notch
 
 
 class TransferGraph:
@@ -91,9 +93,27 @@ class TransferGraph:
         high = self.points[i + 1][0] - MIN_GAP if i + 1 < len(self.points) else math.inf
         self.points[i] = [min(max(x, low), high), y]
 
+    def zoom(self, pixel, notches: float) -> None:
+        """Zoom the view about a pixel (the wheel), keeping the point under it in place."""
+        gx, gy = self.to_graph(pixel)
+        x0, x1, y0, y1 = self._view
+        factor = ZOOM_STEP**-notches
+        self._view = (
+            gx + (x0 - gx) * factor,
+            gx + (x1 - gx) * factor,
+            gy + (y0 - gy) * factor,
+            gy + (y1 - gy) * factor,
+        )
+
+    def pan(self, dx: float, dy: float) -> None:
+        """Move the view by a drag of (dx, dy) pixels."""
+        x0, x1, y0, y1 = self._view
+        sx = (x1 - x0) / self.rect.width
+        sy = (y1 - y0) / self.rect.height
+        self._view = (x0 - dx * sx, x1 - dx * sx, y0 + dy * sy, y1 + dy * sy)
+
     def release(self) -> list | None:
         self.dragging = None
-        self._view = self._fit()
         return self.points
 
     def remove_selected(self) -> list | None:
