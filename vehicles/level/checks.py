@@ -103,12 +103,12 @@ def _check_blueprints(
             blueprint.network, sensors, effectors, registry, (*path, "network"), pairs
         )
     for i, vehicle in enumerate(level.vehicles):
-        blueprint = level.blueprints.get(vehicle.blueprint)
-        if vehicle.network is not None and blueprint is not None:
+        own = level.blueprints.get(vehicle.blueprint)
+        if vehicle.network is not None and own is not None:
             problems += check_network(
                 vehicle.network,
-                [s.name for s in blueprint.sensors],
-                [e.name for e in blueprint.effectors],
+                [s.name for s in own.sensors],
+                [e.name for e in own.effectors],
                 registry,
                 ("vehicles", i, "network"),
                 pairs,

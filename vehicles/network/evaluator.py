@@ -210,6 +210,7 @@ class Evaluator:
         synchronous pulses reach the same fixed point), at one node evaluation per node."""
         net = group.compiled
         outputs, directions, inputs = group.outputs, group.directions, group.inputs
+        assert net.order is not None  # only called for networks without cycles
         for k in net.order:
             node = net.nodes[k]
             node_type = node.slots.node_type

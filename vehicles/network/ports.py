@@ -155,27 +155,27 @@ class PortMap:
     def _output_slot(self, reference: str, path: tuple[PathPart, ...]) -> int | None:
         name, port = split_port(reference)
         if name in self.effectors:
-            return self._refuse(path, f"{reference!r} is an effector; effectors have no outputs")
+            return self._refused(path, f"{reference!r} is an effector; effectors have no outputs")
         if name in self.sensors:
             if port is not None:
-                return self._refuse(path, f"sensor {name!r} has one output; write just {name!r}")
+                return self._refused(path, f"sensor {name!r} has one output; write just {name!r}")
             return self.sensors.index(name)
         slots = self._by_node.get(name)
         if slots is None:
-            return self._refuse(path, f"no sensor or node named {name!r}")
+            return self._refused(path, f"no sensor or node named {name!r}")
         return self._port(slots, slots.outputs, slots.output_start, port, "output", path)
 
     def _input_slot(self, reference: str, path: tuple[PathPart, ...]) -> int | None:
         name, port = split_port(reference)
         if name in self.sensors:
-            return self._refuse(path, f"{reference!r} is a sensor; sensors have no inputs")
+            return self._refused(path, f"{reference!r} is a sensor; sensors have no inputs")
         if name in self.effectors:
             if port is not None:
-                return self._refuse(path, f"effector {name!r} has one input; write just {name!r}")
+                return self._refused(path, f"effector {name!r} has one input; write just {name!r}")
             return self.node_input_count + self.effectors.index(name)
         slots = self._by_node.get(name)
         if slots is None:
-            return self._refuse(path, f"no node or effector named {name!r}")
+            return self._refused(path, f"no node or effector named {name!r}")
         return self._port(slots, slots.inputs, slots.input_start, port, "input", path)
 
     def _port(
@@ -191,16 +191,17 @@ class PortMap:
             if len(ports) == 1:
                 return start
             listed = ", ".join(ports) or "none"
-            return self._refuse(
+            return self._refused(
                 path, f"node {slots.node_id!r} has several {side}s ({listed}); name one"
             )
         if port not in ports:
             listed = ", ".join(ports) or "none"
-            return self._refuse(
+            return self._refused(
                 path, f"node {slots.node_id!r} has no {side} {port!r}; its {side}s: {listed}"
             )
         return start + ports.index(port)
 
-    def _refuse(self, path: tuple[PathPart, ...], message: str) -> None:
+    def _refused(self, path: tuple[PathPart, ...], message: str) -> int | None:
+        """Record a problem; a slot lookup that hit it finds no slot (None)."""
         self.problems.append(Problem(path, message))
         return None

@@ -195,7 +195,7 @@ class Registry(Mapping[str, NodeType]):
     def __getitem__(self, name: str) -> NodeType:
         return self._types[name]
 
-    def __iter__(self):  # type: ignore[override]
+    def __iter__(self):
         return iter(self._types)
 
     def __len__(self) -> int:

@@ -60,11 +60,12 @@ class SensorBank:
         self.kind = np.array([KINDS[s.kind] for s in specs], dtype=np.int8)
         self.average = np.array([s.mode == "average" for s in specs], dtype=bool)
         self.empty_value = np.where(self.kind == DISTANCE, self.range_max * self.scale_max, 0.0)
-        self.channels: dict[QualityFilter | None, np.ndarray] = {}
+        members: dict[QualityFilter | None, list[int]] = {}
         for i, spec in enumerate(specs):
-            key = spec.filter if spec.kind == "quality" else None
-            self.channels.setdefault(key, []).append(i)  # type: ignore[arg-type]
-        self.channels = {k: np.array(v, dtype=np.intp) for k, v in self.channels.items()}
+            members.setdefault(spec.filter if spec.kind == "quality" else None, []).append(i)
+        self.channels: dict[QualityFilter | None, np.ndarray] = {
+            k: np.array(v, dtype=np.intp) for k, v in members.items()
+        }
         fixed = np.flatnonzero(~shapes.moving & (shapes.kind != WALL))
         self._fixed_trees = {
             key: _Candidates(shapes, fixed[shapes.match(key, fixed) > 0]) for key in self.channels

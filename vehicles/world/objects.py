@@ -14,13 +14,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import pymunk
 
 from vehicles.level.schema import (
     EffectorSpec,
     LevelSpec,
+    ObstacleSpec,
+    RegionSpec,
     SensorSpec,
     ShapeSpec,
     WorldSpec,
@@ -90,7 +92,7 @@ def moment_for(spec: ShapeSpec, mass: float) -> float:
     return pymunk.moment_for_poly(mass, list(spec.vertices()))
 
 
-def _add_fixed(space: pymunk.Space, spec) -> pymunk.Shape:
+def _add_fixed(space: pymunk.Space, spec: ObstacleSpec | RegionSpec) -> pymunk.Shape:
     """A static body and shape for an obstacle or region, added to the space."""
     body = pymunk.Body(body_type=pymunk.Body.STATIC)
     body.position = spec.position
@@ -100,7 +102,7 @@ def _add_fixed(space: pymunk.Space, spec) -> pymunk.Shape:
     return shape
 
 
-def _fixed_object(spec, role: Role, shape: pymunk.Shape) -> WorldObject:
+def _fixed_object(spec: ObstacleSpec | RegionSpec, role: Role, shape: pymunk.Shape) -> WorldObject:
     return WorldObject(
         spec.name,
         role,
@@ -128,7 +130,7 @@ def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
         (width / 2, height + t / 2, width + 2 * t, t),
     )
     for name, (x, y, w, h) in zip(WALL_NAMES, wall_boxes, strict=True):
-        shape = pymunk.Poly(
+        wall = pymunk.Poly(
             space.static_body,
             [
                 (x - w / 2, y - h / 2),
@@ -137,22 +139,24 @@ def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
                 (x - w / 2, y + h / 2),
             ],
         )
-        shape.elasticity = contact_elasticity(world, None, None)
-        shape.friction = friction
-        space.add(shape)
+        wall.elasticity = contact_elasticity(world, None, None)
+        wall.friction = friction
+        space.add(wall)
         objects.append(
-            WorldObject(name, "wall", None, world.wall_colour, {"wall": 1.0}, pm_shape=shape)
+            WorldObject(name, "wall", None, world.wall_colour, {"wall": 1.0}, pm_shape=wall)
         )
-    for spec in level.obstacles:
-        shape = _add_fixed(space, spec)
-        shape.elasticity = contact_elasticity(world, spec.collision, spec.restitution)
-        shape.friction = friction
-        objects.append(_fixed_object(spec, "obstacle", shape))
-    for spec in level.regions:
-        shape = _add_fixed(space, spec)
-        shape.sensor = True  # passed through, seen only by quality sensors
-        objects.append(_fixed_object(spec, "region", shape))
-    movers = [(p, p, "prop", None, (), p.colour, p.network) for p in level.props] + [
+    for obstacle in level.obstacles:
+        solid = _add_fixed(space, obstacle)
+        solid.elasticity = contact_elasticity(world, obstacle.collision, obstacle.restitution)
+        solid.friction = friction
+        objects.append(_fixed_object(obstacle, "obstacle", solid))
+    for region in level.regions:
+        area = _add_fixed(space, region)
+        area.sensor = True  # passed through, seen only by quality sensors
+        objects.append(_fixed_object(region, "region", area))
+    movers: list[tuple[Any, Any, Role, str | None, tuple, str, Network]] = [
+        (p, p, "prop", None, (), p.colour, p.network) for p in level.props
+    ] + [
         (
             v,
             level.blueprints[v.blueprint],

@@ -34,14 +34,14 @@ def level_of(world: World) -> LevelSpec:
         for name, bp in level.blueprints.items()
     }
     props = []
-    for spec in level.props:
-        (x, y), heading = world.pose(spec.name)
+    for prop in level.props:
+        (x, y), heading = world.pose(prop.name)
         props.append(
-            spec.model_copy(
+            prop.model_copy(
                 update={
                     "position": (x, y),
                     "heading": heading,
-                    "colour": world.by_name[spec.name].colour,
+                    "colour": world.by_name[prop.name].colour,
                 }
             )
         )

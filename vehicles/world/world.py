@@ -96,7 +96,9 @@ class World:
         self.objects: list[WorldObject] = build_objects(level, self.space)
         self.by_name = {o.name: o for o in self.objects}
         self.moving = [o for o in self.objects if o.role in ("prop", "vehicle")]
-        sensors, effectors, controllers = [], [], []
+        sensors: list[tuple[int, SensorSpec]] = []
+        effectors: list[tuple[int, EffectorSpec]] = []
+        controllers: list[Controller] = []
         for index, obj in enumerate(self.moving):
             obj.body_index = index
             if not (obj.sensors or obj.effectors):
@@ -124,7 +126,7 @@ class World:
         moment = np.array([o.moment for o in self.moving], dtype=np.float64)
         self.dynamics = Dynamics(self.spec, mass, moment)
         self.space.damping = self.dynamics.space_damping
-        self.bodies = BodyIO(self.space, [o.pm_body for o in self.moving])
+        self.bodies = BodyIO(self.space, [o.pm_body for o in self.moving if o.pm_body])
         self.collisions = CollisionLog(
             self.space, {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
         )

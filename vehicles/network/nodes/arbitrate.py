@@ -98,7 +98,7 @@ class Arbitrate(NodeType):
         order = np.array([params.groups.index(g) for g in params.ranked()], dtype=np.intp)
         return Ranking(order, params.ports, params.pass_through)
 
-    def pulse(self, prepared, values, directions, state):  # type: ignore[override]
+    def pulse(self, prepared, values, directions, state):
         v = len(values)
         grouped = values.reshape(v, -1, prepared.ports)[:, prepared.order, :]  # (V, G, P)
         active = np.any(grouped != 0, axis=2)  # (V, G)

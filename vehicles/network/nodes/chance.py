@@ -37,14 +37,14 @@ class RandomPulse(NodeType):
     def initial_state(self, prepared: RandomParams, count: int) -> np.ndarray:
         return np.zeros((count, 1))  # ticks left in the current pulse
 
-    def begin_tick(self, prepared, state, rng):  # type: ignore[override]
+    def begin_tick(self, prepared, state, rng):
         draws = rng.random(len(state))
         start = (state[:, 0] <= 0) & (draws < prepared.probability)
         state[start, 0] = prepared.hold
 
-    def pulse(self, prepared, values, directions, state):  # type: ignore[override]
+    def pulse(self, prepared, values, directions, state):
         out = np.where(state[:, 0] > 0, prepared.magnitude, 0.0)
         return out[:, None], np.zeros((len(state), 1, 2))
 
-    def end_tick(self, prepared, values, outputs, state):  # type: ignore[override]
+    def end_tick(self, prepared, values, outputs, state):
         state[:, 0] = np.maximum(state[:, 0] - 1, 0)

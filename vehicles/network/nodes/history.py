@@ -49,10 +49,10 @@ class History(NodeType):
     def initial_state(self, prepared: HistoryParams, count: int) -> np.ndarray:
         return np.full((count, 1), prepared.initial)
 
-    def pulse(self, prepared, values, directions, state):  # type: ignore[override]
+    def pulse(self, prepared, values, directions, state):
         return state[:, :1] * values[:, :1], directions[:, :1]
 
-    def end_tick(self, prepared, values, outputs, state):  # type: ignore[override]
+    def end_tick(self, prepared, values, outputs, state):
         signal = np.abs(values[:, 0])
         sign = 1.0 if prepared.mode == "habit" else -1.0
         gain = state[:, 0] + sign * prepared.rate * signal

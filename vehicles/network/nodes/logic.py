@@ -7,10 +7,10 @@ node's condition holds and 0 when it does not. ``and`` and ``or`` have ``inputs`
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated, Any, ClassVar
 
 import numpy as np
-from pydantic import Field
+from pydantic import BaseModel, Field
 
 from vehicles.network.registry import NodeType
 from vehicles.schema_types import Number, Spec
@@ -27,7 +27,7 @@ class GateParams(NotParams):
 
 
 class _Gate(NodeType):
-    Params = GateParams
+    Params: ClassVar[type[BaseModel]] = GateParams
 
     def inputs(self, params: Any) -> tuple[str, ...]:
         return tuple(f"in{i}" for i in range(params.inputs))
@@ -35,7 +35,7 @@ class _Gate(NodeType):
     def truth(self, true: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
-    def pulse(self, prepared, values, directions, state):  # type: ignore[override]
+    def pulse(self, prepared, values, directions, state):
         out = np.where(self.truth(values != 0), prepared.value, 0.0)
         return out[:, None], np.zeros((len(values), 1, 2))
 
@@ -45,7 +45,7 @@ class And(_Gate):
     description = "Outputs its value when every input is non-zero, else 0."
 
     def truth(self, true: np.ndarray) -> np.ndarray:
-        return true.all(axis=1)
+        return np.asarray(true.all(axis=1))
 
 
 class Or(_Gate):
@@ -53,7 +53,7 @@ class Or(_Gate):
     description = "Outputs its value when any input is non-zero, else 0."
 
     def truth(self, true: np.ndarray) -> np.ndarray:
-        return true.any(axis=1)
+        return np.asarray(true.any(axis=1))
 
 
 class Not(_Gate):

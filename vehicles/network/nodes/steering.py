@@ -96,7 +96,7 @@ class SteeringNode(NodeType):
         # column 0: the turn of the last tick (committed); column 1: this tick's (scratch)
         return np.zeros((count, 2))
 
-    def end_tick(self, prepared, values, outputs, state):  # type: ignore[override]
+    def end_tick(self, prepared, values, outputs, state):
         state[:, 0] = state[:, 1]
 
     def strength(self, prepared: Steering, values: np.ndarray) -> np.ndarray:
@@ -109,7 +109,7 @@ class SteeringNode(NodeType):
         """``(V,)`` how hard to turn: 1 for love and hate whenever an input counts."""
         return (strength.sum(axis=1) > 0).astype(np.float64)
 
-    def pulse(self, prepared, values, directions, state):  # type: ignore[override]
+    def pulse(self, prepared, values, directions, state):
         strength = self.strength(prepared, values)
         summed = (strength[:, :, None] * directions).sum(axis=1)
         bearing = np.arctan2(summed[:, 1], summed[:, 0])

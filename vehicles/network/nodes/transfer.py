@@ -52,7 +52,7 @@ class TransferFunction(NodeType):
         points = np.asarray(params.points, dtype=np.float64)
         return points[:, 0].copy(), points[:, 1].copy()
 
-    def pulse(self, prepared, values, directions, state):  # type: ignore[override]
+    def pulse(self, prepared, values, directions, state):
         xs, ys = prepared
         out = np.interp(values[:, 0], xs, ys)
         return out[:, None], directions[:, :1, :]
