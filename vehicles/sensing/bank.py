@@ -238,8 +238,9 @@ class _Candidates:
             return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
         bound = float(radius.max()) + self.reach
         if self.tree is None:
-            gap = points[:, None, :] - self.centres[None, :, :]
-            which, column = np.nonzero(np.einsum("pck,pck->pc", gap, gap) <= bound * bound)
+            dx = points[:, 0, None] - self.centres[None, :, 0]
+            dy = points[:, 1, None] - self.centres[None, :, 1]
+            which, column = np.nonzero(dx * dx + dy * dy <= bound * bound)
             return which, self.rows[column]
         k = min(self.k, count)
         while True:
