@@ -56,6 +56,7 @@ def vehicle(name, blueprint, position, heading=0.0, **extra):
     }
 
 
-@pytest.fixture
-def levels_dir():
-    return LEVELS
+@pytest.fixture(autouse=True)
+def own_data_folder(tmp_path, monkeypatch):
+    """Each test keeps its autosaves in a folder of its own."""
+    monkeypatch.setenv("VEHICLES_DATA_DIR", str(tmp_path / "data"))

@@ -19,8 +19,7 @@ LEVEL = LEVELS / "braitenberg-2a.toml"
 
 
 @pytest.fixture
-def app(tmp_path, monkeypatch):
-    monkeypatch.setenv("VEHICLES_DATA_DIR", str(tmp_path / "data"))
+def app():
     application = App((1280, 720))
     yield application
     application.screen.close()

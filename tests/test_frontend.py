@@ -232,3 +232,16 @@ def test_the_layout_follows_the_window_size(app):
     app.resize((1000, 640))
     assert screen.camera.viewport[2] == 1000 - 330
     assert screen.control.panel.rect.width == 1000
+
+
+def test_building_in_the_sandbox_is_autosaved_and_offered_back(app):
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    screen = app.screen
+    press(app, screen.control.tools["obstacle"])
+    click(app, screen.camera.point_to_screen((500, 300)))
+    assert "obstacle1" in screen.world.by_name
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    again = app.screen
+    assert again.restore_dialog is not None
+    press(app, again.restore_dialog.confirm_button)
+    assert "obstacle1" in again.world.by_name

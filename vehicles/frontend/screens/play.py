@@ -354,6 +354,7 @@ class PlayScreen(Screen):
         if _attempt(self.inspector, change):
             self.view.before_step()
             self.inspector.say("Changed")
+            self.autosave()
 
     def part_spec(self, name: str | None, part: str):
         """The sensor or effector spec a ``sensor:NAME`` / ``effector:NAME`` entry names."""
@@ -384,6 +385,7 @@ class PlayScreen(Screen):
 
         if _attempt(self.inspector, change):
             self.inspector.say(f"{part} {field} set for every {obj.blueprint}")
+            self.autosave()
 
     def describe(self, name: str) -> list[str]:
         """The live values of an object, line by line, as the active object panel shows them."""
@@ -451,6 +453,7 @@ class PlayScreen(Screen):
         if self._rebuild_from(data):
             self.select(name)
             self.control.say(f"Placed {name}")
+            self.autosave()
 
     def _delete(self, name: str | None) -> None:
         if name is None:
@@ -465,6 +468,7 @@ class PlayScreen(Screen):
         if found and self._rebuild_from(data):
             self.select(None)
             self.control.say(f"Deleted {name}")
+            self.autosave()
 
     def _rebuild_from(self, data: dict) -> bool:
         try:
