@@ -53,7 +53,7 @@ TOGGLE_KEYS = {
 
 
 class PlayScreen(Screen):
-    """One level, running.
+    """One level, running. Its panels exist from the first ``layout`` on.
 
     Args:
         app: the application.
@@ -71,8 +71,6 @@ class PlayScreen(Screen):
         self.camera = Camera()
         self.view = WorldView(self.world, self.camera)
         self.clock = SimulationClock(level.world.time_step)
-        self.control: ControlPanel | None = None
-        self.inspector: Inspector | None = None
         self.help = None
         self.editor: NetworkEditor | None = None
         self.history = EditHistory()
@@ -99,7 +97,7 @@ class PlayScreen(Screen):
 
     def _build_panels(self) -> None:
         w, h = self._size
-        if self.control is not None:
+        if hasattr(self, "control"):
             self.control.kill()
             self.inspector.kill()
         self.control = ControlPanel(self, pygame.Rect(0, h - CONTROL_HEIGHT, w, CONTROL_HEIGHT))
@@ -109,7 +107,7 @@ class PlayScreen(Screen):
         self.inspector.show(self.view.selected)
 
     def close(self) -> None:
-        if self.control is not None:
+        if hasattr(self, "control"):
             self.control.kill()
             self.inspector.kill()
         if self.help is not None:
