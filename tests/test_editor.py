@@ -245,3 +245,15 @@ def test_the_diagram_and_the_transfer_graph_zoom_and_pan(app):
     assert graph.to_graph(graph.rect.center) == pytest.approx(before)
     drag(app, graph.rect.center, (graph.rect.centerx + 30, graph.rect.centery), button=2)
     assert graph.to_graph(graph.rect.center)[0] < before[0]
+
+
+def test_a_fork_and_a_loaded_file_are_undone_like_any_edit(app, tmp_path):
+    app.open_level(LEVELS / "paper-path-finding.toml")
+    screen = app.screen
+    screen.open_editor("seeker1")
+    editor = screen.editor
+    shared = screen.world.network_of("seeker1")
+    press(app, editor.fork)
+    assert screen.world.network_of("seeker1") is not shared
+    key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
+    assert screen.world.network_of("seeker1") is shared

@@ -151,6 +151,16 @@ class EditNetwork:
         return before, after
 
 
+@dataclass(frozen=True)
+class Replace(Edit):
+    """The whole network exchanged for another (a fork or a loaded file)."""
+
+    network: Network
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        return self.network
+
+
 @dataclass
 class EditHistory:
     """Undo and redo of network edits, exactly: each entry keeps the networks before and
@@ -162,6 +172,20 @@ class EditHistory:
     def do(self, command: EditNetwork, world: World) -> None:
         before, after = command.apply(world)
         self.done.append((command, before, after))
+        self.undone.clear()
+
+    def replace(
+        self,
+        name: str,
+        network: Network,
+        scope: Literal["vehicle", "blueprint"],
+        world: World,
+    ) -> None:
+        """Put a whole network in place (a fork, a loaded file) as one undoable entry."""
+        before = world.network_of(name)
+        command = SetNetwork(name, network, scope)
+        command.apply(world)
+        self.done.append((EditNetwork(name, Replace(network), scope), before, network))
         self.undone.clear()
 
     def undo(self, world: World) -> bool:

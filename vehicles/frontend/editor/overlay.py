@@ -512,9 +512,8 @@ class NetworkEditor:
             )
             return True
         if element is self.fork:
-            SetNetwork(self.vehicle, self.network().model_copy(), "vehicle").apply(self.world)
+            self._replace(self.network().model_copy(), "vehicle")
             self.say("This vehicle now has a network of its own")
-            self.on_edit()
             return True
         if element is self.undo_button:
             self.undo()
