@@ -28,7 +28,7 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UIHorizontalSlider, UIPanel, UITextEntryLine
 
-from vehicles.commands import CommandError, EditHistory, EditNetwork, SetNetwork
+from vehicles.commands import CommandError, EditHistory, EditNetwork
 from vehicles.errors import InputError
 from vehicles.frontend.editor.diagram import BOX_WIDTH, PORT_RADIUS, Box, diagram
 from vehicles.frontend.editor.transfer_graph import TransferGraph
@@ -723,14 +723,14 @@ class NetworkEditor:
         except InputError as exc:
             self.say(f"Refused: {exc.first_line}", refused=True)
             return
-        before = self.network()
-        SetNetwork(self.vehicle, network, self.scope).apply(self.world)
-        self.history.done.append(
-            (EditNetwork(self.vehicle, Paste((), ()), self.scope), before, network)
-        )
-        self.history.undone.clear()
-        self.on_edit()
+        self._replace(network, self.scope)
         self.say(f"Loaded {path}")
+
+    def _replace(self, network, scope) -> None:
+        """Put a whole network in place (a fork, a loaded file), as one undoable edit."""
+        self.history.replace(self.vehicle, network, scope, self.world)
+        self.on_edit()
+        self._build_selection()
 
 
 def _segment_distance(p, a, b) -> float:
