@@ -14,6 +14,7 @@ from tests.frontend_util import click, drag, frame, key, press
 from vehicles.autosave import Autosaves
 from vehicles.frontend.app import App
 from vehicles.frontend.editor.diagram import diagram
+from vehicles.network.files import save_network
 
 LEVEL = LEVELS / "braitenberg-2a.toml"
 
@@ -255,5 +256,12 @@ def test_a_fork_and_a_loaded_file_are_undone_like_any_edit(app, tmp_path):
     shared = screen.world.network_of("seeker1")
     press(app, editor.fork)
     assert screen.world.network_of("seeker1") is not shared
+    key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
+    assert screen.world.network_of("seeker1") is shared
+    path = tmp_path / "calm.toml"
+    save_network(shared.with_params("love", forward_scale=0.25), path)
+    editor.path.set_text(str(path))
+    press(app, editor.load_button)
+    assert screen.world.network_of("seeker1").node("love").params["forward_scale"] == 0.25
     key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
     assert screen.world.network_of("seeker1") is shared
