@@ -263,10 +263,13 @@ def _input_directions(
 ) -> np.ndarray:
     """Directions arriving at each input: the sum of the sources' directions weighted by the
     magnitude each contributes, normalised (zero where nothing with a direction arrives)."""
-    weighted = np.abs(outputs)[:, :, None] * directions
-    summed = np.einsum("vsk,si->vik", weighted, weight)
-    norm = np.sqrt(summed[:, :, 0] ** 2 + summed[:, :, 1] ** 2)[:, :, None]
-    return np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
+    magnitude = np.abs(outputs)
+    x = (magnitude * directions[:, :, 0]) @ weight  # (V, inputs)
+    y = (magnitude * directions[:, :, 1]) @ weight
+    norm = np.sqrt(x * x + y * y)
+    safe = np.where(norm > 0, norm, 1.0)
+    scale = np.where(norm > 0, 1.0 / safe, 0.0)
+    return np.stack((x * scale, y * scale), axis=2)
 
 
 def _new_group(

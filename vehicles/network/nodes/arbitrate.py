@@ -76,6 +76,7 @@ class Ranking:
     order: np.ndarray  # group indices, highest priority first
     ports: int
     pass_through: float
+    identity: bool  # the priority is the order of the groups
 
 
 class Arbitrate(NodeType):
@@ -96,17 +97,21 @@ class Arbitrate(NodeType):
 
     def prepare(self, params: ArbitrateParams, context: NodeContext) -> Ranking:
         order = np.array([params.groups.index(g) for g in params.ranked()], dtype=np.intp)
-        return Ranking(order, params.ports, params.pass_through)
+        identity = bool(np.array_equal(order, np.arange(len(order))))
+        return Ranking(order, params.ports, params.pass_through, identity)
 
     def pulse(self, prepared, values, directions, state):
         v = len(values)
-        grouped = values.reshape(v, -1, prepared.ports)[:, prepared.order, :]  # (V, G, P)
+        grouped = values.reshape(v, -1, prepared.ports)  # (V, G, P), in ``groups`` order
+        if not prepared.identity:
+            grouped = grouped[:, prepared.order, :]  # highest priority first
         active = np.any(grouped != 0, axis=2)  # (V, G)
         winner = np.argmax(active, axis=1)  # first active group by priority
         rank = np.arange(grouped.shape[1])[None, :]
-        weight = np.where(rank == winner[:, None], 1.0, 0.0)
-        weight = np.where(rank > winner[:, None], prepared.pass_through, weight)
+        weight = (rank == winner[:, None]) + prepared.pass_through * (rank > winner[:, None])
         weight = weight * active.any(axis=1, keepdims=True)
         out = (weight[:, :, None] * grouped).sum(axis=1)
-        dirs = directions.reshape(v, -1, prepared.ports, 2)[:, prepared.order][np.arange(v), winner]
+        chosen = prepared.order[winner]  # the winning group, in ``groups`` order
+        rows = np.arange(v)
+        dirs = directions.reshape(v, -1, prepared.ports, 2)[rows, chosen]
         return out, dirs
