@@ -281,7 +281,7 @@ class NetworkEditor:
             pixel[1] - a.y
         ) / self.zoom
 
-    def draw(self, surface: pygame.Surface, seconds: float) -> None:
+    def draw(self, surface: pygame.Surface) -> None:
         shade = pygame.Surface(self.rect.size, pygame.SRCALPHA)
         shade.fill(SHADE)
         surface.blit(shade, self.rect.topleft)
@@ -293,7 +293,7 @@ class NetworkEditor:
         outputs, inputs, effector_inputs = self.signals()
         self._draw_wires(surface, network, ports, boxes, outputs)
         for box in boxes.values():
-            self._draw_box(surface, box, outputs, inputs, effector_inputs, ports)
+            self._draw_box(surface, box)
         if self.wiring_from is not None:
             box, k = self.wiring_from
             pygame.draw.line(surface, SELECTED, self.to_screen(*box.output_at(k)), self.pointer, 2)
@@ -305,14 +305,14 @@ class NetworkEditor:
             )
         node = self._single_node()
         if node is not None:
-            self._draw_scope(surface, node, ports, outputs, seconds)
+            self._draw_scope(surface, node, ports, outputs)
             if node.type == "transfer":
                 self._transfer_graph(node, ports, outputs, inputs).draw(surface)
             else:
                 self.graph = None
         surface.set_clip(None)
 
-    def _draw_box(self, surface, box: Box, outputs, inputs, effector_inputs, ports) -> None:
+    def _draw_box(self, surface: pygame.Surface, box: Box) -> None:
         x, y = self.to_screen(box.x, box.y)
         rect = pygame.Rect(x, y, BOX_WIDTH * self.zoom, box.height * self.zoom)
         pygame.draw.rect(surface, BOX_COLOURS[box.kind], rect, border_radius=4)
@@ -330,7 +330,6 @@ class NetworkEditor:
             if name:
                 label = self.small.render(name, True, PORT_TEXT)
                 surface.blit(label, (px - 7 - label.get_width(), py - 6))
-        del outputs, inputs, effector_inputs, ports
 
     def _wire_ends(self, wire, boxes) -> tuple[tuple[float, float], tuple[float, float]] | None:
         (sn, sp), (tn, tp) = split_port(wire.source), split_port(wire.target)
@@ -394,7 +393,7 @@ class NetworkEditor:
         (name,) = self.selected
         return next((n for n in self.network().nodes if n.id == name), None)
 
-    def _draw_scope(self, surface, node, ports, outputs, seconds) -> None:
+    def _draw_scope(self, surface: pygame.Surface, node, ports: PortMap, outputs) -> None:
         slots = next((s for s in ports.nodes if s.node_id == node.id), None)
         if slots is None or not slots.outputs:
             return
@@ -411,7 +410,6 @@ class NetworkEditor:
             pygame.draw.lines(surface, (120, 220, 255), False, np.stack((xs, ys), 1).tolist(), 1)
         caption = f"{node.id}.{slots.outputs[0]}  {values[-1]:.3f}  (last {SCOPE_SECONDS:g} s)"
         surface.blit(self.font.render(caption, True, TEXT), (rect.x + 4, rect.y + 4))
-        del seconds
 
     def _transfer_graph(self, node, ports, outputs, inputs) -> TransferGraph:
         slots = next(s for s in ports.nodes if s.node_id == node.id)
@@ -674,7 +672,6 @@ class NetworkEditor:
             self.apply(SetParams(node.id, {"points": points}))
 
     def _apply_fields(self) -> None:
-        network = self.network()
         try:
             values = {}
             for name, (entry, _) in self.param_fields.items():
@@ -699,7 +696,6 @@ class NetworkEditor:
             }
             if changed:
                 self.apply(SetParams(node.id, changed))
-        del network
 
     def _save(self) -> None:
         path = self.path.get_text().strip()

@@ -176,7 +176,7 @@ class PlayScreen(Screen):
         surface.fill((18, 20, 28))
         self.view.draw(surface, self.clock.fraction)
         if self.editor is not None:
-            self.editor.draw(surface, 0.0)
+            self.editor.draw(surface)
 
     # -- input ---------------------------------------------------------------------------
 
