@@ -50,6 +50,13 @@ class Edit:
         raise NotImplementedError
 
 
+def _wire(network: Network, index: int) -> int:
+    """The index of an existing wire, or EditError."""
+    if not 0 <= index < len(network.connections):
+        raise EditError(f"there is no wire {index}")
+    return index
+
+
 def fresh_id(network: Network, wiring: Wiring, base: str) -> str:
     """A node id not yet used in the network or by its sensors and effectors."""
     taken = {n.id for n in network.nodes} | set(wiring.sensors) | set(wiring.effectors)
@@ -111,9 +118,7 @@ class Disconnect(Edit):
     index: int
 
     def change(self, network: Network, wiring: Wiring) -> Network:
-        if not 0 <= self.index < len(network.connections):
-            raise EditError(f"there is no wire {self.index}")
-        return network.without_connection(self.index)
+        return network.without_connection(_wire(network, self.index))
 
 
 @dataclass(frozen=True)
@@ -125,8 +130,7 @@ class SetWire(Edit):
     offset: float
 
     def change(self, network: Network, wiring: Wiring) -> Network:
-        if not 0 <= self.index < len(network.connections):
-            raise EditError(f"there is no wire {self.index}")
+        _wire(network, self.index)
         wires = list(network.connections)
         wires[self.index] = wires[self.index].model_copy(
             update={"scale": float(self.scale), "offset": float(self.offset)}
