@@ -98,13 +98,14 @@ class SensorBank:
         sensor_parts, shape_parts, match_parts = [], [], []
         shapes = self.shapes
         for key, members in self.channels.items():
-            moving = _Candidates(shapes, self._moving[shapes.match(key, self._moving) > 0])
+            matches = shapes.match(key)  # every shape's match with this channel, once a read
+            moving = _Candidates(shapes, self._moving[matches[self._moving] > 0])
             channel_sensors, channel_shapes = [], []
             for candidates in (self._fixed_trees[key], moving):
                 si, sj = candidates.query(position[members], self.range_max[members])
                 channel_sensors.append(members[si])
                 channel_shapes.append(sj)
-            for wall in self._walls[shapes.match(key, self._walls) > 0]:
+            for wall in self._walls[matches[self._walls] > 0]:
                 near = (
                     self._wall_gap(position[members], shapes.wall[wall]) <= self.range_max[members]
                 )
@@ -113,7 +114,7 @@ class SensorBank:
             shape_rows = np.concatenate(channel_shapes)
             sensor_parts.append(np.concatenate(channel_sensors))
             shape_parts.append(shape_rows)
-            match_parts.append(shapes.match(key, shape_rows))
+            match_parts.append(matches[shape_rows])
         sensor = np.concatenate(sensor_parts)
         shape = np.concatenate(shape_parts)
         match = np.concatenate(match_parts)
