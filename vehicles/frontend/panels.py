@@ -232,12 +232,7 @@ class Inspector:
         self._choose_field(fields[0] if fields else "(none)")
 
     def _choose_field(self, field: str) -> None:
-        spec = self.screen.part_spec(
-            self._shown,
-            self.part.selected_option[0]
-            if isinstance(self.part.selected_option, tuple)
-            else self.part.selected_option,
-        )
+        spec = self.screen.part_spec(self._shown, _option(self.part))
         value = spec.model_dump(mode="json").get(field, "") if spec is not None else ""
         self.value.set_text("" if value is None else _shown(value))
 

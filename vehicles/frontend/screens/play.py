@@ -284,11 +284,8 @@ class PlayScreen(Screen):
         if self.panning:
             self.camera.pan_pixels(*event.rel)
         elif self.dragging is not None:
-            try:
-                Move(self.dragging, self.camera.to_world(event.pos)).apply(self.world)
-            except CommandError as exc:
-                self.control.say(exc.reason, refused=True)
-            else:
+            move = Move(self.dragging, self.camera.to_world(event.pos))
+            if _attempt(self.control, lambda: move.apply(self.world)):
                 self.view.before_step()
 
     # -- actions -------------------------------------------------------------------------
