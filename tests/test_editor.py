@@ -168,9 +168,15 @@ def test_edits_for_the_whole_blueprint_and_forks(app):
     assert editor.scope == "blueprint" and "whole blueprint" in editor.scope_button.text
     click(app, centre(editor, "avoid"))
     key(app, pygame.K_DELETE)
-    assert screen.world.network_of("seeker1") is screen.world.network_of("seeker3")
+    w = screen.world
+    assert w.sharing("seeker") == ["seeker1", "seeker2", "seeker3"]
+    assert "avoid" not in [n.id for n in w.network_of("seeker3").nodes]
     press(app, editor.fork)
-    assert screen.world.network_of("seeker1") is not screen.world.network_of("seeker3")
+    assert w.network_key_of("seeker1") == "seeker1" and w.sharing("seeker") == [
+        "seeker2",
+        "seeker3",
+    ]
+    assert w.network_of("seeker1") == w.network_of("seeker3")  # a copy, until edited
 
 
 def test_a_network_file_saves_and_a_bad_one_is_refused_keeping_the_network(app, tmp_path):
@@ -255,8 +261,9 @@ def test_a_fork_and_a_loaded_file_are_undone_like_any_edit(app, tmp_path):
     editor = screen.editor
     shared = screen.world.network_of("seeker1")
     press(app, editor.fork)
-    assert screen.world.network_of("seeker1") is not shared
+    assert screen.world.network_key_of("seeker1") == "seeker1"
     key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
+    assert screen.world.network_key_of("seeker1") == "seeker"
     assert screen.world.network_of("seeker1") is shared
     path = tmp_path / "calm.toml"
     save_network(shared.with_params("love", forward_scale=0.25), path)

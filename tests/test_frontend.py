@@ -11,7 +11,6 @@ from vehicles.frontend.screens.error import ErrorScreen
 from vehicles.frontend.screens.play import PlayScreen
 from vehicles.frontend.screens.title import TitleScreen
 from vehicles.level import load_level
-from vehicles.world.snapshot import level_of
 
 SIZE = (1280, 720)
 
@@ -223,7 +222,7 @@ def test_sandbox_building_saves_a_level_that_loads_back_unchanged(app, tmp_path)
     screen.control.save_path.set_text(str(path))
     press(app, screen.control.tools["save"])
     assert "Saved" in screen.control.message.text
-    assert load_level(path) == level_of(screen.world)
+    assert load_level(path) == screen.world.level
 
 
 def test_the_layout_follows_the_window_size(app):

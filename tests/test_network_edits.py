@@ -6,7 +6,7 @@ import pytest
 
 from tests.conftest import LEVELS
 from vehicles.autosave import Autosaves
-from vehicles.commands import CommandError, EditHistory, EditNetwork
+from vehicles.commands import CommandError, EditNetwork, Session
 from vehicles.errors import InputError
 from vehicles.level import load_level
 from vehicles.network.edits import (
@@ -21,33 +21,31 @@ from vehicles.network.edits import (
 )
 from vehicles.network.files import load_network, save_network
 from vehicles.network.nodes import NODE_TYPES
-from vehicles.world import World
-from vehicles.world.snapshot import level_of
 
 
 def braitenberg():
-    return World(load_level(LEVELS / "braitenberg-2a.toml"))
+    return Session(load_level(LEVELS / "braitenberg-2a.toml"))
 
 
-def edit(world, history, edit, scope="vehicle"):
-    history.do(EditNetwork("vehicle", edit, scope), world)
+def edit(session, edit, scope="vehicle"):
+    session.do(EditNetwork("vehicle", edit, scope))
 
 
 def test_a_love_node_wired_live_changes_the_path():
-    plain, rewired = braitenberg(), braitenberg()
-    history = EditHistory()
+    plain, session = braitenberg().world, braitenberg()
+    rewired = session.world
     for w in (plain, rewired):
         w.step(5)
-    edit(rewired, history, RemoveNode("left_wire"))
-    edit(rewired, history, RemoveNode("right_wire"))
-    edit(rewired, history, AddNode("love", id="love"))
+    edit(session, RemoveNode("left_wire"))
+    edit(session, RemoveNode("right_wire"))
+    edit(session, AddNode("love", id="love"))
     for source, target in (
         ("left_eye", "love.in0"),
         ("right_eye", "love.in1"),
         ("love.out0", "left_motor"),
         ("love.out1", "right_motor"),
     ):
-        edit(rewired, history, Connect(source, target))
+        edit(session, Connect(source, target))
     plain.step(200)
     rewired.step(200)
     light = rewired.level.regions[0].position
@@ -59,76 +57,76 @@ def test_a_love_node_wired_live_changes_the_path():
 
 
 def test_undo_restores_the_network_exactly_and_redo_reapplies():
-    w = braitenberg()
-    history = EditHistory()
+    session = braitenberg()
+    w = session.world
     original = w.network_of("vehicle")
-    edit(w, history, AddNode("hate", id="h"))
-    edit(w, history, SetWire(0, 2.5, -1.0))
-    edit(w, history, SetParams("left_wire", {"points": [[0, 0], [1, 3]]}))
+    edit(session, AddNode("hate", id="h"))
+    edit(session, SetWire(0, 2.5, -1.0))
+    edit(session, SetParams("left_wire", {"points": [[0, 0], [1, 3]]}))
     edited = w.network_of("vehicle")
-    while history.undo(w):
+    while session.undo():
         pass
     assert w.network_of("vehicle") == original
     assert w.network_of("vehicle").model_dump() == original.model_dump()
-    while history.redo(w):
+    while session.redo():
         pass
     assert w.network_of("vehicle") == edited
 
 
 def test_a_refused_connection_leaves_the_network_unchanged():
-    w = braitenberg()
-    history = EditHistory()
+    session = braitenberg()
+    w = session.world
     before = w.network_of("vehicle")
     with pytest.raises(CommandError, match="sensors have no inputs"):
-        edit(w, history, Connect("left_wire", "left_eye"))
+        edit(session, Connect("left_wire", "left_eye"))
     with pytest.raises(CommandError, match="effectors have no outputs"):
-        edit(w, history, Connect("left_motor", "left_wire"))
+        edit(session, Connect("left_motor", "left_wire"))
     with pytest.raises(CommandError, match="at most 180"):
-        edit(w, history, AddNode("love", params={"angular_threshold": 500}))
+        edit(session, AddNode("love", params={"angular_threshold": 500}))
     assert w.network_of("vehicle") is before
-    assert history.done == []
+    assert session.done == [] and w.journal == []
 
 
 def test_edits_reach_the_vehicle_alone_or_its_whole_blueprint():
-    w = World(load_level(LEVELS / "paper-path-finding.toml"))
-    history = EditHistory()
-    history.do(EditNetwork("seeker1", SetParams("love", {"forward_scale": 0.2})), w)
-    assert w.network_of("seeker1") is not w.network_of("seeker2")
-    assert w.network_of("seeker2") is w.network_of("seeker3")
-    history.do(EditNetwork("seeker2", RemoveNode("avoid"), "blueprint"), w)
-    assert w.network_of("seeker2") is w.network_of("seeker3")
+    session = Session(load_level(LEVELS / "paper-path-finding.toml"))
+    w = session.world
+    session.do(EditNetwork("seeker1", SetParams("love", {"forward_scale": 0.2})))
+    assert w.network_of("seeker1") != w.network_of("seeker2")
+    assert w.network_key_of("seeker1") == "seeker1"  # a fork named after it
+    assert w.sharing("seeker") == ["seeker2", "seeker3"]
+    session.do(EditNetwork("seeker2", RemoveNode("avoid"), "blueprint"))
+    assert w.sharing("seeker") == ["seeker2", "seeker3"]
     assert [n.id for n in w.network_of("seeker3").nodes] == ["love", "arbitrate"]
     assert [n.id for n in w.network_of("seeker1").nodes] == ["love", "avoid", "arbitrate"]
 
 
 def test_copy_and_paste_brings_the_inner_wires_under_new_ids():
-    w = braitenberg()
+    session = braitenberg()
+    w = session.world
     net = w.network_of("vehicle")
     net = net.with_connection(
         net.connections[0].model_copy(update={"source": "left_wire", "target": "right_wire"})
     )
     paste = copy_nodes(net, ["left_wire", "right_wire"])
     assert len(paste.connections) == 1  # only the wire between them
-    history = EditHistory()
-    edit(w, history, paste)
+    edit(session, paste)
     ids = [n.id for n in w.network_of("vehicle").nodes]
     assert ids == ["left_wire", "right_wire", "transfer1", "transfer2"]
     assert w.network_of("vehicle").connections[-1].source == "transfer1"
 
 
 def test_moving_icons_is_kept_with_the_network():
-    w = braitenberg()
-    history = EditHistory()
-    edit(w, history, MoveIcon("left_eye", (10, 20)))
-    edit(w, history, MoveIcon("left_wire", (100, 20)))
-    net = w.network_of("vehicle")
+    session = braitenberg()
+    edit(session, MoveIcon("left_eye", (10, 20)))
+    edit(session, MoveIcon("left_wire", (100, 20)))
+    net = session.world.network_of("vehicle")
     assert net.layout == {"left_eye": (10.0, 20.0)} and net.node("left_wire").at == (100, 20)
     with pytest.raises(CommandError):
-        edit(w, history, Disconnect(99))
+        edit(session, Disconnect(99))
 
 
 def test_a_network_file_saves_and_loads_back_and_a_bad_one_is_refused(tmp_path):
-    w = braitenberg()
+    w = braitenberg().world
     net = w.network_of("vehicle")
     path = tmp_path / "wiring.toml"
     save_network(net, path)
@@ -146,9 +144,9 @@ def test_a_network_file_saves_and_loads_back_and_a_bad_one_is_refused(tmp_path):
 def test_autosave_keeps_work_and_sets_a_corrupt_file_aside(tmp_path):
     saves = Autosaves(tmp_path)
     source = str(LEVELS / "braitenberg-2a.toml")
-    w = braitenberg()
-    EditHistory().do(EditNetwork("vehicle", AddNode("love", id="love")), w)
-    saves.save(source, level_of(w))
+    session = braitenberg()
+    session.do(EditNetwork("vehicle", AddNode("love", id="love")))
+    saves.save(source, session.world.level)
     restored, message = saves.find(source)
     assert restored is not None
     # the only vehicle of its blueprint: its edited network becomes the blueprint's

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pygame
 import pygame_gui
+from pygame_gui.elements import UITextEntryLine
 
 from vehicles.errors import InputError
 from vehicles.frontend.screens.base import Screen
@@ -56,6 +57,8 @@ class App:
         # What a screen builds (widgets, the level, the world) lives as long as the screen.
         # Left in the collector's care, a full collection walks all of it and stalls a frame
         # for tens of milliseconds; frozen, collections only look at what frames allocate.
+        # The last screen's objects are unfrozen first, so they can be collected.
+        gc.unfreeze()
         gc.collect()
         gc.freeze()
 
@@ -93,11 +96,27 @@ class App:
                 continue
             if self.manager.process_events(event):
                 continue
+            if self._typing(event):
+                continue
             self.screen.handle(event)
         self.manager.update(seconds)
         self.screen.update(seconds)
         self.screen.draw(self.window)
         self.manager.draw_ui(self.window)
+
+    def _typing(self, event: pygame.event.Event) -> bool:
+        """While a text field has focus, keys are the field's: no shortcut fires. Esc leaves
+        the field (and does nothing else)."""
+        if event.type not in (pygame.KEYDOWN, pygame.KEYUP):
+            return False
+        focused = [e for e in self.manager.get_focus_set() or () if isinstance(e, UITextEntryLine)]
+        if not focused:
+            return False
+        if event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE:
+            for entry in focused:
+                entry.unfocus()
+            self.manager.set_focus_set(None)
+        return True
 
     def resize(self, size: tuple[int, int]) -> None:
         size = (max(size[0], MIN_WINDOW[0]), max(size[1], MIN_WINDOW[1]))

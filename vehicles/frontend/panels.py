@@ -46,7 +46,14 @@ class ControlPanel:
         row = Row(m, self.panel, GAP, GAP)
         self.run = row.button("Run", 70, "Run or stop the world (Space)")
         self.step = row.button("Step", 60, "One motion step (.)")
-        self.reset = row.button("Reset", 60, "Back to the start (R)")
+        self.reset = row.button(
+            "Reset", 60, "Start the run again from t = 0, keeping your edits (R)"
+        )
+        self.restore = row.button(
+            "Restore", 70, "Back to the level as shipped, throwing your edits away (asks first)"
+        )
+        self.undo = row.button("Undo", 50, "Undo the last change, Reset included (Ctrl+Z)")
+        self.redo = row.button("Redo", 50, "Redo (Ctrl+Shift+Z or Ctrl+Y)")
         self.slower = row.button("-", 30, "Slower (-)")
         self.speed = row.label("1x", 46)
         self.faster = row.button("+", 30, "Faster (+)")
@@ -56,6 +63,8 @@ class ControlPanel:
         self.time_step = row.entry(f"{spec.time_step:g}", 64)
         row.label("ticks", 40)
         self.ticks = row.entry(str(spec.ticks_per_step), 40)
+        row.label("pulses", 48)
+        self.pulses = row.entry(str(spec.max_pulses), 40)
         self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
         self.menu = row.button("Levels", 64, "Back to level select (Esc)")
         self.message = row.label("", max(rect.width - row.x - GAP, 40), object_id="#message")
@@ -89,6 +98,12 @@ class ControlPanel:
     def kill(self) -> None:
         self.panel.kill()
 
+    def show_clock(self, spec) -> None:
+        """Show the world's clock settings (after a refused change)."""
+        self.time_step.set_text(f"{spec.time_step:g}")
+        self.ticks.set_text(str(spec.ticks_per_step))
+        self.pulses.set_text(str(spec.max_pulses))
+
     def refresh(self) -> None:
         clock, world = self.screen.clock, self.screen.world
         self.run.set_text("Run" if clock.paused else "Stop")
@@ -111,6 +126,9 @@ class ControlPanel:
                 self.run: s.toggle_run,
                 self.step: s.single_step,
                 self.reset: s.reset,
+                self.restore: s.restore_level,
+                self.undo: s.step_history,
+                self.redo: lambda: s.step_history(redo=True),
                 self.slower: s.clock.slower,
                 self.faster: s.clock.faster,
                 self.help: s.toggle_help,
@@ -132,6 +150,9 @@ class ControlPanel:
                 return True
             if event.ui_element is self.ticks:
                 s.retime(ticks=event.text)
+                return True
+            if event.ui_element is self.pulses:
+                s.retime(pulses=event.text)
                 return True
         return False
 
@@ -168,6 +189,15 @@ class Inspector:
         row.label("colour", 50)
         self.colour = row.entry("", 90)
         self.apply = row.button("Apply", 70, "Move, turn and recolour the active object")
+        self.behaviour = UICheckBox(
+            row.rect(18),
+            "Behaviour",
+            m,
+            container=self.panel,
+            initial_state=True,
+            tool_tip_text="Under behavioural control: its network drives its effectors."
+            " Off, it is a free body whose sensors still read.",
+        )
         row = Row(m, self.panel, GAP, y + 2 * (ROW_HEIGHT + GAP))
         self.part = UIDropDownMenu(["(none)"], "(none)", row.rect(150), m, container=self.panel)
         self.field = UIDropDownMenu(
@@ -199,6 +229,8 @@ class Inspector:
             return
         obj = world.by_name[name]
         self.title.set_text(f"{obj.name}  ({obj.role})")
+        if obj.behaviour != self.behaviour.is_checked:
+            self.behaviour.set_state(obj.behaviour)
         (x, y), heading = world.pose(name)
         heading = (heading + 180.0) % 360.0 - 180.0
         self.x.set_text(f"{x:.1f}")
@@ -269,6 +301,12 @@ class Inspector:
             return True
         if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.set:
             s.edit_part(self._shown, _option(self.part), _option(self.field), self.value.get_text())
+            return True
+        if (
+            event.type in (pygame_gui.UI_CHECK_BOX_CHECKED, pygame_gui.UI_CHECK_BOX_UNCHECKED)
+            and event.ui_element is self.behaviour
+        ):
+            s.set_behaviour(self._shown, event.type == pygame_gui.UI_CHECK_BOX_CHECKED)
             return True
         if event.type == pygame_gui.UI_DROP_DOWN_MENU_CHANGED:
             if event.ui_element is self.part:

@@ -17,7 +17,8 @@ import pygame
 
 from vehicles.frontend.camera import Camera
 from vehicles.frontend.trails import TrailLayer, Trails
-from vehicles.sensing.bank import DISTANCE
+from vehicles.world.frames import body_to_world
+from vehicles.world.readout import PartsReadout
 from vehicles.world.world import World
 
 BACKGROUND = (18, 20, 28)
@@ -59,23 +60,26 @@ class WorldView:
         self.options = DisplayOptions()
         self.trails = Trails(len(world.moving))
         self.trail_layer = TrailLayer()
-        self.previous = (world.bodies.position.copy(), world.bodies.angle.copy())
+        now = world.readout()
+        self.previous = (now.position.copy(), now.angle.copy())
         self.selected: str | None = None
         self._font: pygame.font.Font | None = None
         self._labels: dict[str, pygame.Surface] = {}
 
     def before_step(self) -> None:
         """Remember the poses before a step, to interpolate between them."""
-        self.previous = (self.world.bodies.position.copy(), self.world.bodies.angle.copy())
+        now = self.world.readout()
+        self.previous = (now.position.copy(), now.angle.copy())
 
     def after_step(self) -> None:
-        self.trails.record(self.world.bodies.position)
+        self.trails.record(self.world.readout().position)
 
     def poses(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
         """Moving bodies' positions and angles, interpolated ``fraction`` of the way from the
         last step's start to its end."""
         p0, a0 = self.previous
-        p1, a1 = self.world.bodies.position, self.world.bodies.angle
+        now = self.world.readout()
+        p1, a1 = now.position, now.angle
         if p0.shape != p1.shape:
             return p1, a1
         turn = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
@@ -159,31 +163,20 @@ class WorldView:
                 self._highlight(surface, position[obj.body_index], obj.shape.bounding_radius())
 
     def _draw_lines(self, surface: pygame.Surface, position, angle) -> None:
-        cam = self.camera
-        icons = cam.zoom >= ICON_MIN_ZOOM
-        bank, eff = self.world.sensors, self.world.effectors
-        if self.options.sensor_lines and bank.count:
-            origin, axis = _parts(position, angle, bank.body, bank.local_position)
-            axis = axis + bank.orientation
-            value = bank.values
-            nearness = 1.0 - value / bank.range_max
-            intensity = np.clip(np.where(bank.kind == DISTANCE, nearness, value), 0.0, 1.0)
-            self._rays(surface, origin, axis, intensity, SENSOR_COLOUR, icons, square=False)
-        if self.options.effector_lines and eff.count:
-            origin, heading = _parts(position, angle, eff.body, eff.local_position)
-            direction = heading + np.arctan2(eff.local_direction[:, 1], eff.local_direction[:, 0])
-            motor = eff.motor
-            intensity = np.where(motor, np.abs(eff.values) / eff.limit, 0.0)
-            back = direction + np.where(eff.values >= 0, math.pi, 0.0)
-            self._rays(
-                surface,
-                origin[motor],
-                back[motor],
-                np.clip(intensity[motor], 0, 1),
-                EFFECTOR_COLOUR,
-                icons,
-                square=True,
-            )
+        icons = self.camera.zoom >= ICON_MIN_ZOOM
+        now = self.world.readout()
+        if self.options.sensor_lines and now.sensors.count:
+            self._part_lines(surface, now.sensors, position, angle, SENSOR_COLOUR, icons, False)
+        if self.options.effector_lines and now.effectors.count:
+            self._part_lines(surface, now.effectors, position, angle, EFFECTOR_COLOUR, icons, True)
+
+    def _part_lines(
+        self, surface, parts: PartsReadout, position, angle, colour, icons, square
+    ) -> None:
+        """Icons and intensity lines of sensors or effectors on the (interpolated) poses."""
+        origin, heading = body_to_world(position, angle, parts.body, parts.local_position)
+        axis = heading + parts.local_angle + np.where(parts.backward, math.pi, 0.0)
+        self._rays(surface, origin, axis, parts.intensity, colour, icons, square)
 
     def _rays(self, surface, origin, axis, intensity, colour, icons, square) -> None:
         cam = self.camera
@@ -219,7 +212,9 @@ class WorldView:
         overlay = pygame.Surface(surface.get_size(), pygame.SRCALPHA)
         i = obj.body_index
         for sensor in obj.sensors:
-            origin, axis = _parts(position, angle, np.array([i]), np.array([sensor.position]))
+            origin, axis = body_to_world(
+                position, angle, np.array([i]), np.array([sensor.position])
+            )
             centre, heading = origin[0], axis[0] + math.radians(sensor.orientation)
             half = math.radians(sensor.angle)
             arc = np.linspace(heading - half, heading + half, WEDGE_SEGMENTS)
@@ -256,7 +251,7 @@ class WorldView:
         wx, wy = self.camera.to_world(pixel)
         slack = 4.0 / self.camera.zoom  # a few pixels of grace
         best, best_d = None, math.inf
-        position = self.world.bodies.position
+        position = self.world.readout().position
         for obj in self.world.objects:
             if obj.role == "wall" or obj.shape is None:
                 continue
@@ -266,12 +261,3 @@ class WorldView:
             if d <= slack and rank < best_d:
                 best, best_d = obj.name, rank
         return best
-
-
-def _parts(position, angle, body, local) -> tuple[np.ndarray, np.ndarray]:
-    """World positions of body-frame points on bodies, and those bodies' headings."""
-    a = angle[body]
-    c, s = np.cos(a), np.sin(a)
-    lx, ly = local[:, 0], local[:, 1]
-    origin = position[body] + np.stack((c * lx - s * ly, s * lx + c * ly), axis=1)
-    return origin, a

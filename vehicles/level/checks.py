@@ -113,12 +113,54 @@ def _check_blueprints(
                 ("vehicles", i, "network"),
                 pairs,
             )
+    problems += _check_forks(level, registry, pairs)
     for i, prop in enumerate(level.props):
         effectors = [e.name for e in prop.effectors]
         problems += _unique(effectors, "effectors", ("props", i))
         problems += check_network(
             prop.network, [], effectors, registry, ("props", i, "network"), pairs
         )
+    return problems
+
+
+def _check_forks(level: LevelSpec, registry: Mapping[str, NodeType], pairs: bool) -> list[Problem]:
+    """Forks: named networks of one blueprint, each named apart from every blueprint and from
+    every vehicle that carries a network of its own (that network is a fork of that name)."""
+    problems: list[Problem] = []
+    private = {v.name for v in level.vehicles if v.network is not None}
+    for name, fork in level.forks.items():
+        path: tuple[PathPart, ...] = ("forks", name)
+        own = level.blueprints.get(fork.blueprint)
+        if own is None:
+            known = ", ".join(sorted(level.blueprints)) or "none"
+            problems.append(
+                Problem((*path, "blueprint"), f"no blueprint named {fork.blueprint!r}; {known}")
+            )
+            continue
+        if name in level.blueprints or name in private:
+            problems.append(Problem(path, f"fork {name!r} has the name of a blueprint or vehicle"))
+        problems += check_network(
+            fork.network,
+            [s.name for s in own.sensors],
+            [e.name for e in own.effectors],
+            registry,
+            (*path, "network"),
+            pairs,
+        )
+    for i, vehicle in enumerate(level.vehicles):
+        if vehicle.fork is None:
+            continue
+        where: tuple[PathPart, ...] = ("vehicles", i, "fork")
+        shared = level.forks.get(vehicle.fork)
+        if vehicle.network is not None:
+            problems.append(Problem(where, "give a vehicle a fork or a network, not both"))
+        elif shared is None:
+            known = ", ".join(sorted(level.forks)) or "none"
+            problems.append(Problem(where, f"no fork named {vehicle.fork!r}; forks: {known}"))
+        elif shared.blueprint != vehicle.blueprint:
+            problems.append(
+                Problem(where, f"fork {vehicle.fork!r} is of blueprint {shared.blueprint!r}")
+            )
     return problems
 
 

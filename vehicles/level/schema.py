@@ -235,9 +235,14 @@ class MovingSpec(BodySpec):
 
 
 class PropSpec(MovingSpec, Placed):
-    """A dynamic object without sensors; it may carry effectors and a network driving them."""
+    """A dynamic object without sensors; it may carry effectors and a network driving them.
+
+    ``behaviour = false`` starts it off behavioural control (paper 3): a free body that its
+    network does not drive.
+    """
 
     colour: Colour = "#b0b0ff"
+    behaviour: bool = True
 
 
 class BlueprintSpec(MovingSpec):
@@ -248,11 +253,27 @@ class BlueprintSpec(MovingSpec):
 
 
 class VehicleSpec(Placed):
-    """One vehicle from a blueprint; ``network`` gives it a private copy instead of sharing."""
+    """One vehicle from a blueprint.
+
+    Which network it runs is named: its blueprint's (the default), or ``fork``, a key of the
+    level's ``forks`` table that other vehicles of the blueprint may share too. ``network``
+    (older files) gives it a private network of its own, as a fork named after the vehicle.
+    ``behaviour = false`` starts it off behavioural control (paper 3): a free body whose sensors
+    still read but whose effectors push nothing.
+    """
 
     blueprint: Name
     colour: Colour | None = None
     network: Network | None = None
+    fork: Name | None = None
+    behaviour: bool = True
+
+
+class ForkSpec(Spec):
+    """A named network that some vehicles of one blueprint share instead of the blueprint's."""
+
+    blueprint: Name
+    network: Network = Network()
 
 
 class GoalSpec(Spec):
@@ -306,4 +327,5 @@ class LevelSpec(Spec):
     regions: tuple[RegionSpec, ...] = ()
     blueprints: dict[Name, BlueprintSpec] = Field(default_factory=dict)
     vehicles: tuple[VehicleSpec, ...] = ()
+    forks: dict[Name, ForkSpec] = Field(default_factory=dict)
     goal: GoalSpec | None = None

@@ -10,7 +10,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from functools import cache
+from typing import Any, cast
+
+from pydantic import ConfigDict, TypeAdapter, ValidationError
 
 from vehicles.network.model import Connection, Network, Node, split_port
 from vehicles.network.ports import PortMap
@@ -42,6 +45,8 @@ class Wiring:
 
 class Edit:
     """Base of network edits: ``apply`` gives the edited network or raises EditError."""
+
+    __pydantic_config__ = ConfigDict(extra="forbid")
 
     def apply(self, network: Network, wiring: Wiring) -> Network:
         return wiring.check(self.change(network, wiring))
@@ -220,3 +225,60 @@ def copy_nodes(network: Network, ids: Sequence[str]) -> Paste:
         if split_port(c.source)[0] in chosen and split_port(c.target)[0] in chosen
     )
     return Paste(nodes, inner)
+
+
+@dataclass(frozen=True)
+class Replace(Edit):
+    """The whole network exchanged for another (a fork, a loaded file)."""
+
+    network: Network
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        return self.network
+
+
+#: Every edit by the name its data form carries (``{"edit": NAME, field: value, ...}``).
+EDITS: dict[str, type[Edit]] = {
+    "add_node": AddNode,
+    "remove_node": RemoveNode,
+    "connect": Connect,
+    "disconnect": Disconnect,
+    "set_wire": SetWire,
+    "set_params": SetParams,
+    "move_icon": MoveIcon,
+    "paste": Paste,
+    "replace": Replace,
+}
+EDIT_KEY = "edit"
+
+
+def edit_to_data(edit: Edit) -> dict[str, Any]:
+    """The plain-data form of an edit."""
+    name = next(k for k, cls in EDITS.items() if type(edit) is cls)
+    fields = _edit_adapter(cast(Any, type(edit))).dump_python(edit, mode="json", exclude_none=True)
+    return {EDIT_KEY: name, **fields}
+
+
+def edit_from_data(data: Any) -> Edit:
+    """An edit from its data form (an Edit passes through); raises ValueError when it does not
+    fit, which pydantic reports with its path."""
+    if isinstance(data, Edit):
+        return data
+    if not isinstance(data, Mapping):
+        raise ValueError("expected a table with an 'edit' key")
+    fields = dict(data)
+    name = fields.pop(EDIT_KEY, None)
+    cls = EDITS.get(name) if isinstance(name, str) else None
+    if cls is None:
+        raise ValueError(f"unknown edit {name!r}; one of: {', '.join(EDITS)}")
+    try:
+        return _edit_adapter(cast(Any, cls)).validate_python(fields)
+    except ValidationError as exc:
+        first = exc.errors(include_url=False)[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise ValueError(f"{name}: {where}: {first['msg']}") from None
+
+
+@cache
+def _edit_adapter(cls: Any) -> TypeAdapter[Any]:
+    return TypeAdapter(cls)

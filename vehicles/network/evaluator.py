@@ -1,9 +1,9 @@
 """The one shared network evaluator (paper 3), vectorised with numpy across vehicles.
 
-Vehicles whose networks are the same object (all vehicles of a blueprint, unless one owns a
-private copy) form a *group* and are evaluated together: every signal is an array with the
-vehicle on axis 0, so the cost of a tick grows with the number of groups and nodes, not with the
-number of vehicles times nodes.
+Vehicles that share a network (the same ``network_key``: their blueprint's name, or the name of
+a fork; see :class:`Controller`) and a motor layout form a *group* and are evaluated together:
+every signal is an array with the vehicle on axis 0, so the cost of a tick grows with the number
+of groups and nodes, not with the number of vehicles times nodes.
 
 Timing, as in the paper: each network tick the sensors are set once, then the nodes are pulsed
 until their outputs stop changing (no output moves by more than :data:`SETTLED`) or
@@ -41,9 +41,13 @@ class Controller:
         effectors: effector names, in blueprint order.
         sensor_index: where this body's sensors sit in the world's sensor arrays.
         effector_index: where this body's effectors sit in the world's effector arrays.
-        network: the network; vehicles sharing the same object share a group.
+        network: the network.
         effector_push: ``(E, 2)`` forward force and torque per unit value of each effector
             (see :class:`~vehicles.network.registry.NodeContext`).
+        network_key: the name of the network it shares (a blueprint or fork name); bodies of
+            one blueprint with the same key and motor layout are evaluated as one group.
+        name: the body's object name (signals are carried over by name when the world's
+            bodies change).
     """
 
     blueprint: str
@@ -53,6 +57,8 @@ class Controller:
     effector_index: np.ndarray
     network: Network
     effector_push: np.ndarray | None = None
+    network_key: str = ""
+    name: str = ""
 
 
 @dataclass
@@ -68,7 +74,7 @@ class Group:
     inputs: np.ndarray  # (V, node input slots), the last pulse's node inputs
     effector_inputs: np.ndarray  # (V, E), summed effector inputs of the last tick
     no_directions: np.ndarray  # (V, node input slots, 2) zeros, when no node reads directions
-    key: tuple[str, int, bytes] = ("", 0, b"")  # what its vehicles share (see _group_key)
+    key: tuple[str, str, bytes] = ("", "", b"")  # what its vehicles share (see _group_key)
     states: list[np.ndarray | None] = field(default_factory=list)
     pulses: int = 0  # pulses run in the last tick
 
@@ -96,29 +102,51 @@ class Evaluator:
 
     # -- editing -------------------------------------------------------------------------
 
-    def set_network(self, members: Sequence[int], network: Network) -> None:
-        """Give the controllers ``members`` the network ``network`` (one shared object).
+    def rebuilt(self, controllers: Sequence[Controller]) -> Evaluator:
+        """A new evaluator for a changed set of bodies (one was added or removed): signals and
+        node states of every body that is in both are carried over, matched by name."""
+        old_rows = {c.name: (g, row) for g in self.groups for row, c in self._named(g)}
+        fresh = Evaluator.__new__(Evaluator)
+        fresh.controllers = list(controllers)
+        fresh.registry = self.registry
+        fresh.max_pulses = self.max_pulses
+        fresh.groups = self.groups  # their compiled networks are reused where still valid
+        previous = {i: old_rows[c.name] for i, c in enumerate(controllers) if c.name in old_rows}
+        fresh._regroup(previous)
+        return fresh
+
+    def _named(self, group: Group) -> list[tuple[int, Controller]]:
+        return [(row, self.controllers[i]) for row, i in enumerate(group.members)]
+
+    def set_network(self, members: Sequence[int], network: Network, key: str) -> None:
+        """Give the controllers ``members``, and every controller already running ``key``, the
+        network ``network`` under the name ``key``.
 
         Takes effect at the next tick. Signals and node states of nodes that keep their id and
-        type are carried over; new nodes start at zero.
+        type are carried over; new nodes start at zero. One regrouping, whatever the number of
+        controllers.
 
         Raises:
             InputError: if the network does not fit the controllers' blueprint.
         """
-        blueprints = {self.controllers[i].blueprint for i in members}
+        rows = set(members) | {i for i, c in enumerate(self.controllers) if c.network_key == key}
+        blueprints = {self.controllers[i].blueprint for i in rows}
         if len(blueprints) > 1:
             raise ValueError("one network can only be shared within one blueprint")
-        first = self.controllers[members[0]]
+        first = self.controllers[min(rows)]
         CompiledNetwork(
             network, first.sensors, first.effectors, self.registry, first.effector_push
         )  # validates
-        for i in members:
+        for i in rows:
             self.controllers[i].network = network
+            self.controllers[i].network_key = key
         self._regroup()
 
-    def set_effector_push(self, controller: int, push: np.ndarray) -> None:
-        """A controller's motors moved or turned: its steering nodes must learn it."""
-        self.controllers[controller].effector_push = push
+    def set_effector_push(self, pushes: Mapping[int, np.ndarray]) -> None:
+        """Controllers' motors moved or turned (``controller -> push``): their steering nodes
+        must learn it. One regrouping for all of them."""
+        for controller, push in pushes.items():
+            self.controllers[controller].effector_push = push
         self._regroup()
 
     def group_of(self, controller: int) -> tuple[Group, int]:
@@ -228,9 +256,12 @@ class Evaluator:
 
     # -- grouping ------------------------------------------------------------------------
 
-    def _regroup(self) -> None:
-        old = {i: (g, row) for g in self.groups for row, i in enumerate(g.members)}
-        by_key: dict[tuple[str, int, bytes], list[int]] = {}
+    def _regroup(self, old: Mapping[int, tuple[Group, int]] | None = None) -> None:
+        """Group the controllers by what they share; ``old`` maps a controller to its group and
+        row before (by default, the same controller index)."""
+        if old is None:
+            old = {i: (g, row) for g in self.groups for row, i in enumerate(g.members)}
+        by_key: dict[tuple[str, str, bytes], list[int]] = {}
         for i, c in enumerate(self.controllers):
             by_key.setdefault(_group_key(c), []).append(i)
         compiled_cache = {g.key: g.compiled for g in self.groups}
@@ -238,7 +269,7 @@ class Evaluator:
         for key, members in by_key.items():
             first = self.controllers[members[0]]
             compiled = compiled_cache.get(key)
-            if compiled is None:
+            if compiled is None or compiled.network is not first.network:
                 compiled = CompiledNetwork(
                     first.network,
                     first.sensors,
@@ -252,10 +283,10 @@ class Evaluator:
         self.groups = groups
 
 
-def _group_key(c: Controller) -> tuple[str, int, bytes]:
-    """Vehicles share a group when they share a blueprint, a network object and motor layout."""
+def _group_key(c: Controller) -> tuple[str, str, bytes]:
+    """Vehicles share a group when they share a blueprint, a network key and motor layout."""
     push = b"" if c.effector_push is None else np.asarray(c.effector_push).tobytes()
-    return c.blueprint, id(c.network), push
+    return c.blueprint, c.network_key, push
 
 
 def _input_directions(
@@ -300,26 +331,39 @@ def _new_group(
 
 
 def _carry_over(group: Group, members: list[int], old: Mapping[int, tuple[Group, int]]) -> None:
-    """Copy signals and node states from the groups the members were in before."""
+    """Copy signals and node states from the groups the members were in before: all of them
+    where the compiled network is the same, else those of output slots and nodes that keep
+    their name (and, for states, their type and shape). Rows coming from one old group are
+    copied together."""
+    sources: dict[int, tuple[Group, list[int], list[int]]] = {}
+    for row, member in enumerate(members):
+        if member in old:
+            prev, prev_row = old[member]
+            entry = sources.setdefault(id(prev), (prev, [], []))
+            entry[1].append(row)
+            entry[2].append(prev_row)
     new_slots = {name: k for k, name in enumerate(group.compiled.output_names)}
     new_nodes = {n.slots.node_id: (k, n) for k, n in enumerate(group.compiled.nodes)}
-    for row, member in enumerate(members):
-        if member not in old:
-            continue
-        prev, prev_row = old[member]
+    for prev, row_list, prev_list in sources.values():
+        rows, prev_rows = np.array(row_list, dtype=np.intp), np.array(prev_list, dtype=np.intp)
         if prev.compiled is group.compiled:
-            group.outputs[row] = prev.outputs[prev_row]
-            group.directions[row] = prev.directions[prev_row]
-            group.inputs[row] = prev.inputs[prev_row]
-            group.effector_inputs[row] = prev.effector_inputs[prev_row]
+            group.outputs[rows] = prev.outputs[prev_rows]
+            group.directions[rows] = prev.directions[prev_rows]
+            group.inputs[rows] = prev.inputs[prev_rows]
+            group.effector_inputs[rows] = prev.effector_inputs[prev_rows]
             for state, prev_state in zip(group.states, prev.states, strict=True):
                 if state is not None and prev_state is not None:
-                    state[row] = prev_state[prev_row]
+                    state[rows] = prev_state[prev_rows]
             continue
-        for k, name in enumerate(prev.compiled.output_names):
-            if name in new_slots:
-                group.outputs[row, new_slots[name]] = prev.outputs[prev_row, k]
-                group.directions[row, new_slots[name]] = prev.directions[prev_row, k]
+        pairs = [
+            (new_slots[name], k)
+            for k, name in enumerate(prev.compiled.output_names)
+            if name in new_slots
+        ]
+        if pairs:
+            to, frm = (np.array(side, dtype=np.intp) for side in zip(*pairs, strict=True))
+            group.outputs[rows[:, None], to] = prev.outputs[prev_rows[:, None], frm]
+            group.directions[rows[:, None], to] = prev.directions[prev_rows[:, None], frm]
         for k, prev_node in enumerate(prev.compiled.nodes):
             match = new_nodes.get(prev_node.slots.node_id)
             prev_state = prev.states[k]
@@ -329,4 +373,4 @@ def _carry_over(group: Group, members: list[int], old: Mapping[int, tuple[Group,
             state = group.states[new_k]
             same_type = new_node.slots.node_type is prev_node.slots.node_type
             if same_type and state is not None and state.shape[1:] == prev_state.shape[1:]:
-                state[row] = prev_state[prev_row]
+                state[rows] = prev_state[prev_rows]

@@ -33,6 +33,13 @@ class CollisionLog:
         self.total = 0
         space.on_collision(begin=self._begin)
 
+    def name_shapes(self, names: Mapping[pymunk.Shape, str]) -> None:
+        """The object name of every shape, after objects were added or removed."""
+        self._names = dict(names)
+
+    def name_of(self, shape: pymunk.Shape) -> str:
+        return self._names.get(shape, "a wall")
+
     def begin_step(self, step: int) -> None:
         self.step = step
         self.events = []

@@ -42,10 +42,12 @@ class EffectorBank:
                 self.colours[i] = [colour_rgb(e.colours[0]), colour_rgb(e.colours[1])]
         self.inputs = np.zeros(self.count)
         self.values = np.zeros(self.count)
+        #: False for the effectors of a body off behavioural control: their value stays 0.
+        self.enabled = np.ones(self.count, dtype=bool)
 
     def set_values(self) -> None:
-        """Values from the summed ``inputs`` (see the module docstring)."""
-        raw = self.gain * self.inputs
+        """Values from the summed ``inputs`` (see the module docstring); 0 where disabled."""
+        raw = np.where(self.enabled, self.gain * self.inputs, 0.0)
         self.values = np.where(
             self.motor, np.clip(raw, -self.limit, self.limit), np.clip(raw, 0.0, 1.0)
         )
@@ -61,8 +63,8 @@ class EffectorBank:
         return np.stack((fx, fy), axis=1), tz
 
     def colour_changes(self) -> list[tuple[int, np.ndarray]]:
-        """``(body, rgb)`` for each colour effector, from its current value."""
-        rows = np.flatnonzero(~self.motor)
+        """``(body, rgb)`` for each enabled colour effector, from its current value."""
+        rows = np.flatnonzero(~self.motor & self.enabled)
         t = self.values[rows, None]
         rgb = self.colours[rows, 0] * (1.0 - t) + self.colours[rows, 1] * t
         return [(int(self.body[r]), rgb[k]) for k, r in enumerate(rows)]

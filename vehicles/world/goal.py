@@ -42,6 +42,13 @@ class GoalMonitor:
         self.reached = np.zeros(len(vehicles), dtype=bool)
         self.status = GoalStatus("running")
 
+    def carry_over(self, previous: GoalMonitor) -> None:
+        """Keep what an earlier monitor of the same goal saw: its outcome, and which of the
+        vehicles still counted had reached the region (objects were added or removed)."""
+        before = dict(zip(previous.names, previous.reached, strict=True))
+        self.reached = np.array([before.get(n, False) for n in self.names], dtype=bool)
+        self.status = previous.status
+
     def update(
         self,
         shapes: ShapeTable,

@@ -14,17 +14,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Literal
 
 import pymunk
 
 from vehicles.level.schema import (
     EffectorSpec,
     LevelSpec,
+    MovingSpec,
     ObstacleSpec,
+    Placed,
+    PropSpec,
     RegionSpec,
     SensorSpec,
     ShapeSpec,
+    VehicleSpec,
     WorldSpec,
 )
 from vehicles.network.model import Network
@@ -49,6 +53,10 @@ class WorldObject:
         sensors: the sensors' specs (vehicles only).
         effectors: the effectors' specs.
         network: the network it was built with.
+        network_key: the name of the network it runs: its blueprint's, a fork's, or for a prop
+            ``prop:NAME``; vehicles with the same key share one network.
+        behaviour: under behavioural control (paper 3): its network drives its effectors.
+            Off, it is a free body: its sensors still read, its effectors push nothing.
     """
 
     name: str
@@ -70,6 +78,8 @@ class WorldObject:
     pm_shape: pymunk.Shape | None = None
     sensor_start: int = 0
     effector_start: int = 0
+    network_key: str = ""
+    behaviour: bool = True
 
 
 def contact_elasticity(world: WorldSpec, mode: str | None, restitution: float | None) -> float:
@@ -116,9 +126,20 @@ def _fixed_object(spec: ObstacleSpec | RegionSpec, role: Role, shape: pymunk.Sha
     )
 
 
-def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
-    """Create every object's pymunk body and shape, in the fixed order, and return them."""
-    world = level.world
+def prop_key(name: str) -> str:
+    """The network key of a prop (props never share a network)."""
+    return f"prop:{name}"
+
+
+def vehicle_key(vehicle: VehicleSpec) -> str:
+    """The network key of a vehicle as a level gives it (see :class:`WorldObject`)."""
+    if vehicle.fork is not None:
+        return vehicle.fork
+    return vehicle.name if vehicle.network is not None else vehicle.blueprint
+
+
+def build_walls(world: WorldSpec, space: pymunk.Space) -> list[WorldObject]:
+    """The four border walls, just outside the world, as static shapes."""
     friction = math.sqrt(world.friction)
     objects: list[WorldObject] = []
     width, height = world.size
@@ -145,56 +166,86 @@ def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
         objects.append(
             WorldObject(name, "wall", None, world.wall_colour, {"wall": 1.0}, pm_shape=wall)
         )
-    for obstacle in level.obstacles:
-        solid = _add_fixed(space, obstacle)
-        solid.elasticity = contact_elasticity(world, obstacle.collision, obstacle.restitution)
-        solid.friction = friction
-        objects.append(_fixed_object(obstacle, "obstacle", solid))
-    for region in level.regions:
-        area = _add_fixed(space, region)
-        area.sensor = True  # passed through, seen only by quality sensors
-        objects.append(_fixed_object(region, "region", area))
-    movers: list[tuple[Any, Any, Role, str | None, tuple, str, Network]] = [
-        (p, p, "prop", None, (), p.colour, p.network) for p in level.props
-    ] + [
-        (
-            v,
-            level.blueprints[v.blueprint],
-            "vehicle",
-            v.blueprint,
-            level.blueprints[v.blueprint].sensors,
-            v.colour or level.blueprints[v.blueprint].colour,
-            v.network if v.network is not None else level.blueprints[v.blueprint].network,
-        )
-        for v in level.vehicles
-    ]
-    for placed, body_spec, role, blueprint, sensors, colour, network in movers:
-        mass = body_spec.mass
-        moment = body_spec.moment or moment_for(body_spec.shape, mass)
-        body = pymunk.Body(mass, moment)
-        body.position = placed.position
-        body.angle = math.radians(placed.heading)
-        shape = make_shape(body, body_spec.shape)
-        shape.elasticity = contact_elasticity(world, body_spec.collision, body_spec.restitution)
-        shape.friction = friction
-        space.add(body, shape)
-        objects.append(
-            WorldObject(
-                placed.name,
-                role,
-                body_spec.shape,
-                colour,
-                dict(body_spec.tags),
-                placed.position,
-                placed.heading,
-                blueprint=blueprint,
-                sensors=tuple(sensors),
-                effectors=tuple(body_spec.effectors),
-                network=network,
-                mass=mass,
-                moment=moment,
-                pm_body=body,
-                pm_shape=shape,
-            )
-        )
+    return objects
+
+
+def build_obstacle(world: WorldSpec, obstacle: ObstacleSpec, space: pymunk.Space) -> WorldObject:
+    solid = _add_fixed(space, obstacle)
+    solid.elasticity = contact_elasticity(world, obstacle.collision, obstacle.restitution)
+    solid.friction = math.sqrt(world.friction)
+    return _fixed_object(obstacle, "obstacle", solid)
+
+
+def build_region(region: RegionSpec, space: pymunk.Space) -> WorldObject:
+    area = _add_fixed(space, region)
+    area.sensor = True  # passed through, seen only by quality sensors
+    return _fixed_object(region, "region", area)
+
+
+def build_prop(world: WorldSpec, prop: PropSpec, space: pymunk.Space) -> WorldObject:
+    obj = _build_mover(world, prop, prop, "prop", space)
+    obj.network, obj.network_key, obj.behaviour = prop.network, prop_key(prop.name), prop.behaviour
+    return obj
+
+
+def build_vehicle(
+    level: LevelSpec, vehicle: VehicleSpec, space: pymunk.Space, network: Network
+) -> WorldObject:
+    """A vehicle of its blueprint, running ``network`` (the one its network key names)."""
+    blueprint = level.blueprints[vehicle.blueprint]
+    obj = _build_mover(level.world, vehicle, blueprint, "vehicle", space)
+    obj.colour = vehicle.colour or blueprint.colour
+    obj.blueprint = vehicle.blueprint
+    obj.sensors = tuple(blueprint.sensors)
+    obj.network, obj.network_key = network, vehicle_key(vehicle)
+    obj.behaviour = vehicle.behaviour
+    return obj
+
+
+def level_networks(level: LevelSpec) -> dict[str, Network]:
+    """Every network of a level by key: blueprints', forks', vehicles' own and props'."""
+    networks = {name: bp.network for name, bp in level.blueprints.items()}
+    networks.update({name: fork.network for name, fork in level.forks.items()})
+    networks.update({v.name: v.network for v in level.vehicles if v.network is not None})
+    networks.update({prop_key(p.name): p.network for p in level.props})
+    return networks
+
+
+def _build_mover(
+    world: WorldSpec, placed: Placed, body_spec: MovingSpec, role: Role, space: pymunk.Space
+) -> WorldObject:
+    mass = body_spec.mass
+    moment = body_spec.moment or moment_for(body_spec.shape, mass)
+    body = pymunk.Body(mass, moment)
+    body.position = placed.position
+    body.angle = math.radians(placed.heading)
+    shape = make_shape(body, body_spec.shape)
+    shape.elasticity = contact_elasticity(world, body_spec.collision, body_spec.restitution)
+    shape.friction = math.sqrt(world.friction)
+    space.add(body, shape)
+    return WorldObject(
+        placed.name,
+        role,
+        body_spec.shape,
+        body_spec.colour,
+        dict(body_spec.tags),
+        placed.position,
+        placed.heading,
+        effectors=tuple(body_spec.effectors),
+        mass=mass,
+        moment=moment,
+        pm_body=body,
+        pm_shape=shape,
+    )
+
+
+def build_objects(level: LevelSpec, space: pymunk.Space) -> list[WorldObject]:
+    """Create every object's pymunk body and shape, in the fixed order, and return them."""
+    world = level.world
+    networks = level_networks(level)
+    objects = build_walls(world, space)
+    objects += [build_obstacle(world, o, space) for o in level.obstacles]
+    objects += [build_region(r, space) for r in level.regions]
+    objects += [build_prop(world, p, space) for p in level.props]
+    objects += [build_vehicle(level, v, space, networks[vehicle_key(v)]) for v in level.vehicles]
     return objects

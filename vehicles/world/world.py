@@ -28,21 +28,39 @@ from typing import Literal
 import numpy as np
 import pymunk
 
+from vehicles.level.edit import (
+    ObjectKind,
+    Placeable,
+    with_changed_object,
+    with_networks,
+    with_object,
+    without_object,
+)
 from vehicles.level.io import level_from_data
-from vehicles.level.schema import EffectorSpec, LevelSpec, SensorSpec
+from vehicles.level.schema import EffectorSpec, LevelSpec, SensorSpec, VehicleSpec
 from vehicles.network.evaluator import Controller, Evaluator
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import NodeType
 from vehicles.schema_types import colour_rgb, rgb_colour
-from vehicles.sensing.bank import SensorBank
+from vehicles.sensing.bank import DISTANCE, SensorBank
 from vehicles.sensing.shapes import ShapeEntry, ShapeTable
 from vehicles.world.bodies import BodyIO
 from vehicles.world.collisions import CollisionLog
 from vehicles.world.dynamics import Dynamics
 from vehicles.world.effectors import EffectorBank
 from vehicles.world.goal import GoalMonitor, GoalStatus
-from vehicles.world.objects import WALL_NAMES, WorldObject, build_objects
+from vehicles.world.objects import (
+    WALL_NAMES,
+    WorldObject,
+    build_objects,
+    build_obstacle,
+    build_prop,
+    build_region,
+    build_vehicle,
+    level_networks,
+)
+from vehicles.world.readout import PartsReadout, WorldReadout
 
 SOLID_ROLES = ("wall", "obstacle", "prop", "vehicle")
 
@@ -75,6 +93,11 @@ class _PhaseClock:
 class World:
     """A running level.
 
+    ``level`` is the level as the player has edited it: the start state that Reset returns to
+    and that saving writes (:mod:`vehicles.level.edit`). Every change goes through a method
+    below, called by a command (:mod:`vehicles.commands`), and changes the live state in place:
+    time, velocities, signals and node states and the generator go on.
+
     Args:
         level: a validated level.
         seed: overrides the level's seed.
@@ -94,6 +117,24 @@ class World:
         self.space = pymunk.Space(threaded=False)
         self.space.gravity = (0.0, 0.0)
         self.objects: list[WorldObject] = build_objects(level, self.space)
+        self.networks: dict[str, Network] = level_networks(level)
+        self.collisions = CollisionLog(self.space, {})
+        self.evaluator = Evaluator([], registry, self.spec.max_pulses)
+        self.goal: GoalMonitor | None = None
+        #: Counts changes to which objects exist; a front end redraws its caches when it moves.
+        self.revision = 0
+        #: The commands applied to this run, as ``(step, data)`` (see vehicles.commands).
+        self.journal: list[tuple[int, dict]] = []
+        self.step_count = 0
+        self._time_offset = 0.0  # seconds, carried over when the time step changes
+        #: Set to a dict to have each step add its seconds per phase (sense, think, act, move).
+        self.profile: dict[str, float] | None = None
+        self._index()
+
+    def _index(self) -> None:
+        """(Re)build every array over the objects from ``objects`` and the bodies in the space,
+        keeping poses, velocities, colours, signals and node states (matched by name)."""
+        values = self._effector_values_by_name()
         self.by_name = {o.name: o for o in self.objects}
         self.moving = [o for o in self.objects if o.role in ("prop", "vehicle")]
         sensors: list[tuple[int, SensorSpec]] = []
@@ -101,6 +142,7 @@ class World:
         controllers: list[Controller] = []
         for index, obj in enumerate(self.moving):
             obj.body_index = index
+            obj.controller = -1
             if not (obj.sensors or obj.effectors):
                 continue
             obj.controller = len(controllers)
@@ -114,30 +156,56 @@ class World:
                     effectors=tuple(e.name for e in obj.effectors),
                     sensor_index=np.arange(obj.sensor_start, len(sensors)),
                     effector_index=np.arange(obj.effector_start, len(effectors)),
-                    network=obj.network,
+                    network=self.networks[obj.network_key],
                     effector_push=effector_push(obj.effectors),
+                    network_key=obj.network_key,
+                    name=obj.name,
                 )
             )
         self.shapes = ShapeTable([self._shape_entry(o) for o in self.objects])
         self.sensors = SensorBank(sensors, self.shapes, self.spec.size)
         self.effectors = EffectorBank(effectors, len(self.moving))
-        self.evaluator = Evaluator(controllers, registry, self.spec.max_pulses)
+        self._restore_effector_values(values)
+        self.effectors.enabled = self._enabled_effectors()
+        self.evaluator = self.evaluator.rebuilt(controllers)
         mass = np.array([o.mass for o in self.moving], dtype=np.float64)
         moment = np.array([o.moment for o in self.moving], dtype=np.float64)
         self.dynamics = Dynamics(self.spec, mass, moment)
         self.space.damping = self.dynamics.space_damping
         self.bodies = BodyIO(self.space, [o.pm_body for o in self.moving if o.pm_body])
-        self.collisions = CollisionLog(
-            self.space, {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
+        self.collisions.name_shapes(
+            {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
         )
         self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
-        self.goal = self._goal_monitor()
-        self.step_count = 0
-        self._time_offset = 0.0  # seconds, carried over when the time step changes
-        #: Set to a dict to have each step add its seconds per phase (sense, think, act, move).
-        self.profile: dict[str, float] | None = None
+        self.goal = self._goal_monitor(self.goal)
         self._observe()
         self.sensors.read(self.bodies.position, self.bodies.angle)
+
+    def _effector_values_by_name(self) -> dict[tuple[str, str], float]:
+        bank = getattr(self, "effectors", None)
+        if bank is None:
+            return {}
+        return {
+            (o.name, e.name): float(bank.values[o.effector_start + k])
+            for o in getattr(self, "moving", [])
+            if o.controller >= 0
+            for k, e in enumerate(o.effectors)
+            if o.effector_start + k < bank.count
+        }
+
+    def _restore_effector_values(self, values: Mapping[tuple[str, str], float]) -> None:
+        for o in self.moving:
+            for k, e in enumerate(o.effectors):
+                value = values.get((o.name, e.name))
+                if value is not None:
+                    self.effectors.values[o.effector_start + k] = value
+
+    def _enabled_effectors(self) -> np.ndarray:
+        """Per effector: whether its body is under behavioural control."""
+        return np.array(
+            [o.behaviour for o in self.moving for _ in o.effectors if o.controller >= 0],
+            dtype=bool,
+        ).reshape(-1)
 
     # -- stepping ------------------------------------------------------------------------
 
@@ -190,13 +258,70 @@ class World:
         self.bodies.read()
         self.shapes.update(self.bodies.position, self.bodies.angle)
 
-    # -- commands ------------------------------------------------------------------------
+    # -- changes (each called by a command, which has checked it) ----------------------------
+
+    def add_object(self, kind: ObjectKind, spec: Placeable, index: int | None = None) -> None:
+        """Add an obstacle, region, prop or vehicle (of a blueprint, running its blueprint's
+        network) to the running world and to its start level. The spec must be valid and its
+        name new; a vehicle's blueprint must exist."""
+        space, world = self.space, self.spec
+        if kind == "obstacle":
+            obj = build_obstacle(world, spec, space)  # type: ignore[arg-type]
+        elif kind == "region":
+            obj = build_region(spec, space)  # type: ignore[arg-type]
+        elif kind == "prop":
+            obj = build_prop(world, spec, space)  # type: ignore[arg-type]
+            self.networks[obj.network_key] = obj.network
+        else:
+            vehicle: VehicleSpec = spec  # type: ignore[assignment]
+            vehicle = vehicle.model_copy(update={"network": None, "fork": None})
+            obj = build_vehicle(self.level, vehicle, space, self.networks[vehicle.blueprint])
+            spec = vehicle
+        self.objects.append(obj)
+        self.level = with_object(self.level, kind, spec, index)
+        self.revision += 1
+        self._index()
+
+    def remove_object(self, name: str) -> None:
+        """Take a placed object out of the running world and out of its start level."""
+        obj = self.by_name[name]
+        if obj.role == "wall":
+            raise KeyError(f"{name} is a border wall")
+        removed = [x for x in (obj.pm_body, obj.pm_shape) if x is not None]
+        if obj.pm_body is self.space.static_body or obj.pm_body is None:
+            removed = [obj.pm_shape] if obj.pm_shape is not None else []
+        self.space.remove(*removed)
+        self.objects.remove(obj)
+        if obj.role == "prop":
+            self.networks.pop(obj.network_key, None)
+        self.level = without_object(self.level, name)
+        self._forget_unused_forks()
+        self._write_networks()
+        self.revision += 1
+        self._index()
+
+    def set_behaviour(self, name: str, on: bool) -> None:
+        """Put a moving object under behavioural control (its network drives its effectors) or
+        take it off (a free body; its sensors still read). From the next step on."""
+        obj = self.by_name[name]
+        obj.behaviour = on
+        self.effectors.enabled = self._enabled_effectors()
+        self.level = with_changed_object(self.level, name, behaviour=on)
+
+    def network_key_of(self, name: str) -> str:
+        """The name of the network a vehicle or prop runs (its blueprint's, a fork's)."""
+        return self.by_name[name].network_key
+
+    def sharing(self, key: str) -> list[str]:
+        """The objects that run the network ``key``, in world order."""
+        return [o.name for o in self.moving if o.network_key == key]
 
     def set_network(
         self, name: str, network: Network, scope: Literal["vehicle", "blueprint"] = "vehicle"
     ) -> None:
-        """Rewire a vehicle (``scope="vehicle"``: it gets a private copy) or every vehicle that
-        shares its network (``scope="blueprint"``). Takes effect at the next network tick.
+        """Rewire a vehicle (``scope="vehicle"``: it runs a fork of its own, named after it) or
+        every vehicle that shares its network (``scope="blueprint"``). Takes effect at the next
+        network tick.
 
         Raises:
             KeyError: no controlled object of that name.
@@ -205,23 +330,54 @@ class World:
         obj = self.by_name[name]
         if obj.controller < 0:
             raise KeyError(f"{name} has no network")
-        if scope == "vehicle":
-            members = [obj.controller]
-        else:
-            shared = self.evaluator.controllers[obj.controller].network
-            members = [i for i, c in enumerate(self.evaluator.controllers) if c.network is shared]
-        self.evaluator.set_network(members, network)
-        for o in self.moving:
-            if o.controller in members:
-                o.network = network
+        key = obj.network_key
+        if scope == "vehicle" and obj.role == "vehicle" and self.sharing(key) != [name]:
+            key = name
+        self.set_keyed_network(key, network, [name] if key != obj.network_key else None)
 
-    def set_colour(self, name: str, colour: str) -> None:
-        """Change a moving object's colour quality (``#rrggbb``); others' sensors see it."""
+    def set_keyed_network(
+        self, key: str, network: Network, members: list[str] | None = None
+    ) -> None:
+        """Make ``key`` name ``network`` and have ``members`` run it (by default, the objects
+        already running ``key``). A vehicle that leaves a fork no one else runs drops it.
+
+        Raises:
+            InputError: the network does not fit the members' blueprint; nothing changes.
+        """
+        names = self.sharing(key) if members is None else members
+        rows = [self.by_name[n].controller for n in names]
+        if rows:
+            self.evaluator.set_network(rows, network, key)
+        self.networks[key] = network
+        for n in names:
+            self.by_name[n].network = network
+            self.by_name[n].network_key = key
+        self._forget_unused_forks()
+        self._write_networks()
+
+    def _forget_unused_forks(self) -> None:
+        used = {o.network_key for o in self.objects} | set(self.level.blueprints)
+        for key in [k for k in self.networks if k not in used]:
+            del self.networks[key]
+
+    def _write_networks(self) -> None:
+        keys = {o.name: o.network_key for o in self.moving}
+        self.level = with_networks(self.level, self.networks, keys)
+
+    def set_colour(self, name: str, colour: str, start: bool = True) -> None:
+        """Change a moving object's colour quality (``#rrggbb``); others' sensors see it. With
+        ``start`` it is also the colour it starts with."""
         obj = self.by_name[name]
         if obj.body_index < 0:
             raise KeyError(f"{name} is fixed; its colour cannot change")
         obj.colour = colour
         self.shapes.set_colour(obj.body_index, np.array(colour_rgb(colour)))
+        if not start:
+            return
+        if obj.role == "vehicle" and self.level.blueprints[obj.blueprint or ""].colour == colour:
+            self.level = with_changed_object(self.level, name, colour=None)
+        else:
+            self.level = with_changed_object(self.level, name, colour=colour)
 
     def replace_sensor(self, blueprint: str, index: int, sensor: SensorSpec) -> None:
         """Give every vehicle of a blueprint a changed sensor (same name) from the next step."""
@@ -242,14 +398,16 @@ class World:
         if (effector.name, effector.kind) != (old.name, old.kind):
             raise ValueError("an effector keeps its name and kind (the network refers to it)")
         self._replace_part(blueprint, "effectors", index, effector)
-        values = self.effectors.values
+        values, enabled = self.effectors.values, self.effectors.enabled
         self.effectors = EffectorBank(
             [(o.body_index, e) for o in self.moving for e in o.effectors], len(self.moving)
         )
-        self.effectors.values = values
+        self.effectors.values, self.effectors.enabled = values, enabled
+        push = {}
         for o in self.moving:
             if o.blueprint == blueprint and o.controller >= 0:
-                self.evaluator.set_effector_push(o.controller, effector_push(o.effectors))
+                push[o.controller] = effector_push(o.effectors)
+        self.evaluator.set_effector_push(push)
 
     def _replace_part(self, blueprint: str, table: str, index: int, spec: object) -> None:
         old = self.level.blueprints[blueprint]
@@ -263,8 +421,14 @@ class World:
             if o.blueprint == blueprint:
                 setattr(o, table, tuple(parts))
 
-    def retime(self, time_step: float | None = None, ticks_per_step: int | None = None) -> None:
-        """Change the motion time step (seconds) or the network ticks per motion step.
+    def retime(
+        self,
+        time_step: float | None = None,
+        ticks_per_step: int | None = None,
+        max_pulses: int | None = None,
+    ) -> None:
+        """Change the motion time step (seconds), the network ticks per motion step or the
+        largest number of pulses per tick.
 
         Raises:
             InputError: the new clock breaks the level's checks (for example a step so long
@@ -272,23 +436,37 @@ class World:
         """
         changes = {
             k: v
-            for k, v in (("time_step", time_step), ("ticks_per_step", ticks_per_step))
+            for k, v in (
+                ("time_step", time_step),
+                ("ticks_per_step", ticks_per_step),
+                ("max_pulses", max_pulses),
+            )
             if v is not None
         }
         data = self.level.model_dump(mode="json", by_alias=True, exclude_none=True)
         data["world"].update(changes)
-        level = level_from_data(data, "<world>", self.evaluator.registry)
+        level = level_from_data(data, "<world>", self.evaluator.registry, pairs=False)
         elapsed = self.time
         self.level, self.spec = level, level.world
+        self.evaluator.max_pulses = self.spec.max_pulses
         self.dynamics = Dynamics(self.spec, self.dynamics.mass, self.dynamics.moment)
         self.space.damping = self.dynamics.space_damping
         self._time_offset = elapsed - self.step_count * self.spec.time_step
 
     def network_of(self, name: str) -> Network:
-        return self.evaluator.controllers[self.by_name[name].controller].network
+        """The network a vehicle or prop runs."""
+        return self.networks[self.by_name[name].network_key]
 
-    def move(self, name: str, position: tuple[float, float], heading: float | None = None) -> None:
-        """Place a moving object at a world position (and heading, degrees), at rest."""
+    def move(
+        self,
+        name: str,
+        position: tuple[float, float],
+        heading: float | None = None,
+        keep_start: bool = False,
+    ) -> None:
+        """Place a moving object at a world position (and heading, degrees), at rest. Before
+        the first step (unless ``keep_start``) this is also where it starts; later it is a
+        nudge of the run alone."""
         obj = self.by_name[name]
         if obj.pm_body is None or obj.body_index < 0:
             raise KeyError(f"{name} cannot be moved")
@@ -299,8 +477,67 @@ class World:
         obj.pm_body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(obj.pm_body)
         self._observe()
+        if self.step_count == 0 and not keep_start:
+            pose: dict[str, object] = {"position": (float(position[0]), float(position[1]))}
+            if heading is not None:
+                pose["heading"] = float(heading)
+            self.level = with_changed_object(self.level, name, **pose)
+
+    def refresh_bodies(self) -> None:
+        """Read the bodies' state again after a change made to them directly."""
+        self._observe()
 
     # -- reading -------------------------------------------------------------------------
+
+    def readout(self) -> WorldReadout:
+        """The read-only view the front end draws from (see :mod:`vehicles.world.readout`)."""
+        bank, eff = self.sensors, self.effectors
+        nearness = 1.0 - bank.values / np.maximum(bank.range_max, 1e-12)
+        sensed = np.where(bank.kind == DISTANCE, nearness, bank.values)
+        motor_intensity = np.abs(eff.values) / np.maximum(eff.limit, 1e-12)
+        acted = np.where(eff.motor, motor_intensity, eff.values)
+        sensors = PartsReadout(
+            body=bank.body,
+            local_position=bank.local_position,
+            local_angle=bank.orientation,
+            value=bank.values,
+            intensity=np.clip(np.nan_to_num(sensed), 0.0, 1.0),
+            backward=np.zeros(bank.count, dtype=bool),
+            motor=np.zeros(bank.count, dtype=bool),
+        )
+        effectors = PartsReadout(
+            body=eff.body,
+            local_position=eff.local_position,
+            local_angle=np.arctan2(eff.local_direction[:, 1], eff.local_direction[:, 0]),
+            value=eff.values,
+            intensity=np.clip(np.nan_to_num(acted), 0.0, 1.0),
+            backward=eff.motor & (eff.values >= 0),
+            motor=eff.motor,
+        )
+        b = self.bodies
+        return WorldReadout(
+            self.time, self.step_count, b.position, b.angle, b.velocity, sensors, effectors
+        )
+
+    @property
+    def registry(self) -> Mapping[str, NodeType]:
+        """The node types this world's networks are built from, by name."""
+        return self.evaluator.registry
+
+    def network_signals(self, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A vehicle's signals after the last tick, as copies: its network's output slots
+        (sensors first, then node outputs, in :class:`~vehicles.network.ports.PortMap`
+        order), node input slots, and each effector's summed input."""
+        group, row = self.evaluator.group_of(self.by_name[name].controller)
+        return (
+            group.outputs[row].copy(),
+            group.inputs[row].copy(),
+            group.effector_inputs[row].copy(),
+        )
+
+    def name_of_shape(self, shape: pymunk.Shape) -> str:
+        """The object name of one of the space's shapes."""
+        return self.collisions.name_of(shape)
 
     def sensor_values(self, name: str) -> dict[str, float]:
         obj = self.by_name[name]
@@ -358,9 +595,11 @@ class World:
             wall=WALL_NAMES.index(obj.name) if obj.role == "wall" else -1,
         )
 
-    def _goal_monitor(self) -> GoalMonitor | None:
+    def _goal_monitor(self, previous: GoalMonitor | None) -> GoalMonitor | None:
+        """The goal's monitor over the vehicles there are now; what ``previous`` had seen
+        (vehicles that reached the region, the outcome) carries over."""
         goal = self.level.goal
-        if goal is None:
+        if goal is None or goal.region not in self.shapes.names:
             return None
         counted = [
             (o.name, o.body_index)
@@ -370,4 +609,7 @@ class World:
             and (goal.blueprint is None or o.blueprint == goal.blueprint)
         ]
         region_row = self.shapes.names.index(goal.region)
-        return GoalMonitor(goal, counted, region_row)
+        monitor = GoalMonitor(goal, counted, region_row)
+        if previous is not None:
+            monitor.carry_over(previous)
+        return monitor

@@ -28,7 +28,7 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UIHorizontalSlider, UIPanel, UITextEntryLine
 
-from vehicles.commands import CommandError, EditHistory, EditNetwork
+from vehicles.commands import CommandError, EditNetwork, Fork, Session, SetNetwork
 from vehicles.errors import InputError
 from vehicles.frontend.editor.diagram import BOX_WIDTH, PORT_RADIUS, Box, diagram
 from vehicles.frontend.editor.transfer_graph import TransferGraph
@@ -87,28 +87,25 @@ class NetworkEditor:
     """The overlay for one vehicle.
 
     Args:
-        world_of: gives the current world (the play screen may rebuild it).
+        session: the player's session: its world, and the one edit history.
         vehicle: the vehicle whose network is edited.
         manager: the UI manager for the editor's widgets.
         rect: the screen rectangle the overlay covers.
-        history: the edit history (kept by the play screen across openings).
         on_edit: called after every applied edit (the play screen autosaves).
     """
 
     def __init__(
         self,
-        world_of: Callable[[], World],
+        session: Session,
         vehicle: str,
         manager: pygame_gui.UIManager,
         rect: pygame.Rect,
-        history: EditHistory,
         on_edit: Callable[[], None],
     ) -> None:
-        self.world_of = world_of
+        self.session = session
         self.vehicle = vehicle
         self.manager = manager
         self.rect = pygame.Rect(rect)
-        self.history = history
         self.on_edit = on_edit
         self.scope = "vehicle"
         self.zoom = 1.0
@@ -135,7 +132,7 @@ class NetworkEditor:
 
     @property
     def world(self) -> World:
-        return self.world_of()
+        return self.session.world
 
     def network(self):
         return self.world.network_of(self.vehicle)
@@ -146,18 +143,17 @@ class NetworkEditor:
             self.network(),
             [s.name for s in obj.sensors],
             [e.name for e in obj.effectors],
-            self.world.evaluator.registry,
+            self.world.registry,
             pairs=False,
         )
 
     def signals(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """This vehicle's output slots, node input slots and effector inputs, now."""
-        group, row = self.world.evaluator.group_of(self.world.by_name[self.vehicle].controller)
-        return group.outputs[row], group.inputs[row], group.effector_inputs[row]
+        return self.world.network_signals(self.vehicle)
 
     def apply(self, edit: Edit) -> bool:
         try:
-            self.history.do(EditNetwork(self.vehicle, edit, self.scope), self.world)
+            self.session.do(EditNetwork(self.vehicle, edit, self.scope))
         except CommandError as exc:
             self.say(f"Refused: {exc.reason}", refused=True)
             return False
@@ -177,7 +173,7 @@ class NetworkEditor:
         self.widgets.append(self.toolbar)
         row = Row(m, self.toolbar, GAP, GAP)
         self.palette = {}
-        for name, node_type in self.world.evaluator.registry.items():
+        for name, node_type in self.world.registry.items():
             self.palette[row.button(f"+ {name}", 78, node_type.description)] = name
         row = Row(m, self.toolbar, GAP, 2 * GAP + ROW_HEIGHT)
         self.scope_button = row.button(
@@ -219,7 +215,7 @@ class NetworkEditor:
                 row.label(name, 44)
                 self.param_fields[name] = (row.entry(f"{value:g}", 70), None)
         elif node is not None and len(self.selected) == 1:
-            node_type = self.world.evaluator.registry[node.type]
+            node_type = self.world.registry[node.type]
             self.describe = row.label(
                 f"{node.id} ({node.type}): {node_type.description}", r.width - 2 * GAP - 70
             )
@@ -510,7 +506,12 @@ class NetworkEditor:
             )
             return True
         if element is self.fork:
-            self._replace(self.network().model_copy(), "vehicle")
+            try:
+                self.session.do(Fork(self.vehicle))
+            except CommandError as exc:
+                self.say(f"Refused: {exc.reason}", refused=True)
+                return True
+            self.on_edit()
             self.say("This vehicle now has a network of its own")
             return True
         if element is self.undo_button:
@@ -534,16 +535,27 @@ class NetworkEditor:
         return False
 
     def undo(self) -> None:
-        if self.history.undo(self.world):
-            self.say("Undone")
-            self.on_edit()
-            self._build_selection()
+        self._step_history(self.session.undo, "Undone", "undo")
 
     def redo(self) -> None:
-        if self.history.redo(self.world):
-            self.say("Redone")
-            self.on_edit()
-            self._build_selection()
+        self._step_history(self.session.redo, "Redone", "redo")
+
+    def _step_history(self, step: Callable[[], str | None], done: str, verb: str) -> None:
+        try:
+            what = step()
+        except CommandError as exc:
+            self.say(f"Refused: {exc.reason}", refused=True)
+            return
+        if what is None:
+            self.say(f"Nothing to {verb}", refused=True)
+            return
+        self.say(f"{done}: {what}")
+        self.on_edit()
+        obj = self.world.by_name.get(self.vehicle)
+        if obj is None or obj.controller < 0:
+            self.wants_close = True
+            return
+        self._build_selection()
 
     def _key(self, event) -> bool:
         ctrl = event.mod & pygame.KMOD_CTRL
@@ -688,7 +700,7 @@ class NetworkEditor:
             return
         node = self._single_node()
         if node is not None:
-            current = self.world.evaluator.registry[node.type].parse(node.params)
+            current = self.world.registry[node.type].parse(node.params)
             changed = {
                 k: v
                 for k, v in values.items()
@@ -714,7 +726,7 @@ class NetworkEditor:
                 path,
                 [s.name for s in obj.sensors],
                 [e.name for e in obj.effectors],
-                self.world.evaluator.registry,
+                self.world.registry,
             )
         except InputError as exc:
             self.say(f"Refused: {exc.first_line}", refused=True)
@@ -723,8 +735,12 @@ class NetworkEditor:
         self.say(f"Loaded {path}")
 
     def _replace(self, network, scope) -> None:
-        """Put a whole network in place (a fork, a loaded file), as one undoable edit."""
-        self.history.replace(self.vehicle, network, scope, self.world)
+        """Put a whole network in place (a loaded file), as one undoable edit."""
+        try:
+            self.session.do(SetNetwork(self.vehicle, network, scope))
+        except CommandError as exc:
+            self.say(f"Refused: {exc.reason}", refused=True)
+            return
         self.on_edit()
         self._build_selection()
 

@@ -1,7 +1,10 @@
 """Playing a level: the graphics view with the control and active object panels.
 
-Input becomes commands (:mod:`vehicles.commands`) before it reaches the world; building
-commands (adding and deleting objects) rebuild the world from the level it would save as.
+Input becomes commands (:mod:`vehicles.commands`) before it reaches the world: every change is
+done through the screen's :class:`~vehicles.commands.Session`, which applies it to the running
+world, keeps it in the one edit history (Ctrl+Z, Ctrl+Shift+Z) and journals it for replays.
+Reset starts the run again with the player's edits; Restore level goes back to the level as
+shipped, after a confirmation.
 """
 
 from __future__ import annotations
@@ -16,10 +19,14 @@ from pygame_gui.windows import UIConfirmationDialog
 
 from vehicles.autosave import Autosaves
 from vehicles.commands import (
+    AddObject,
+    Command,
     CommandError,
-    EditHistory,
     Move,
+    RemoveObject,
     Retime,
+    Session,
+    SetBehaviour,
     SetColour,
     SetEffector,
     SetSensor,
@@ -36,7 +43,6 @@ from vehicles.frontend.widgets import parse_number
 from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import LevelSpec
 from vehicles.world import World
-from vehicles.world.snapshot import level_of
 
 PAN_PIXELS = 40  # per arrow key press
 DOUBLE_CLICK_MS = 400  # two clicks on one object within this make a double-click
@@ -67,22 +73,33 @@ class PlayScreen(Screen):
         self.source = source
         self.editable = level.editable
         self.save_path = str(Path(source).with_name(DEFAULT_SAVE)) if source else DEFAULT_SAVE
-        self.world = World(level)
+        self.session = Session(level)
         self.camera = Camera()
         self.view = WorldView(self.world, self.camera)
+        self._revision = (id(self.world), self.world.revision)
         self.clock = SimulationClock(level.world.time_step)
         self.help = None
         self.editor: NetworkEditor | None = None
-        self.history = EditHistory()
         self.autosaves = Autosaves()
         self.restore_dialog = None
+        self.restore_level_dialog = None
         self.restorable: LevelSpec | None = None
         self._last_click: tuple[str | None, int] = (None, -10_000)
         self.placing: str | None = None
         self.dragging: str | None = None
+        self._dragged = False  # whether the current drag has moved its object yet
         self.panning = False
         self._fitted = False
         self._size = (0, 0)
+
+    @property
+    def world(self) -> World:
+        """The running world (Reset and undo may put another one in its place)."""
+        return self.session.world
+
+    @property
+    def history(self) -> Session:
+        return self.session
 
     # -- layout --------------------------------------------------------------------------
 
@@ -125,11 +142,10 @@ class PlayScreen(Screen):
         self.close_editor()
         x, y, w, h = self.camera.viewport
         self.editor = NetworkEditor(
-            lambda: self.world,
+            self.session,
             obj.name,
             self.app.manager,
             pygame.Rect(x, y, w, h),
-            self.history,
             self.autosave,
         )
 
@@ -141,7 +157,7 @@ class PlayScreen(Screen):
     def autosave(self) -> None:
         """Keep the player's work after every edit (atomically, in the user's data folder)."""
         try:
-            self.autosaves.save(self.source, level_of(self.world))
+            self.autosaves.save(self.source, self.world.level)
         except OSError as exc:
             self.control.say(f"Could not autosave: {exc.strerror}", refused=True)
 
@@ -165,6 +181,7 @@ class PlayScreen(Screen):
     # -- the loop ------------------------------------------------------------------------
 
     def update(self, seconds: float) -> None:
+        self._follow_world()
         for _ in range(self.clock.advance(seconds)):
             self.view.before_step()
             self.world.step()
@@ -172,7 +189,29 @@ class PlayScreen(Screen):
         self.control.refresh()
         self.inspector.update(seconds)
 
+    def _follow_world(self) -> None:
+        """After Reset, undo or an added or removed object, draw the world as it is now."""
+        now = (id(self.world), self.world.revision)
+        if now == self._revision:
+            return
+        swapped = now[0] != self._revision[0]
+        self._revision = now
+        options, selected = self.view.options, self.view.selected
+        self.view = WorldView(self.world, self.camera)
+        self.view.options = options
+        self.view.selected = selected if selected in self.world.by_name else None
+        self.clock.time_step = self.world.spec.time_step
+        if swapped:
+            self.placing = None
+        if self.editor is not None:
+            editing = self.editor.vehicle
+            obj = self.world.by_name.get(editing)
+            if obj is None or obj.controller < 0:
+                self.close_editor()
+        self.inspector.show(self.view.selected)
+
     def draw(self, surface: pygame.Surface) -> None:
+        self._follow_world()
         surface.fill((18, 20, 28))
         self.view.draw(surface, self.clock.fraction)
         if self.editor is not None:
@@ -184,8 +223,15 @@ class PlayScreen(Screen):
         if event.type == pygame_gui.UI_CONFIRMATION_DIALOG_CONFIRMED and (
             event.ui_element is self.restore_dialog
         ):
-            self._rebuild(self.restorable)
+            self.session = Session(self.start_level, start=self.restorable)
+            self._follow_world()
             self.control.say("Your work is back")
+            return
+        if event.type == pygame_gui.UI_CONFIRMATION_DIALOG_CONFIRMED and (
+            event.ui_element is self.restore_level_dialog
+        ):
+            self.session.restore()
+            self._after_new_run("Level restored as shipped (Ctrl+Z brings your work back)")
             return
         if self.control.handle(event) or self.inspector.handle(event):
             return
@@ -203,6 +249,8 @@ class PlayScreen(Screen):
                 return
         if event.type == pygame.KEYDOWN:
             self._key(event)
+        elif event.type == pygame.MOUSEBUTTONDOWN and event.button == 3 and self.placing:
+            self.stop_placing()
         elif event.type == pygame.MOUSEBUTTONDOWN:
             self._press(event)
         elif event.type == pygame.MOUSEBUTTONUP:
@@ -218,7 +266,10 @@ class PlayScreen(Screen):
 
     def _key(self, event: pygame.event.Event) -> None:
         key, mods = event.key, event.mod
-        if key == pygame.K_SPACE:
+        if mods & pygame.KMOD_CTRL and key in (pygame.K_z, pygame.K_y):
+            redo = key == pygame.K_y or bool(mods & pygame.KMOD_SHIFT)
+            self.step_history(redo)
+        elif key == pygame.K_SPACE:
             self.toggle_run()
         elif key == pygame.K_PERIOD:
             self.single_step()
@@ -249,8 +300,7 @@ class PlayScreen(Screen):
             if self.help is not None:
                 self.toggle_help()
             elif self.placing is not None:
-                self.placing = None
-                self.control.say("")
+                self.stop_placing()
             else:
                 self.back_to_menu()
 
@@ -279,13 +329,15 @@ class PlayScreen(Screen):
             return
         if name is not None and self.world.by_name[name].body_index >= 0:
             self.dragging = name
+            self._dragged = False
 
     def _motion(self, event: pygame.event.Event) -> None:
         if self.panning:
             self.camera.pan_pixels(*event.rel)
         elif self.dragging is not None:
             move = Move(self.dragging, self.camera.to_world(event.pos))
-            if _attempt(self.control, lambda: move.apply(self.world)):
+            if self.do(move, quiet=True, merge=self._dragged):
+                self._dragged = True  # one drag is one entry in the history
                 self.view.before_step()
 
     # -- actions -------------------------------------------------------------------------
@@ -301,10 +353,68 @@ class PlayScreen(Screen):
         self.clock.paused = True
         self.clock.request_step()
 
+    def do(self, command: Command, panel=None, quiet: bool = False, merge: bool = False) -> bool:
+        """Apply a command through the session; a refusal is shown with its reason. Returns
+        whether it was applied (and then the work is autosaved). ``merge``: one history entry
+        with the last one (the moves of one drag)."""
+        panel = panel or self.control
+        try:
+            self.session.do(command, merge=merge)
+        except CommandError as exc:
+            panel.say(f"Refused: {exc.reason}", refused=True)
+            return False
+        if not quiet:
+            panel.say("")
+        self.autosave()
+        self._follow_world()
+        return True
+
+    def step_history(self, redo: bool = False) -> None:
+        """Undo (or redo) the last change of any kind, Reset included."""
+        try:
+            what = self.session.redo() if redo else self.session.undo()
+        except CommandError as exc:
+            self.control.say(f"Refused: {exc.reason}", refused=True)
+            return
+        if what is None:
+            self.control.say(f"Nothing to {'redo' if redo else 'undo'}", refused=True)
+            return
+        self.autosave()
+        self._follow_world()
+        self.control.say(f"{'Redone' if redo else 'Undone'}: {what}")
+
     def reset(self) -> None:
-        self._rebuild(self.start_level)
+        """Start the run again from t = 0 with the level as the player has edited it."""
+        self.session.reset()
+        self._after_new_run("Reset: the run starts again with your edits (Ctrl+Z undoes it)")
+
+    def restore_level(self) -> None:
+        """Ask, then go back to the level as shipped."""
+        if not self.session.edited:
+            self.control.say("The level is as shipped already")
+            return
+        w, h = self._size
+        self.restore_level_dialog = UIConfirmationDialog(
+            pygame.Rect((w - 420) // 2, (h - 200) // 2, 420, 200),
+            "Throw away your edits of this level (networks, parameters, placed and deleted"
+            " objects) and start from the level as shipped? Ctrl+Z brings them back.",
+            self.app.manager,
+            window_title="Restore the level?",
+            action_short_name="Restore",
+        )
+
+    def _after_new_run(self, message: str) -> None:
+        self.stop_placing()
+        self._follow_world()
+        self.view.trails.clear()
         self.clock.paused = True
-        self.control.say("Reset")
+        self.autosave()
+        self.control.say(message)
+
+    def stop_placing(self) -> None:
+        if self.placing is not None:
+            self.placing = None
+            self.control.say("")
 
     def back_to_menu(self) -> None:
         self.app.show_title()
@@ -316,17 +426,21 @@ class PlayScreen(Screen):
         else:
             self.help = help_window(self.app.manager, self._size)
 
-    def retime(self, time_step: str | None = None, ticks: str | None = None) -> None:
-        def change() -> None:
+    def retime(
+        self, time_step: str | None = None, ticks: str | None = None, pulses: str | None = None
+    ) -> None:
+        try:
             if time_step is not None:
                 command = Retime(time_step=parse_number(time_step, low=1e-4, high=1.0))
-            else:
+            elif ticks is not None:
                 command = Retime(ticks_per_step=parse_number(ticks, 1, 64, whole=True))
-            command.apply(self.world)
-
-        if not _attempt(self.control, change):
-            self.control.time_step.set_text(f"{self.world.spec.time_step:g}")
-            self.control.ticks.set_text(str(self.world.spec.ticks_per_step))
+            else:
+                command = Retime(max_pulses=parse_number(pulses or "", 1, 64, whole=True))
+        except ValueError as exc:
+            self.control.say(f"Refused: {exc}", refused=True)
+            command = None
+        if command is None or not self.do(command):
+            self.control.show_clock(self.world.spec)
             return
         self.clock.time_step = self.world.spec.time_step
         self.control.say("Clock changed")
@@ -338,18 +452,25 @@ class PlayScreen(Screen):
         if obj.body_index < 0:
             self.inspector.say("Fixed objects stay where the level puts them", refused=True)
             return
+        try:
+            move = Move(name, (parse_number(x), parse_number(y)), parse_number(heading))
+        except ValueError as exc:
+            self.inspector.say(f"Refused: {exc}", refused=True)
+            return
+        if not self.do(move, self.inspector):
+            return
+        if colour.strip() != obj.colour and not self.do(
+            SetColour(name, colour.strip()), self.inspector
+        ):
+            return
+        self.view.before_step()
+        self.inspector.say("Changed")
 
-        def change() -> None:
-            position = (parse_number(x), parse_number(y))
-            turn = parse_number(heading)
-            Move(name, position, turn).apply(self.world)
-            if colour != obj.colour:
-                SetColour(name, colour.strip()).apply(self.world)
-
-        if _attempt(self.inspector, change):
-            self.view.before_step()
-            self.inspector.say("Changed")
-            self.autosave()
+    def set_behaviour(self, name: str | None, on: bool) -> None:
+        """Put the active object under behavioural control, or take it off."""
+        if name is not None and self.do(SetBehaviour(name, on), self.inspector):
+            state = "under behavioural control" if on else "a free body: its network is off"
+            self.inspector.say(f"{name} is {state}")
 
     def part_spec(self, name: str | None, part: str):
         """The sensor or effector spec a ``sensor:NAME`` / ``effector:NAME`` entry names."""
@@ -367,20 +488,17 @@ class PlayScreen(Screen):
             self.inspector.say("Only a vehicle's sensors and effectors can be set", refused=True)
             return
         current = spec.model_dump(mode="json").get(field)
-
-        def change() -> None:
+        try:
             value = _typed(text, current)
-            kind, _, _ = part.partition(":")
-            specs = obj.sensors if kind == "sensor" else obj.effectors
-            index = [s.name for s in specs].index(spec.name)
-            command = (SetSensor if kind == "sensor" else SetEffector)(
-                obj.blueprint, index, field, value
-            )
-            command.apply(self.world)
-
-        if _attempt(self.inspector, change):
+        except ValueError as exc:
+            self.inspector.say(f"Refused: {exc}", refused=True)
+            return
+        kind, _, _ = part.partition(":")
+        command = (SetSensor if kind == "sensor" else SetEffector)(
+            obj.blueprint, spec.name, field, value
+        )
+        if self.do(command, self.inspector):
             self.inspector.say(f"{part} {field} set for every {obj.blueprint}")
-            self.autosave()
 
     def describe(self, name: str) -> list[str]:
         """The live values of an object, line by line, as the active object panel shows them."""
@@ -392,7 +510,10 @@ class PlayScreen(Screen):
         heading = (heading + 180.0) % 360.0 - 180.0
         lines = []
         if obj.blueprint:
-            lines.append(f"blueprint: {obj.blueprint}")
+            lines.append(f"blueprint: {obj.blueprint}, network: {obj.network_key}")
+        if obj.body_index >= 0:
+            control = "behavioural" if obj.behaviour else "off (a free body)"
+            lines.append(f"mass: {obj.mass:g}; control: {control}")
         lines.append(f"position: {x:.1f}, {y:.1f}")
         lines.append(f"heading: {heading:.1f} deg")
         if obj.body_index >= 0:
@@ -413,11 +534,17 @@ class PlayScreen(Screen):
     # -- building ------------------------------------------------------------------------
 
     def tool(self, which: str) -> None:
+        if which == "restore":
+            self.restore_level()
+            return
         if not self.editable:
             return
         if which in ("obstacle", "prop", "vehicle"):
             self.placing = which
-            self.control.say(f"Click in the world to place a {which} (Esc to stop)")
+            article = "an" if which[0] in "aeiou" else "a"
+            self.control.say(
+                f"Click in the world to place {article} {which} (Esc or right click to stop)"
+            )
         elif which == "delete":
             self._delete(self.view.selected)
         elif which == "save":
@@ -427,8 +554,7 @@ class PlayScreen(Screen):
 
     def _place(self, where: tuple[float, float]) -> None:
         kind = self.placing
-        data = level_of(self.world).model_dump(mode="json", by_alias=True, exclude_none=True)
-        taken = {o.name for o in self.world.objects}
+        taken = set(self.world.by_name)
         base = kind if kind != "vehicle" else self.control.blueprint.selected_option
         base = base[0] if isinstance(base, tuple) else base
         number = 1
@@ -437,63 +563,32 @@ class PlayScreen(Screen):
         name = f"{base}{number}"
         placed = {"name": name, "position": [where[0], where[1]]}
         if kind == "obstacle":
-            data.setdefault("obstacles", []).append({**placed, **NEW_OBSTACLE})
+            command = AddObject("obstacle", {**placed, **NEW_OBSTACLE})
         elif kind == "prop":
-            data.setdefault("props", []).append({**placed, **NEW_PROP})
+            command = AddObject("prop", {**placed, **NEW_PROP})
         else:
             if base not in self.world.level.blueprints:
                 self.control.say("This level has no blueprints to build from", refused=True)
                 return
-            data.setdefault("vehicles", []).append({**placed, "blueprint": base})
-        if self._rebuild_from(data):
+            command = AddObject("vehicle", {**placed, "blueprint": base})
+        if self.do(command):
             self.select(name)
-            self.control.say(f"Placed {name}")
-            self.autosave()
+            self.control.say(f"Placed {name} (Ctrl+Z undoes it)")
 
     def _delete(self, name: str | None) -> None:
         if name is None:
             self.control.say("Click an object first", refused=True)
             return
-        data = level_of(self.world).model_dump(mode="json", by_alias=True, exclude_none=True)
-        found = False
-        for table in ("obstacles", "props", "regions", "vehicles"):
-            kept = [o for o in data.get(table, []) if o["name"] != name]
-            found |= len(kept) != len(data.get(table, []))
-            data[table] = kept
-        if found and self._rebuild_from(data):
+        if self.do(RemoveObject(name)):
             self.select(None)
-            self.control.say(f"Deleted {name}")
-            self.autosave()
-
-    def _rebuild_from(self, data: dict) -> bool:
-        try:
-            level = level_from_data(data, "<sandbox>", pairs=False)
-        except InputError as exc:
-            self.control.say(f"Refused: {exc.problems[0].render('').lstrip(': ')}", refused=True)
-            return False
-        self._rebuild(level)
-        return True
-
-    def _rebuild(self, level: LevelSpec) -> None:
-        editing = self.editor.vehicle if self.editor is not None else None
-        self.close_editor()
-        selected = self.view.selected
-        options = self.view.options
-        self.world = World(level)
-        self.view = WorldView(self.world, self.camera)
-        self.view.options = options
-        self.view.selected = selected if selected in self.world.by_name else None
-        self.clock.time_step = level.world.time_step
-        self._build_panels()
-        if editing in self.world.by_name:
-            self.open_editor(editing)
+            self.control.say(f"Deleted {name} (Ctrl+Z brings it back)")
 
     def _save(self, path_text: str) -> None:
         path = Path(path_text.strip() or DEFAULT_SAVE)
         if path.suffix != ".toml":
             self.control.say("Refused: a level file name ends in .toml", refused=True)
             return
-        level = level_of(self.world)
+        level = self.world.level  # the start state, never the positions of the moment
         try:
             check = level.model_dump(mode="json", by_alias=True, exclude_none=True)
             level_from_data(check, str(path))  # refuse before writing anything
@@ -506,20 +601,6 @@ class PlayScreen(Screen):
             self.control.say(f"Refused: cannot save {path}: {exc.strerror}", refused=True)
             return
         self.control.say(f"Saved {path}")
-
-
-def _attempt(panel, change) -> bool:
-    """Run a change the player asked for; a bad value or a refused command is shown on the
-    panel with its reason, and nothing changes."""
-    try:
-        change()
-    except ValueError as exc:
-        panel.say(f"Refused: {exc}", refused=True)
-        return False
-    except CommandError as exc:
-        panel.say(f"Refused: {exc.reason}", refused=True)
-        return False
-    return True
 
 
 def _typed(text: str, current: object) -> object:

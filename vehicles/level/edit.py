@@ -1,0 +1,117 @@
+"""The level as the player has edited it: pure functions from a level and a change to a level.
+
+A running world keeps the level it would start from again (``World.level``): every command
+changes it alongside the live state, so Reset restarts from the player's work and saving writes
+that start state, never the positions of the moment. None of these functions validate; the
+commands check a change before they make it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, Literal
+
+from pydantic import BaseModel
+
+from vehicles.level.schema import (
+    ForkSpec,
+    LevelSpec,
+    ObstacleSpec,
+    PropSpec,
+    RegionSpec,
+    VehicleSpec,
+)
+from vehicles.network.model import Network
+
+ObjectKind = Literal["obstacle", "prop", "region", "vehicle"]
+TABLES: dict[ObjectKind, str] = {
+    "obstacle": "obstacles",
+    "prop": "props",
+    "region": "regions",
+    "vehicle": "vehicles",
+}
+SPEC_TYPES: dict[ObjectKind, type[BaseModel]] = {
+    "obstacle": ObstacleSpec,
+    "prop": PropSpec,
+    "region": RegionSpec,
+    "vehicle": VehicleSpec,
+}
+Placeable = ObstacleSpec | PropSpec | RegionSpec | VehicleSpec
+
+
+def find_object(level: LevelSpec, name: str) -> tuple[ObjectKind, Placeable] | None:
+    """The kind and spec of the placed object called ``name``, if the level has one."""
+    for kind, table in TABLES.items():
+        for spec in getattr(level, table):
+            if spec.name == name:
+                return kind, spec
+    return None
+
+
+def with_object(
+    level: LevelSpec, kind: ObjectKind, spec: Placeable, index: int | None = None
+) -> LevelSpec:
+    """The level with one more object, at ``index`` in its table (default: last)."""
+    table = list(getattr(level, TABLES[kind]))
+    table.insert(len(table) if index is None else index, spec)
+    return level.model_copy(update={TABLES[kind]: tuple(table)})
+
+
+def without_object(level: LevelSpec, name: str) -> LevelSpec:
+    """The level without the placed object ``name`` (and without a fork only it used)."""
+    found = find_object(level, name)
+    if found is None:
+        return level
+    table = TABLES[found[0]]
+    kept = tuple(o for o in getattr(level, table) if o.name != name)
+    return level.model_copy(update={table: kept})
+
+
+def with_changed_object(level: LevelSpec, name: str, **changes: Any) -> LevelSpec:
+    """The level with fields of the placed object ``name`` changed (not validated)."""
+    found = find_object(level, name)
+    if found is None:
+        return level
+    table = TABLES[found[0]]
+    specs = tuple(
+        o.model_copy(update=changes) if o.name == name else o for o in getattr(level, table)
+    )
+    return level.model_copy(update={table: specs})
+
+
+def with_networks(
+    level: LevelSpec, networks: Mapping[str, Network], keys: Mapping[str, str]
+) -> LevelSpec:
+    """The level with the networks the world runs written back.
+
+    Args:
+        level: the level.
+        networks: every network by key (blueprint names, fork names, ``prop:NAME``).
+        keys: the network key of every vehicle and prop, by object name.
+    """
+    blueprints = {
+        name: bp.model_copy(update={"network": networks.get(name, bp.network)})
+        for name, bp in level.blueprints.items()
+    }
+    vehicles = []
+    forks: dict[str, ForkSpec] = {}
+    for v in level.vehicles:
+        key = keys.get(v.name, v.blueprint)
+        fork = None if key == v.blueprint else key
+        if fork is not None:
+            forks[fork] = ForkSpec(blueprint=v.blueprint, network=networks[fork])
+        if (v.fork, v.network) != (fork, None):
+            v = v.model_copy(update={"fork": fork, "network": None})
+        vehicles.append(v)
+    props = tuple(
+        p.model_copy(update={"network": networks.get(f"prop:{p.name}", p.network)})
+        for p in level.props
+    )
+    return level.model_copy(
+        update={
+            "blueprints": blueprints,
+            "vehicles": tuple(vehicles),
+            "forks": forks,
+            "props": props,
+        }
+    )
