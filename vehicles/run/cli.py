@@ -44,6 +44,11 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="K",
         help="record every K-th step in the trace (default 1)",
     )
+    run.add_argument(
+        "--commands",
+        metavar="FILE",
+        help="apply the commands of a command file at their steps (see vehicles.commands.files)",
+    )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     check = commands.add_parser("check", help="validate level files")
     check.add_argument("levels", nargs="+", help="level files (TOML)")
@@ -91,16 +96,25 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from vehicles.commands import Session
+    from vehicles.commands.files import Script, load_commands
     from vehicles.run.runner import run, stderr_if_tty, steps_for
     from vehicles.run.trace import TraceRecorder
-    from vehicles.world.world import World
 
     level = load_level(args.level)
-    world = World(level, seed=args.seed)
+    session = Session(level, seed=args.seed)
+    script = Script(load_commands(args.commands), args.commands) if args.commands else None
+    world = session.world
     recorder = TraceRecorder(world, args.level, args.trace_every) if args.trace else None
     steps = steps_for(world, args.steps)
     progress = None if args.quiet else stderr_if_tty()
-    outcome = run(world, steps, recorder.after_step if recorder else None, progress)
+    outcome = run(
+        world,
+        steps,
+        recorder.after_step if recorder else None,
+        progress,
+        (lambda: script.apply_due(session)) if script else None,
+    )
     if recorder is not None:
         recorder.finish(outcome.as_dict())
         try:

@@ -63,12 +63,18 @@ def run(
     steps: int,
     after_step: Callable[[], None] | None = None,
     progress: TextIO | None = None,
+    before_step: Callable[[], None] | None = None,
 ) -> Outcome:
-    """Step the world until the goal is met or failed, or ``steps`` steps have run."""
+    """Step the world until the goal is met or failed, or ``steps`` steps have run.
+
+    ``before_step`` runs before each step (a script applying its commands); it may not
+    replace the world."""
     bar = (
         _Progress(progress, steps) if progress is not None and steps >= PROGRESS_MIN_STEPS else None
     )
     for _ in range(steps):
+        if before_step is not None:
+            before_step()
         world.step()
         if after_step is not None:
             after_step()

@@ -111,6 +111,8 @@ class World:
         registry: Mapping[str, NodeType] = NODE_TYPES,
     ) -> None:
         self.level = level
+        #: The level this run started from (``level`` follows the player's edits).
+        self.origin = level
         self.spec = level.world
         self.seed = level.world.seed if seed is None else seed
         self.rng = np.random.default_rng(self.seed)
