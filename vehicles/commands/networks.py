@@ -124,7 +124,7 @@ class AssignNetwork(Command):
             if o.network_key != self.key
         ]
         try:
-            world.set_keyed_network(self.key, self.network, [*sharers, *self.members])
+            world.set_keyed_network(self.key, self.network, list(self.members))
         except InputError as exc:
             raise CommandError(reasons(exc.problems)) from None
         return undo[::-1]

@@ -14,7 +14,7 @@ from vehicles.network.model import Network
 from vehicles.network.ports import PortMap
 from vehicles.network.registry import NodeType
 
-#: How much of the no-tunnelling distance one step may use (see :func:`_check_speed`).
+#: How much of the no-tunnelling distance one step may use (see :func:`check_speed`).
 TUNNELLING_MARGIN = 0.5
 
 
@@ -28,7 +28,7 @@ def check_level(
     problems += _check_blueprints(level, registry, pairs)
     problems += _check_bounds(level)
     problems += _check_goal(level)
-    problems += _check_speed(level)
+    problems += check_speed(level)
     return problems
 
 
@@ -228,7 +228,7 @@ def _check_goal(level: LevelSpec) -> list[Problem]:
     return problems
 
 
-def _check_speed(level: LevelSpec) -> list[Problem]:
+def check_speed(level: LevelSpec) -> list[Problem]:
     """A body moving ``max_speed * time_step`` per step must not cross a solid between steps.
 
     pymunk detects collisions at discrete steps; a body is pushed back the right way only if

@@ -80,38 +80,48 @@ def with_changed_object(level: LevelSpec, name: str, **changes: Any) -> LevelSpe
 
 
 def with_networks(
-    level: LevelSpec, networks: Mapping[str, Network], keys: Mapping[str, str]
+    level: LevelSpec,
+    networks: Mapping[str, Network],
+    forks: Mapping[str, str],
+    moved: Mapping[str, str] | None = None,
 ) -> LevelSpec:
     """The level with the networks the world runs written back.
 
     Args:
         level: the level.
         networks: every network by key (blueprint names, fork names, ``prop:NAME``).
-        keys: the network key of every vehicle and prop, by object name.
+        forks: the blueprint of every fork in use, by fork name.
+        moved: vehicles whose network key changed, with their new key (default: every
+            vehicle is looked at, and the keys are its fork or blueprint as the level says).
     """
     blueprints = {
-        name: bp.model_copy(update={"network": networks.get(name, bp.network)})
+        name: bp.model_copy(update={"network": networks[name]})
+        if networks.get(name, bp.network) is not bp.network
+        else bp
         for name, bp in level.blueprints.items()
     }
-    vehicles = []
-    forks: dict[str, ForkSpec] = {}
-    for v in level.vehicles:
-        key = keys.get(v.name, v.blueprint)
-        fork = None if key == v.blueprint else key
-        if fork is not None:
-            forks[fork] = ForkSpec(blueprint=v.blueprint, network=networks[fork])
-        if (v.fork, v.network) != (fork, None):
-            v = v.model_copy(update={"fork": fork, "network": None})
-        vehicles.append(v)
-    props = tuple(
-        p.model_copy(update={"network": networks.get(f"prop:{p.name}", p.network)})
-        for p in level.props
-    )
-    return level.model_copy(
-        update={
-            "blueprints": blueprints,
-            "vehicles": tuple(vehicles),
-            "forks": forks,
-            "props": props,
-        }
-    )
+    vehicles = level.vehicles
+    if moved:
+        changed = []
+        for v in vehicles:
+            key = moved.get(v.name)
+            if key is not None:
+                fork = None if key == v.blueprint else key
+                v = v.model_copy(update={"fork": fork, "network": None})
+            changed.append(v)
+        vehicles = tuple(changed)
+    update: dict[str, Any] = {
+        "blueprints": blueprints,
+        "vehicles": vehicles,
+        "forks": {
+            name: ForkSpec(blueprint=blueprint, network=networks[name])
+            for name, blueprint in forks.items()
+        },
+    }
+    props = level.props
+    if any(networks.get(f"prop:{p.name}", p.network) is not p.network for p in props):
+        update["props"] = tuple(
+            p.model_copy(update={"network": networks.get(f"prop:{p.name}", p.network)})
+            for p in props
+        )
+    return level.model_copy(update=update)

@@ -59,6 +59,10 @@ class CompiledNetwork:
         ports = PortMap(network, sensors, effectors, registry, ("network",), pairs=False)
         if not ports.ok:
             raise InputError("<network>", ports.problems)
+        #: The motor layout it was compiled for, as bytes (b"" for none given).
+        self.effector_push_bytes = (
+            b"" if effector_push is None else np.asarray(effector_push).tobytes()
+        )
         if effector_push is None:
             effector_push = np.zeros((len(effectors), 2))
         self.network = network

@@ -59,6 +59,31 @@ class Controller:
     effector_push: np.ndarray | None = None
     network_key: str = ""
     name: str = ""
+    layout: bytes = b""  # effector_push as bytes, kept by set_push
+
+    def __post_init__(self) -> None:
+        self.set_push(self.effector_push)
+
+    def set_push(self, push: np.ndarray | None) -> None:
+        """Change the motor layout (and the bytes that compare it)."""
+        self.effector_push = push
+        self.layout = b"" if push is None else np.asarray(push).tobytes()
+
+    def group_key(self) -> tuple[str, str, bytes]:
+        """What vehicles of one group share: blueprint, network key and motor layout."""
+        return self.blueprint, self.network_key, self.layout
+
+
+#: The arrays of a group with one row per member.
+GROUP_ROWS = (
+    "sensor_index",
+    "effector_index",
+    "outputs",
+    "directions",
+    "inputs",
+    "effector_inputs",
+    "no_directions",
+)
 
 
 @dataclass
@@ -98,25 +123,64 @@ class Evaluator:
         self.registry = registry
         self.max_pulses = max_pulses
         self.groups: list[Group] = []
+        self._prepared: CompiledNetwork | None = None  # compiled by set_network, for regrouping
         self._regroup()
 
     # -- editing -------------------------------------------------------------------------
 
-    def rebuilt(self, controllers: Sequence[Controller]) -> Evaluator:
-        """A new evaluator for a changed set of bodies (one was added or removed): signals and
-        node states of every body that is in both are carried over, matched by name."""
-        old_rows = {c.name: (g, row) for g in self.groups for row, c in self._named(g)}
-        fresh = Evaluator.__new__(Evaluator)
-        fresh.controllers = list(controllers)
-        fresh.registry = self.registry
-        fresh.max_pulses = self.max_pulses
-        fresh.groups = self.groups  # their compiled networks are reused where still valid
-        previous = {i: old_rows[c.name] for i, c in enumerate(controllers) if c.name in old_rows}
-        fresh._regroup(previous)
-        return fresh
+    def append(self, controller: Controller) -> None:
+        """Add a controller (a body added to the world, last in world order): it joins the
+        group it shares a key with, as one more row, or starts a group of its own."""
+        self.controllers.append(controller)
+        index = len(self.controllers) - 1
+        key = _group_key(controller)
+        group = next((g for g in self.groups if g.key == key), None)
+        if group is None or group.compiled.network is not controller.network:
+            compiled = CompiledNetwork(
+                controller.network,
+                controller.sensors,
+                controller.effectors,
+                self.registry,
+                controller.effector_push,
+            )
+            fresh = _new_group(compiled, [index], self.controllers, [])
+            fresh.key = key
+            self.groups.append(fresh)
+            return
+        row = _new_group(group.compiled, [index], self.controllers, [])
+        for name in GROUP_ROWS:
+            setattr(group, name, np.concatenate((getattr(group, name), getattr(row, name))))
+        group.states = [
+            None if a is None else np.concatenate((a, b))  # type: ignore[arg-type]
+            for a, b in zip(group.states, row.states, strict=True)
+        ]
+        group.members.append(index)
 
-    def _named(self, group: Group) -> list[tuple[int, Controller]]:
-        return [(row, self.controllers[i]) for row, i in enumerate(group.members)]
+    def remove(self, index: int, sensors: tuple[int, int], effectors: tuple[int, int]) -> None:
+        """Take out controller ``index`` (a body removed from the world), whose sensors were
+        rows ``sensors = (start, count)`` of the world's sensor arrays and effectors
+        ``effectors = (start, count)``; the rows after them move up."""
+        self.controllers.pop(index)
+        (s0, sn), (e0, en) = sensors, effectors
+        kept = []
+        for group in self.groups:
+            if index in group.members:
+                row = group.members.index(index)
+                keep = np.arange(len(group.members)) != row
+                for name in GROUP_ROWS:
+                    setattr(group, name, getattr(group, name)[keep])
+                group.states = [None if a is None else a[keep] for a in group.states]
+                group.members.pop(row)
+            if not group.members:
+                continue
+            group.members = [m - (m > index) for m in group.members]
+            group.sensor_index[group.sensor_index >= s0 + sn] -= sn
+            group.effector_index[group.effector_index >= e0 + en] -= en
+            kept.append(group)
+        self.groups = kept
+        for c in self.controllers[index:]:
+            c.sensor_index = c.sensor_index - sn
+            c.effector_index = c.effector_index - en
 
     def set_network(self, members: Sequence[int], network: Network, key: str) -> None:
         """Give the controllers ``members``, and every controller already running ``key``, the
@@ -134,9 +198,9 @@ class Evaluator:
         if len(blueprints) > 1:
             raise ValueError("one network can only be shared within one blueprint")
         first = self.controllers[min(rows)]
-        CompiledNetwork(
+        self._prepared = CompiledNetwork(
             network, first.sensors, first.effectors, self.registry, first.effector_push
-        )  # validates
+        )  # validates, and the regrouping below reuses it
         for i in rows:
             self.controllers[i].network = network
             self.controllers[i].network_key = key
@@ -146,7 +210,7 @@ class Evaluator:
         """Controllers' motors moved or turned (``controller -> push``): their steering nodes
         must learn it. One regrouping for all of them."""
         for controller, push in pushes.items():
-            self.controllers[controller].effector_push = push
+            self.controllers[controller].set_push(push)
         self._regroup()
 
     def group_of(self, controller: int) -> tuple[Group, int]:
@@ -256,19 +320,31 @@ class Evaluator:
 
     # -- grouping ------------------------------------------------------------------------
 
-    def _regroup(self, old: Mapping[int, tuple[Group, int]] | None = None) -> None:
-        """Group the controllers by what they share; ``old`` maps a controller to its group and
-        row before (by default, the same controller index)."""
-        if old is None:
-            old = {i: (g, row) for g in self.groups for row, i in enumerate(g.members)}
+    def _regroup(self) -> None:
+        """Group the controllers by what they share, carrying signals and node states over
+        from the groups they were in."""
+        old = self.groups
         by_key: dict[tuple[str, str, bytes], list[int]] = {}
         for i, c in enumerate(self.controllers):
             by_key.setdefault(_group_key(c), []).append(i)
         compiled_cache = {g.key: g.compiled for g in self.groups}
+        unchanged = {(g.key, tuple(g.members)): g for g in self.groups}
         groups = []
         for key, members in by_key.items():
             first = self.controllers[members[0]]
             compiled = compiled_cache.get(key)
+            same = unchanged.get((key, tuple(members)))
+            if same is not None and same.compiled.network is first.network:
+                groups.append(same)  # the same vehicles on the same network: nothing to do
+                continue
+            prepared = self._prepared
+            if (
+                (compiled is None or compiled.network is not first.network)
+                and prepared is not None
+                and prepared.network is first.network
+                and prepared.effector_push_bytes == first.layout
+            ):
+                compiled = prepared
             if compiled is None or compiled.network is not first.network:
                 compiled = CompiledNetwork(
                     first.network,
@@ -281,12 +357,12 @@ class Evaluator:
             group.key = key
             groups.append(group)
         self.groups = groups
+        self._prepared = None
 
 
 def _group_key(c: Controller) -> tuple[str, str, bytes]:
     """Vehicles share a group when they share a blueprint, a network key and motor layout."""
-    push = b"" if c.effector_push is None else np.asarray(c.effector_push).tobytes()
-    return c.blueprint, c.network_key, push
+    return c.group_key()
 
 
 def _input_directions(
@@ -307,7 +383,7 @@ def _new_group(
     compiled: CompiledNetwork,
     members: list[int],
     controllers: Sequence[Controller],
-    old: Mapping[int, tuple[Group, int]],
+    old: Sequence[Group],
 ) -> Group:
     v = len(members)
     group = Group(
@@ -330,22 +406,24 @@ def _new_group(
     return group
 
 
-def _carry_over(group: Group, members: list[int], old: Mapping[int, tuple[Group, int]]) -> None:
-    """Copy signals and node states from the groups the members were in before: all of them
-    where the compiled network is the same, else those of output slots and nodes that keep
-    their name (and, for states, their type and shape). Rows coming from one old group are
-    copied together."""
-    sources: dict[int, tuple[Group, list[int], list[int]]] = {}
-    for row, member in enumerate(members):
-        if member in old:
-            prev, prev_row = old[member]
-            entry = sources.setdefault(id(prev), (prev, [], []))
-            entry[1].append(row)
-            entry[2].append(prev_row)
+def _carry_over(group: Group, members: list[int], old: Sequence[Group]) -> None:
+    """Copy signals and node states from the groups ``old`` the members were in before: all
+    of them where the compiled network is the same, else those of output slots and nodes that
+    keep their name (and, for states, their type and shape). Rows coming from one old group
+    are copied together."""
+    if not members or not old:
+        return
+    size = 1 + max(max(members), *(max(g.members, default=0) for g in old))
+    where = np.full(size, -1, dtype=np.intp)
+    where[members] = np.arange(len(members))
+    sources = []
+    for prev in old:
+        found = where[np.asarray(prev.members, dtype=np.intp)]
+        if (found >= 0).any():
+            sources.append((prev, found[found >= 0], np.flatnonzero(found >= 0)))
     new_slots = {name: k for k, name in enumerate(group.compiled.output_names)}
     new_nodes = {n.slots.node_id: (k, n) for k, n in enumerate(group.compiled.nodes)}
-    for prev, row_list, prev_list in sources.values():
-        rows, prev_rows = np.array(row_list, dtype=np.intp), np.array(prev_list, dtype=np.intp)
+    for prev, rows, prev_rows in sources:
         if prev.compiled is group.compiled:
             group.outputs[rows] = prev.outputs[prev_rows]
             group.directions[rows] = prev.directions[prev_rows]

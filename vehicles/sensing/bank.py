@@ -16,6 +16,7 @@ Exact distances to the nearest points are then computed for every candidate pair
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -28,6 +29,55 @@ DISTANCE, PROXIMITY, QUALITY = 0, 1, 2
 KINDS = {"distance": DISTANCE, "proximity": PROXIMITY, "quality": QUALITY}
 
 
+#: The per-sensor arrays of a bank, one row per sensor (see :meth:`SensorBank.splice`).
+ROW_ARRAYS = (
+    "body",
+    "local_position",
+    "orientation",
+    "range_min",
+    "range_max",
+    "half_angle",
+    "cos_half",
+    "scale_min",
+    "scale_max",
+    "falloff",
+    "kind",
+    "average",
+    "empty_value",
+)
+
+
+def _rows_from_specs(sensors: Sequence[tuple[int, SensorSpec]]) -> dict[str, Any]:
+    """The per-sensor arrays (and channel keys) for sensors given as specs."""
+    specs = [s for _, s in sensors]
+    rows: dict[str, Any] = {}
+    rows["body"] = np.array([b for b, _ in sensors], dtype=np.intp)
+    rows["local_position"] = np.array([s.position for s in specs], dtype=np.float64).reshape(-1, 2)
+    rows["orientation"] = np.radians(np.array([s.orientation for s in specs], dtype=np.float64))
+    range_min = np.array([s.range[0] for s in specs], dtype=np.float64)
+    range_max = np.array([s.range[1] for s in specs], dtype=np.float64)
+    rows["range_min"], rows["range_max"] = range_min, range_max
+    half_angle = np.radians(np.array([s.angle for s in specs], dtype=np.float64))
+    rows["half_angle"], rows["cos_half"] = half_angle, np.cos(half_angle)
+    scales = np.array([s.scales() for s in specs], dtype=np.float64).reshape(-1, 2)
+    rows["scale_min"], rows["scale_max"] = scales[:, 0].copy(), scales[:, 1].copy()
+    rows["falloff"] = np.array([s.falloff for s in specs], dtype=np.float64)
+    kind = np.array([KINDS[s.kind] for s in specs], dtype=np.int8)
+    rows["kind"] = kind
+    rows["average"] = np.array([s.mode == "average" for s in specs], dtype=bool)
+    rows["empty_value"] = np.where(kind == DISTANCE, range_max * scales[:, 1], 0.0)
+    keys: list[QualityFilter | None] = []
+    codes = []
+    for s in specs:
+        key = s.filter if s.kind == "quality" else None
+        if key not in keys:
+            keys.append(key)
+        codes.append(keys.index(key))
+    rows["channel"] = np.array(codes, dtype=np.intp)  # each sensor's channel, into the keys
+    rows["channel_keys"] = keys
+    return rows
+
+
 class SensorBank:
     """Sensors of every body as arrays, in the order given.
 
@@ -37,6 +87,23 @@ class SensorBank:
         world_size: width and height, world units.
     """
 
+    # One row per sensor (ROW_ARRAYS, and each sensor's channel code):
+    body: np.ndarray  # (S,) the body each sensor is on
+    local_position: np.ndarray  # (S, 2) body frame
+    orientation: np.ndarray  # (S,) body frame, radians
+    range_min: np.ndarray
+    range_max: np.ndarray
+    half_angle: np.ndarray  # radians
+    cos_half: np.ndarray
+    scale_min: np.ndarray
+    scale_max: np.ndarray
+    falloff: np.ndarray
+    kind: np.ndarray
+    average: np.ndarray
+    empty_value: np.ndarray
+    channel: np.ndarray  # (S,) index into channel_keys
+    channel_keys: list[QualityFilter | None]  # None: the distance and proximity channel
+
     def __init__(
         self,
         sensors: Sequence[tuple[int, SensorSpec]],
@@ -45,38 +112,94 @@ class SensorBank:
     ) -> None:
         self.shapes = shapes
         self.world_size = world_size
-        self.count = len(sensors)
-        specs = [s for _, s in sensors]
-        self.body = np.array([b for b, _ in sensors], dtype=np.intp)
-        self.local_position = np.array([s.position for s in specs], dtype=np.float64).reshape(-1, 2)
-        self.orientation = np.radians([s.orientation for s in specs])
-        self.range_min = np.array([s.range[0] for s in specs], dtype=np.float64)
-        self.range_max = np.array([s.range[1] for s in specs], dtype=np.float64)
-        self.half_angle = np.radians([s.angle for s in specs])
-        self.cos_half = np.cos(self.half_angle)
-        scales = np.array([s.scales() for s in specs], dtype=np.float64).reshape(-1, 2)
-        self.scale_min, self.scale_max = scales[:, 0], scales[:, 1]
-        self.falloff = np.array([s.falloff for s in specs], dtype=np.float64)
-        self.kind = np.array([KINDS[s.kind] for s in specs], dtype=np.int8)
-        self.average = np.array([s.mode == "average" for s in specs], dtype=bool)
-        self.empty_value = np.where(self.kind == DISTANCE, self.range_max * self.scale_max, 0.0)
-        members: dict[QualityFilter | None, list[int]] = {}
-        for i, spec in enumerate(specs):
-            members.setdefault(spec.filter if spec.kind == "quality" else None, []).append(i)
+        self._fixed_rows = np.empty(0, dtype=np.intp)  # fixed shape rows the trees are over
+        self._fixed_trees: dict[QualityFilter | None, _Candidates] = {}
+        self._set_rows(_rows_from_specs(sensors))
+        self.values = self.empty_value.copy()
+        self.directions = np.zeros((self.count, 2))
+
+    def _set_rows(self, rows: dict[str, Any]) -> None:
+        for name, value in rows.items():
+            setattr(self, name, value)
+        self.count = len(self.body)
         self.channels: dict[QualityFilter | None, np.ndarray] = {
-            k: np.array(v, dtype=np.intp) for k, v in members.items()
+            key: np.flatnonzero(self.channel == code)
+            for code, key in enumerate(self.channel_keys)
+            if (self.channel == code).any()
         }
-        fixed = np.flatnonzero(~shapes.moving & (shapes.kind != WALL))
-        self._fixed_trees = {
-            key: _Candidates(shapes, fixed[shapes.match(key, fixed) > 0]) for key in self.channels
-        }
-        self._walls = np.flatnonzero(shapes.kind == WALL)
-        self._moving = np.flatnonzero(shapes.moving)
+        self.refresh_shapes()
         # Filled by read(), for traces and the front end:
         self.world_position = np.zeros((self.count, 2))
         self.world_axis = np.zeros(self.count)
-        self.values = self.empty_value.copy()
-        self.directions = np.zeros((self.count, 2))
+
+    def refresh_shapes(self) -> None:
+        """Index the shape table again (after shapes were added or removed)."""
+        shapes = self.shapes
+        fixed = np.flatnonzero(~shapes.moving & (shapes.kind != WALL))
+        known = self._fixed_trees
+        same_rows = np.array_equal(fixed, self._fixed_rows)
+        self._fixed_rows = fixed
+        self._fixed_trees = {
+            key: known[key]
+            if same_rows and key in known
+            else _Candidates(shapes, fixed[shapes.match(key, fixed) > 0])
+            for key in self.channels
+        }
+        self._walls = np.flatnonzero(shapes.kind == WALL)
+        self._moving = np.flatnonzero(shapes.moving)
+
+    def splice(
+        self,
+        keep: np.ndarray,
+        body_map: np.ndarray,
+        added: Sequence[tuple[int, SensorSpec]] = (),
+        at: int | None = None,
+    ) -> None:
+        """Change which sensors there are without rebuilding the others: keep the rows
+        ``keep`` (with their readings), renumber their bodies through ``body_map`` (old body
+        index to new), and insert sensors ``added`` at row ``at`` (default: the end)."""
+        extra = _rows_from_specs(added)
+        keys = list(self.channel_keys)
+        for key in extra["channel_keys"]:
+            if key not in keys:
+                keys.append(key)
+        codes = np.array([keys.index(k) for k in extra["channel_keys"]], dtype=np.intp)
+        extra["channel"] = codes[extra["channel"]] if len(codes) else extra["channel"]
+        where = len(keep) if at is None else at
+        rows: dict[str, Any] = {"channel_keys": keys}
+        for name in (*ROW_ARRAYS, "channel"):
+            kept = getattr(self, name)[keep]
+            rows[name] = np.concatenate((kept[:where], extra[name], kept[where:]))
+        body = rows["body"]
+        assert isinstance(body, np.ndarray)
+        moved = np.ones(len(body), dtype=bool)
+        moved[where : where + len(added)] = False
+        body[moved] = body_map[body[moved]]
+        values = np.concatenate(
+            (self.values[keep][:where], extra["empty_value"], self.values[keep][where:])
+        )
+        directions = np.concatenate(
+            (
+                self.directions[keep][:where],
+                np.zeros((len(added), 2)),
+                self.directions[keep][where:],
+            )
+        )
+        self._set_rows(rows)
+        self.values, self.directions = values, directions
+
+    def replace(self, rows: np.ndarray, spec: SensorSpec) -> None:
+        """Give the sensors at ``rows`` a new spec (one blueprint's sensor), keeping readings."""
+        extra = _rows_from_specs([(0, spec)])
+        for name in ROW_ARRAYS:
+            if name != "body":
+                getattr(self, name)[rows] = extra[name][0]
+        keys = list(self.channel_keys)
+        key = extra["channel_keys"][0]
+        if key not in keys:
+            keys.append(key)
+        self.channel[rows] = keys.index(key)
+        self._set_rows({"channel_keys": keys})
 
     def read(self, body_position: np.ndarray, body_angle: np.ndarray) -> None:
         """Read every sensor; results land in ``values`` and ``directions`` (body frame).

@@ -73,6 +73,36 @@ class ShapeTable:
         self.vertices = np.zeros_like(self.local_vertices)
         self._place(np.arange(n))
 
+    def splice(
+        self, keep: np.ndarray, body_map: np.ndarray, added: Sequence[ShapeEntry] = ()
+    ) -> None:
+        """Change which shapes there are without rebuilding the others: keep the rows
+        ``keep``, renumber their bodies through ``body_map`` (old body index to new, -1 stays
+        -1) and append the shapes ``added`` (whose ``body`` is already the new index)."""
+        extra = ShapeTable(list(added))
+        k = max(self.local_vertices.shape[1], extra.local_vertices.shape[1])
+        tags = sorted(set(self.tag_names) | set(extra.tag_names))
+        body = self.body[keep]
+        moving = body >= 0
+        body[moving] = body_map[body[moving]]
+        self.names = [self.names[i] for i in keep] + extra.names
+        for name in ("kind", "solid", "wall", "radius", "centre", "angle", "rgb"):
+            setattr(self, name, np.concatenate((getattr(self, name)[keep], getattr(extra, name))))
+        self.body = np.concatenate((body, extra.body))
+        self.local_vertices = np.concatenate(
+            (_widened(self.local_vertices[keep], k), _widened(extra.local_vertices, k))
+        )
+        self.tags = np.concatenate(
+            (
+                _tag_columns(self.tags[keep], self.tag_names, tags),
+                _tag_columns(extra.tags, extra.tag_names, tags),
+            )
+        )
+        self.tag_names = tags
+        self.moving = self.body >= 0
+        self.vertices = np.zeros_like(self.local_vertices)
+        self._place(np.arange(len(self.names)))
+
     def update(self, body_position: np.ndarray, body_angle: np.ndarray) -> None:
         """Move the shapes of moving bodies to the bodies' poses (world frame, radians)."""
         rows = np.flatnonzero(self.moving)
@@ -111,3 +141,20 @@ class ShapeTable:
 
     def set_colour(self, body: int, rgb: np.ndarray) -> None:
         self.rgb[self.body == body] = rgb
+
+
+def _widened(vertices: np.ndarray, k: int) -> np.ndarray:
+    """``(n, j, 2)`` padded vertex rows widened to ``k`` by repeating each row's last vertex."""
+    n, j, _ = vertices.shape
+    if j >= k:
+        return vertices
+    pad = np.repeat(vertices[:, -1:, :], k - j, axis=1) if j else np.zeros((n, k, 2))
+    return np.concatenate((vertices, pad), axis=1)
+
+
+def _tag_columns(values: np.ndarray, names: Sequence[str], wanted: Sequence[str]) -> np.ndarray:
+    """Tag values laid out for the tag names ``wanted`` (NaN where a row lacks one)."""
+    out = np.full((len(values), len(wanted)), np.nan)
+    for k, name in enumerate(names):
+        out[:, wanted.index(name)] = values[:, k]
+    return out

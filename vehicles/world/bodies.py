@@ -29,10 +29,11 @@ class BodyIO:
 
     Args:
         space: the space.
-        bodies: the world's moving bodies, in world body order.
+        bodies: the world's moving bodies, in world body order, or their ``Body.id`` values
+            (reading ``id`` costs a foreign call; a caller that keeps them passes them).
     """
 
-    def __init__(self, space: pymunk.Space, bodies: Sequence[pymunk.Body]) -> None:
+    def __init__(self, space: pymunk.Space, bodies: Sequence[pymunk.Body] | np.ndarray) -> None:
         self.space = space
         self.count = len(bodies)
         self._buffer = batch.Buffer()
@@ -40,8 +41,12 @@ class BodyIO:
         self._push_layout = batch.get_body_layout(_PUSH)
         batch.get_space_bodies(space, _STATE, self._buffer)
         ids = np.frombuffer(self._buffer.int_buf(), dtype=np.uintp).copy()
-        where = {int(body_id): row for row, body_id in enumerate(ids)}
-        self._rows = np.array([where[b.id] for b in bodies], dtype=np.intp)
+        order = np.argsort(ids, kind="stable")
+        if isinstance(bodies, np.ndarray):
+            wanted = bodies.astype(np.uintp)
+        else:
+            wanted = np.array([b.id for b in bodies], dtype=np.uintp)
+        self._rows = order[np.searchsorted(ids[order], wanted)].astype(np.intp)
         self._total = len(ids)
         self.position = np.zeros((self.count, 2))
         self.angle = np.zeros(self.count)

@@ -37,6 +37,12 @@ class CollisionLog:
         """The object name of every shape, after objects were added or removed."""
         self._names = dict(names)
 
+    def name_shape(self, shape: pymunk.Shape, name: str) -> None:
+        self._names[shape] = name
+
+    def forget(self, shape: pymunk.Shape) -> None:
+        self._names.pop(shape, None)
+
     def name_of(self, shape: pymunk.Shape) -> str:
         return self._names.get(shape, "a wall")
 

@@ -45,6 +45,11 @@ class Dynamics:
         self.linear_keep = self.space_damping**self.dt
         self.angular_keep = 0.0 if self.first_order else math.exp(-world.angular_damping * self.dt)
 
+    def splice(self, keep: np.ndarray, mass: np.ndarray, moment: np.ndarray) -> None:
+        """Keep the bodies ``keep`` and append bodies of ``mass`` and ``moment``."""
+        self.mass = np.concatenate((self.mass[keep], mass))
+        self.moment = np.concatenate((self.moment[keep], moment))
+
     def forces(
         self,
         body_force: np.ndarray,

@@ -16,6 +16,20 @@ import numpy as np
 from vehicles.level.schema import EffectorSpec
 from vehicles.schema_types import colour_rgb
 
+#: The per-effector arrays of a bank, one row per effector.
+EFFECTOR_ROWS = (
+    "body",
+    "motor",
+    "local_position",
+    "local_direction",
+    "gain",
+    "limit",
+    "colours",
+    "inputs",
+    "values",
+    "enabled",
+)
+
 
 class EffectorBank:
     """All effectors, in controller order.
@@ -44,6 +58,32 @@ class EffectorBank:
         self.values = np.zeros(self.count)
         #: False for the effectors of a body off behavioural control: their value stays 0.
         self.enabled = np.ones(self.count, dtype=bool)
+
+    def splice(
+        self,
+        keep: np.ndarray,
+        body_map: np.ndarray,
+        body_count: int,
+        added: Sequence[tuple[int, EffectorSpec]] = (),
+        at: int | None = None,
+    ) -> None:
+        """Change which effectors there are without rebuilding the others: keep the rows
+        ``keep`` (with their values), renumber their bodies through ``body_map``, and insert
+        ``added`` at row ``at`` (default: the end)."""
+        extra = EffectorBank(added, body_count)
+        where = len(keep) if at is None else at
+        body = body_map[self.body[keep]]
+        for name in EFFECTOR_ROWS:
+            kept = body if name == "body" else getattr(self, name)[keep]
+            setattr(self, name, np.concatenate((kept[:where], getattr(extra, name), kept[where:])))
+        self.count = len(self.body)
+        self.body_count = body_count
+
+    def replace(self, rows: np.ndarray, spec: EffectorSpec) -> None:
+        """Give the effectors at ``rows`` a new spec (one blueprint's effector)."""
+        extra = EffectorBank([(0, spec)], 1)
+        for name in ("motor", "local_position", "local_direction", "gain", "limit", "colours"):
+            getattr(self, name)[rows] = getattr(extra, name)[0]
 
     def set_values(self) -> None:
         """Values from the summed ``inputs`` (see the module docstring); 0 where disabled."""

@@ -37,7 +37,7 @@ Role = Literal["wall", "obstacle", "region", "prop", "vehicle"]
 WALL_NAMES = ("wall_left", "wall_right", "wall_bottom", "wall_top")
 
 
-@dataclass
+@dataclass(eq=False)
 class WorldObject:
     """One object of the world.
 
@@ -80,6 +80,7 @@ class WorldObject:
     effector_start: int = 0
     network_key: str = ""
     behaviour: bool = True
+    body_id: int = 0  # pymunk's Body.id of a moving object, kept (reading it is slow)
 
 
 def contact_elasticity(world: WorldSpec, mode: str | None, restitution: float | None) -> float:
@@ -126,9 +127,12 @@ def _fixed_object(spec: ObstacleSpec | RegionSpec, role: Role, shape: pymunk.Sha
     )
 
 
+PROP_KEY_PREFIX = "prop:"
+
+
 def prop_key(name: str) -> str:
     """The network key of a prop (props never share a network)."""
-    return f"prop:{name}"
+    return f"{PROP_KEY_PREFIX}{name}"
 
 
 def vehicle_key(vehicle: VehicleSpec) -> str:
@@ -236,6 +240,7 @@ def _build_mover(
         moment=moment,
         pm_body=body,
         pm_shape=shape,
+        body_id=body.id,
     )
 
 

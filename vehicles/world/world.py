@@ -27,7 +27,10 @@ from typing import Literal
 
 import numpy as np
 import pymunk
+from pydantic import ValidationError
 
+from vehicles.errors import InputError
+from vehicles.level.checks import check_speed
 from vehicles.level.edit import (
     ObjectKind,
     Placeable,
@@ -36,12 +39,11 @@ from vehicles.level.edit import (
     with_object,
     without_object,
 )
-from vehicles.level.io import level_from_data
-from vehicles.level.schema import EffectorSpec, LevelSpec, SensorSpec, VehicleSpec
+from vehicles.level.schema import EffectorSpec, LevelSpec, SensorSpec, VehicleSpec, WorldSpec
 from vehicles.network.evaluator import Controller, Evaluator
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
-from vehicles.network.registry import NodeType
+from vehicles.network.registry import NodeType, problems_from_validation
 from vehicles.schema_types import colour_rgb, rgb_colour
 from vehicles.sensing.bank import DISTANCE, SensorBank
 from vehicles.sensing.shapes import ShapeEntry, ShapeTable
@@ -51,6 +53,7 @@ from vehicles.world.dynamics import Dynamics
 from vehicles.world.effectors import EffectorBank
 from vehicles.world.goal import GoalMonitor, GoalStatus
 from vehicles.world.objects import (
+    PROP_KEY_PREFIX,
     WALL_NAMES,
     WorldObject,
     build_objects,
@@ -120,6 +123,12 @@ class World:
         self.space.gravity = (0.0, 0.0)
         self.objects: list[WorldObject] = build_objects(level, self.space)
         self.networks: dict[str, Network] = level_networks(level)
+        #: The blueprint of every fork in use (networks not named after a blueprint or prop).
+        self.fork_blueprints = {name: fork.blueprint for name, fork in level.forks.items()}
+        private = {v.name: v.name for v in level.vehicles if v.network is not None}
+        self.fork_blueprints.update({v.name: v.blueprint for v in level.vehicles if v.network})
+        if private:  # older files: a vehicle's own network is a fork named after it
+            self.level = with_networks(level, self.networks, self.fork_blueprints, private)
         self.collisions = CollisionLog(self.space, {})
         self.evaluator = Evaluator([], registry, self.spec.max_pulses)
         self.goal: GoalMonitor | None = None
@@ -131,12 +140,10 @@ class World:
         self._time_offset = 0.0  # seconds, carried over when the time step changes
         #: Set to a dict to have each step add its seconds per phase (sense, think, act, move).
         self.profile: dict[str, float] | None = None
-        self._index()
+        self._build()
 
-    def _index(self) -> None:
-        """(Re)build every array over the objects from ``objects`` and the bodies in the space,
-        keeping poses, velocities, colours, signals and node states (matched by name)."""
-        values = self._effector_values_by_name()
+    def _build(self) -> None:
+        """Every array over the objects, from ``objects`` and the bodies in the space."""
         self.by_name = {o.name: o for o in self.objects}
         self.moving = [o for o in self.objects if o.role in ("prop", "vehicle")]
         sensors: list[tuple[int, SensorSpec]] = []
@@ -144,70 +151,129 @@ class World:
         controllers: list[Controller] = []
         for index, obj in enumerate(self.moving):
             obj.body_index = index
-            obj.controller = -1
             if not (obj.sensors or obj.effectors):
                 continue
             obj.controller = len(controllers)
             obj.sensor_start, obj.effector_start = len(sensors), len(effectors)
             sensors += [(index, s) for s in obj.sensors]
             effectors += [(index, e) for e in obj.effectors]
-            controllers.append(
-                Controller(
-                    blueprint=obj.blueprint or f"prop:{obj.name}",
-                    sensors=tuple(s.name for s in obj.sensors),
-                    effectors=tuple(e.name for e in obj.effectors),
-                    sensor_index=np.arange(obj.sensor_start, len(sensors)),
-                    effector_index=np.arange(obj.effector_start, len(effectors)),
-                    network=self.networks[obj.network_key],
-                    effector_push=effector_push(obj.effectors),
-                    network_key=obj.network_key,
-                    name=obj.name,
-                )
-            )
+            controllers.append(self._controller_for(obj))
         self.shapes = ShapeTable([self._shape_entry(o) for o in self.objects])
         self.sensors = SensorBank(sensors, self.shapes, self.spec.size)
         self.effectors = EffectorBank(effectors, len(self.moving))
-        self._restore_effector_values(values)
-        self.effectors.enabled = self._enabled_effectors()
-        self.evaluator = self.evaluator.rebuilt(controllers)
+        self.effectors.enabled = np.array(
+            [o.behaviour for o in self.moving if o.controller >= 0 for _ in o.effectors],
+            dtype=bool,
+        ).reshape(-1)
+        self.evaluator = Evaluator(controllers, self.evaluator.registry, self.spec.max_pulses)
         mass = np.array([o.mass for o in self.moving], dtype=np.float64)
         moment = np.array([o.moment for o in self.moving], dtype=np.float64)
         self.dynamics = Dynamics(self.spec, mass, moment)
         self.space.damping = self.dynamics.space_damping
-        self.bodies = BodyIO(self.space, [o.pm_body for o in self.moving if o.pm_body])
+        self.bodies = BodyIO(self.space, np.array([o.body_id for o in self.moving], np.uintp))
         self.collisions.name_shapes(
             {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
         )
         self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
-        self.goal = self._goal_monitor(self.goal)
+        self.goal = self._goal_monitor(None)
         self._observe()
         self.sensors.read(self.bodies.position, self.bodies.angle)
 
-    def _effector_values_by_name(self) -> dict[tuple[str, str], float]:
-        bank = getattr(self, "effectors", None)
-        if bank is None:
-            return {}
-        return {
-            (o.name, e.name): float(bank.values[o.effector_start + k])
-            for o in getattr(self, "moving", [])
-            if o.controller >= 0
-            for k, e in enumerate(o.effectors)
-            if o.effector_start + k < bank.count
-        }
+    def _controller_for(self, obj: WorldObject) -> Controller:
+        """How the evaluator sees a body with sensors or effectors (``sensor_start`` and
+        ``effector_start`` set)."""
+        return Controller(
+            blueprint=obj.blueprint or f"prop:{obj.name}",
+            sensors=tuple(s.name for s in obj.sensors),
+            effectors=tuple(e.name for e in obj.effectors),
+            sensor_index=np.arange(obj.sensor_start, obj.sensor_start + len(obj.sensors)),
+            effector_index=np.arange(obj.effector_start, obj.effector_start + len(obj.effectors)),
+            network=self.networks[obj.network_key],
+            effector_push=effector_push(obj.effectors),
+            network_key=obj.network_key,
+            name=obj.name,
+        )
 
-    def _restore_effector_values(self, values: Mapping[tuple[str, str], float]) -> None:
-        for o in self.moving:
-            for k, e in enumerate(o.effectors):
-                value = values.get((o.name, e.name))
-                if value is not None:
-                    self.effectors.values[o.effector_start + k] = value
+    def _enter(self, obj: WorldObject) -> None:
+        """Add a built object (its body and shape already in the space) to every array, as the
+        last object and, if it moves, the last body: nothing else is rebuilt."""
+        self.objects.append(obj)
+        self.by_name[obj.name] = obj
+        if obj.pm_shape is not None:
+            self.collisions.name_shape(obj.pm_shape, obj.name)
+        bodies = len(self.moving)
+        same = np.arange(bodies)
+        moving = obj.role in ("prop", "vehicle")
+        if moving:
+            obj.body_index = bodies
+            self.moving.append(obj)
+            if obj.sensors or obj.effectors:
+                obj.controller = len(self.evaluator.controllers)
+                obj.sensor_start, obj.effector_start = self.sensors.count, self.effectors.count
+        self.shapes.splice(np.arange(len(self.shapes.names)), same, [self._shape_entry(obj)])
+        if moving:
+            b = obj.body_index
+            self.sensors.splice(np.arange(self.sensors.count), same, [(b, s) for s in obj.sensors])
+            self.effectors.splice(
+                np.arange(self.effectors.count),
+                same,
+                bodies + 1,
+                [(b, e) for e in obj.effectors],
+            )
+            self.effectors.enabled[obj.effector_start :] = obj.behaviour
+            self.dynamics.splice(same, np.array([obj.mass]), np.array([obj.moment]))
+            if obj.controller >= 0:
+                self.evaluator.append(self._controller_for(obj))
+        else:
+            self.sensors.refresh_shapes()
+        self._after_change()
 
-    def _enabled_effectors(self) -> np.ndarray:
-        """Per effector: whether its body is under behavioural control."""
-        return np.array(
-            [o.behaviour for o in self.moving for _ in o.effectors if o.controller >= 0],
-            dtype=bool,
-        ).reshape(-1)
+    def _leave(self, obj: WorldObject) -> None:
+        """Take an object out of every array (its body and shape already out of the space);
+        the rows after it move up, nothing else is rebuilt."""
+        row = next(i for i, o in enumerate(self.objects) if o is obj)
+        self.objects.pop(row)
+        del self.by_name[obj.name]
+        if obj.pm_shape is not None:
+            self.collisions.forget(obj.pm_shape)
+        keep_shapes = np.flatnonzero(np.arange(len(self.shapes.names)) != row)
+        bodies = len(self.moving)
+        body_map = np.arange(bodies)
+        b = obj.body_index
+        if b < 0:
+            self.shapes.splice(keep_shapes, body_map)
+            self.sensors.refresh_shapes()
+            self._after_change()
+            return
+        body_map[b] = -1
+        body_map[b + 1 :] -= 1
+        self.moving.pop(b)
+        sn, en = (len(obj.sensors), len(obj.effectors)) if obj.controller >= 0 else (0, 0)
+        for later in self.moving[b:]:
+            later.body_index -= 1
+            if later.controller > obj.controller >= 0:
+                later.controller -= 1
+                later.sensor_start -= sn
+                later.effector_start -= en
+        self.shapes.splice(keep_shapes, body_map)
+        keep_sensors = np.ones(self.sensors.count, dtype=bool)
+        keep_effectors = np.ones(self.effectors.count, dtype=bool)
+        if obj.controller >= 0:
+            keep_sensors[obj.sensor_start : obj.sensor_start + sn] = False
+            keep_effectors[obj.effector_start : obj.effector_start + en] = False
+            self.evaluator.remove(obj.controller, (obj.sensor_start, sn), (obj.effector_start, en))
+        self.sensors.splice(np.flatnonzero(keep_sensors), body_map)
+        self.effectors.splice(np.flatnonzero(keep_effectors), body_map, bodies - 1)
+        self.dynamics.splice(np.flatnonzero(body_map >= 0), np.zeros(0), np.zeros(0))
+        self._after_change()
+
+    def _after_change(self) -> None:
+        """What follows any change to which objects there are."""
+        self.bodies = BodyIO(self.space, np.array([o.body_id for o in self.moving], np.uintp))
+        self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
+        self.goal = self._goal_monitor(self.goal)
+        self.revision += 1
+        self._observe()
 
     # -- stepping ------------------------------------------------------------------------
 
@@ -279,10 +345,8 @@ class World:
             vehicle = vehicle.model_copy(update={"network": None, "fork": None})
             obj = build_vehicle(self.level, vehicle, space, self.networks[vehicle.blueprint])
             spec = vehicle
-        self.objects.append(obj)
         self.level = with_object(self.level, kind, spec, index)
-        self.revision += 1
-        self._index()
+        self._enter(obj)
 
     def remove_object(self, name: str) -> None:
         """Take a placed object out of the running world and out of its start level."""
@@ -293,21 +357,23 @@ class World:
         if obj.pm_body is self.space.static_body or obj.pm_body is None:
             removed = [obj.pm_shape] if obj.pm_shape is not None else []
         self.space.remove(*removed)
-        self.objects.remove(obj)
+        self._leave(obj)
         if obj.role == "prop":
             self.networks.pop(obj.network_key, None)
         self.level = without_object(self.level, name)
-        self._forget_unused_forks()
-        self._write_networks()
-        self.revision += 1
-        self._index()
+        if obj.network_key in self.fork_blueprints:
+            self._forget_unused_forks()
+            self._write_networks()
 
     def set_behaviour(self, name: str, on: bool) -> None:
         """Put a moving object under behavioural control (its network drives its effectors) or
         take it off (a free body; its sensors still read). From the next step on."""
         obj = self.by_name[name]
         obj.behaviour = on
-        self.effectors.enabled = self._enabled_effectors()
+        if obj.controller >= 0:
+            self.effectors.enabled[obj.effector_start : obj.effector_start + len(obj.effectors)] = (
+                on
+            )
         self.level = with_changed_object(self.level, name, behaviour=on)
 
     def network_key_of(self, name: str) -> str:
@@ -346,7 +412,10 @@ class World:
         Raises:
             InputError: the network does not fit the members' blueprint; nothing changes.
         """
-        names = self.sharing(key) if members is None else members
+        sharers = self.sharing(key)
+        already = set(sharers)
+        joining = [n for n in members or () if n not in already]
+        names = sharers + joining
         rows = [self.by_name[n].controller for n in names]
         if rows:
             self.evaluator.set_network(rows, network, key)
@@ -354,17 +423,21 @@ class World:
         for n in names:
             self.by_name[n].network = network
             self.by_name[n].network_key = key
+        if names and key not in self.level.blueprints and not key.startswith(PROP_KEY_PREFIX):
+            self.fork_blueprints[key] = self.by_name[names[0]].blueprint or ""
         self._forget_unused_forks()
-        self._write_networks()
+        self._write_networks({n: key for n in joining})
 
     def _forget_unused_forks(self) -> None:
         used = {o.network_key for o in self.objects} | set(self.level.blueprints)
         for key in [k for k in self.networks if k not in used]:
             del self.networks[key]
+            self.fork_blueprints.pop(key, None)
 
-    def _write_networks(self) -> None:
-        keys = {o.name: o.network_key for o in self.moving}
-        self.level = with_networks(self.level, self.networks, keys)
+    def _write_networks(self, moved: Mapping[str, str] | None = None) -> None:
+        """Write the networks back into the start level; ``moved``: vehicles whose network key
+        changed, with the new key."""
+        self.level = with_networks(self.level, self.networks, self.fork_blueprints, moved)
 
     def set_colour(self, name: str, colour: str, start: bool = True) -> None:
         """Change a moving object's colour quality (``#rrggbb``); others' sensors see it. With
@@ -387,12 +460,8 @@ class World:
         if sensor.name != old.name:
             raise ValueError("a sensor keeps its name (the network refers to it)")
         self._replace_part(blueprint, "sensors", index, sensor)
-        self.sensors = SensorBank(
-            [(o.body_index, s) for o in self.moving for s in o.sensors],
-            self.shapes,
-            self.spec.size,
-        )
-        self.sensors.read(self.bodies.position, self.bodies.angle)
+        rows = [o.sensor_start + index for o in self.moving if o.blueprint == blueprint]
+        self.sensors.replace(np.array(rows, dtype=np.intp), sensor)
 
     def replace_effector(self, blueprint: str, index: int, effector: EffectorSpec) -> None:
         """Give every vehicle of a blueprint a changed effector (same name and kind)."""
@@ -400,16 +469,12 @@ class World:
         if (effector.name, effector.kind) != (old.name, old.kind):
             raise ValueError("an effector keeps its name and kind (the network refers to it)")
         self._replace_part(blueprint, "effectors", index, effector)
-        values, enabled = self.effectors.values, self.effectors.enabled
-        self.effectors = EffectorBank(
-            [(o.body_index, e) for o in self.moving for e in o.effectors], len(self.moving)
-        )
-        self.effectors.values, self.effectors.enabled = values, enabled
-        push = {}
-        for o in self.moving:
-            if o.blueprint == blueprint and o.controller >= 0:
-                push[o.controller] = effector_push(o.effectors)
-        self.evaluator.set_effector_push(push)
+        mine = [o for o in self.moving if o.blueprint == blueprint and o.controller >= 0]
+        rows = np.array([o.effector_start + index for o in mine], dtype=np.intp)
+        self.effectors.replace(rows, effector)
+        if mine:
+            push = effector_push(mine[0].effectors)  # the same for every vehicle of a blueprint
+            self.evaluator.set_effector_push({o.controller: push for o in mine})
 
     def _replace_part(self, blueprint: str, table: str, index: int, spec: object) -> None:
         old = self.level.blueprints[blueprint]
@@ -445,9 +510,16 @@ class World:
             )
             if v is not None
         }
-        data = self.level.model_dump(mode="json", by_alias=True, exclude_none=True)
-        data["world"].update(changes)
-        level = level_from_data(data, "<world>", self.evaluator.registry, pairs=False)
+        data = self.spec.model_dump(mode="json", by_alias=True, exclude_none=True)
+        data.update(changes)
+        try:
+            spec = WorldSpec.model_validate(data)
+        except ValidationError as exc:
+            raise InputError("<world>", problems_from_validation(exc, ("world",))) from None
+        level = self.level.model_copy(update={"world": spec})
+        problems = check_speed(level)
+        if problems:
+            raise InputError("<world>", problems)
         elapsed = self.time
         self.level, self.spec = level, level.world
         self.evaluator.max_pulses = self.spec.max_pulses
