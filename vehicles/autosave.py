@@ -26,15 +26,26 @@ CORRUPT_SUFFIX = ".corrupt"
 DATA_DIR_VARIABLE = "VEHICLES_DATA_DIR"  # overrides the user's data folder (tests use it)
 
 
+def data_folder(part: str = "") -> Path:
+    """The user's data folder for the game (``$VEHICLES_DATA_DIR``, else platformdirs'), or a
+    folder in it: "autosave", "levels" (levels the player saves), "networks"."""
+    base = os.environ.get(DATA_DIR_VARIABLE) or platformdirs.user_data_dir(APP_NAME)
+    return Path(base) / part if part else Path(base)
+
+
+def in_folder(folder: Path, text: str) -> Path:
+    """A path the player typed: as typed when absolute (``~`` is the home folder), else in
+    ``folder``."""
+    path = Path(text.strip()).expanduser()
+    return path if path.is_absolute() else folder / path
+
+
 class Autosaves:
     """Autosave files in one folder: given, or ``$VEHICLES_DATA_DIR/autosave``, or the user's
     data folder (platformdirs)."""
 
     def __init__(self, folder: str | Path | None = None) -> None:
-        if folder is None:
-            base = os.environ.get(DATA_DIR_VARIABLE) or platformdirs.user_data_dir(APP_NAME)
-            folder = Path(base) / "autosave"
-        self.folder = Path(folder)
+        self.folder = Path(folder) if folder is not None else data_folder("autosave")
 
     def path_for(self, level_source: str) -> Path:
         """The autosave of a level file (named after it, with a digest of its full path)."""

@@ -18,10 +18,18 @@ NonNegativeNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=
 PositiveInt = Annotated[int, Field(strict=True, gt=0)]
 #: A point or vector ``[x, y]`` in world units.
 Vec2 = tuple[Number, Number]
+NAME_PATTERN = r"^[A-Za-z_][A-Za-z0-9_\-]*$"
+COLOUR_PATTERN = r"^#[0-9a-fA-F]{6}$"
+#: What to type, in a player's words, where a text does not match a pattern.
+PATTERN_HINTS = {
+    NAME_PATTERN: "use letters, digits, _ and -, starting with a letter or _ (for example"
+    " left_eye)",
+    COLOUR_PATTERN: "use #rrggbb, for example #ff8800",
+}
 #: An identifier: a sensor, effector, node, object or blueprint name.
-Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$", max_length=64)]
+Name = Annotated[str, Field(pattern=NAME_PATTERN, max_length=64)]
 #: A colour as ``#rrggbb``.
-Colour = Annotated[str, Field(pattern=r"^#[0-9a-fA-F]{6}$")]
+Colour = Annotated[str, Field(pattern=COLOUR_PATTERN)]
 
 
 class Spec(BaseModel):

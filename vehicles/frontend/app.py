@@ -22,6 +22,7 @@ from vehicles.resources import ASSETS_DIR
 WINDOW_SIZE = (1280, 720)  # pixels, at start
 MIN_WINDOW = (960, 600)  # pixels
 FRAME_RATE = 60  # frames per second aimed at
+IDLE_WAIT_MS = 250  # while nothing moves, a frame waits this long for input at most
 THEME = ASSETS_DIR / "theme.json"
 TITLE = "Vehicles"
 PRELOADED_FONTS = [  # fonts the theme and help text use, loaded once at start
@@ -125,11 +126,24 @@ class App:
         self.manager.set_window_resolution(size)
         self.screen.layout(size)
 
+    def events(self) -> list[pygame.event.Event]:
+        """The events that arrived; when the screen is idle (paused, nothing animating) and
+        none did, wait for one up to :data:`IDLE_WAIT_MS`, so an idle window uses almost no
+        processor time and still answers input at once."""
+        events = pygame.event.get()
+        if events or not self.screen.idle():
+            return events
+        first = pygame.event.wait(IDLE_WAIT_MS)
+        if first.type == pygame.NOEVENT:
+            return []
+        return [first, *pygame.event.get()]
+
     def run(self) -> int:
         clock = pygame.time.Clock()
         while self.running:
+            events = self.events()
             seconds = clock.tick(FRAME_RATE) / 1000.0
-            self.frame(seconds, pygame.event.get())
+            self.frame(seconds, events)
             pygame.display.flip()
         pygame.quit()
         return 0

@@ -47,6 +47,11 @@ class SimulationClock:
         """Run exactly one motion step at the next frame (used while paused)."""
         self._step_requests += 1
 
+    @property
+    def step_requested(self) -> bool:
+        """Whether a single step waits for the next frame."""
+        return self._step_requests > 0
+
     def advance(self, frame_seconds: float) -> int:
         """The motion steps to run for a frame that took ``frame_seconds`` of real time."""
         steps = self._step_requests

@@ -14,7 +14,7 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UICheckBox, UIDropDownMenu, UIImage, UIPanel
 
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, Status, chosen_option, dropdown
 
 if TYPE_CHECKING:
     from vehicles.frontend.screens.play import PlayScreen
@@ -67,7 +67,10 @@ class ControlPanel:
         self.pulses = row.entry(str(spec.max_pulses), 40)
         self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
         self.menu = row.button("Levels", 64, "Back to level select (Esc)")
-        self.message = row.label("", max(rect.width - row.x - GAP, 40), object_id="#message")
+        # Messages stand over the bottom of the world view, as many lines as they need.
+        view_width = max(rect.width - INSPECTOR_WIDTH, 100)
+        self.message = Status(m, rect.x + GAP, rect.y - GAP, view_width - 2 * GAP, grow="up")
+        self.blueprint: UIDropDownMenu | None = None
         row = Row(m, self.panel, GAP, GAP * 2 + ROW_HEIGHT)
         self.toggles: dict[str, UICheckBox] = {}
         for key, text, shortcut in TOGGLES:
@@ -86,17 +89,23 @@ class ControlPanel:
             self.tools["obstacle"] = row.button("+ Obstacle", 90, "Click in the world to place")
             self.tools["prop"] = row.button("+ Prop", 64, "Click in the world to place")
             blueprints = sorted(screen.world.level.blueprints) or ["(none)"]
-            self.blueprint = UIDropDownMenu(
-                blueprints, blueprints[0], row.rect(110), m, container=self.panel
-            )
+            # In the window, not the panel: the panel would clip the open menu to its rows.
+            inner = self.panel.get_container().get_rect().topleft
+            window = pygame.Rect((0, 0), screen.app.window.get_size())
+            place = row.rect(110).move(inner)
+            self.blueprint = dropdown(blueprints, blueprints[0], place, m, window)
             self.tools["vehicle"] = row.button("+ Vehicle", 80, "Click in the world to place")
             self.tools["delete"] = row.button("Delete", 60, "Delete the active object (Del)")
             self.save_path = row.entry(screen.save_path, 170)
+            self.tools["choose"] = row.button("...", 30, "Choose the level file (a file dialog)")
             self.tools["save"] = row.button("Save", 50, "Save the world as a level (Ctrl+S)")
             self.tools["open"] = row.button("Open", 50, "Open the level file named")
 
     def kill(self) -> None:
         self.panel.kill()
+        self.message.kill()
+        if self.blueprint is not None:
+            self.blueprint.kill()
 
     def show_clock(self, spec) -> None:
         """Show the world's clock settings (after a refused change)."""
@@ -115,9 +124,8 @@ class ControlPanel:
             if box.is_checked != want:
                 box.set_state(want)
 
-    def say(self, text: str, refused: bool = False) -> None:
-        self.message.change_object_id("#refused" if refused else "#message")
-        self.message.set_text(text)
+    def say(self, text: str, refused: bool = False, hold: float | None = None) -> None:
+        self.message.say(text, refused, hold)
 
     def handle(self, event: pygame.event.Event) -> bool:
         s = self.screen
@@ -198,58 +206,86 @@ class Inspector:
             tool_tip_text="Under behavioural control: its network drives its effectors."
             " Off, it is a free body whose sensors still read.",
         )
-        row = Row(m, self.panel, GAP, y + 2 * (ROW_HEIGHT + GAP))
-        self.part = UIDropDownMenu(["(none)"], "(none)", row.rect(150), m, container=self.panel)
-        self.field = UIDropDownMenu(
-            ["(none)"], "(none)", row.rect(width - 156), m, container=self.panel
-        )
-        row = Row(m, self.panel, GAP, y + 3 * (ROW_HEIGHT + GAP))
+        # A row each for the part and its field, so that names such as
+        # "effector:right_motor" are read whole.
+        self._menu_rects = {
+            "part": Row(m, self.panel, GAP, y + 2 * (ROW_HEIGHT + GAP)).rect(width),
+            "field": Row(m, self.panel, GAP, y + 3 * (ROW_HEIGHT + GAP)).rect(width),
+        }
+        self.part = self._menu("part", ["(none)"])
+        self.field = self._menu("field", ["(none)"])
+        row = Row(m, self.panel, GAP, y + 4 * (ROW_HEIGHT + GAP))
         self.value = row.entry("", width - 76)
         self.set = row.button("Set", 70, "Change this parameter for the whole blueprint")
-        row = Row(m, self.panel, GAP, y + 4 * (ROW_HEIGHT + GAP))
-        self.message = row.label("", width, object_id="#message")
+        self.message = Status(m, GAP, y + 5 * (ROW_HEIGHT + GAP), width, container=self.panel)
         self._shown: str | None = None
         self._since = math.inf
+        self._written: dict[int, str] = {}  # what the panel last put in each field
 
     def kill(self) -> None:
         self.panel.kill()
 
-    def say(self, text: str, refused: bool = False) -> None:
-        self.message.change_object_id("#refused" if refused else "#message")
-        self.message.set_text(text)
+    def say(self, text: str, refused: bool = False, hold: float | None = None) -> None:
+        self.message.say(text, refused, hold)
 
     def show(self, name: str | None) -> None:
-        """Make an object the active one (None: nothing)."""
+        """Make an object the active one (None: nothing, and the fields are emptied)."""
         self._shown = name
         self._since = math.inf
         world = self.screen.world
         if name is None or name not in world.by_name:
+            self._shown = None
             self.title.set_text("Click an object")
             self._set_lines([])
+            for entry in (self.x, self.y, self.heading, self.colour, self.value):
+                entry.set_text("")
+            self._rebuild_menu("part", ["(none)"])
+            self._rebuild_menu("field", ["(none)"])
             return
         obj = world.by_name[name]
         self.title.set_text(f"{obj.name}  ({obj.role})")
         if obj.behaviour != self.behaviour.is_checked:
             self.behaviour.set_state(obj.behaviour)
-        (x, y), heading = world.pose(name)
-        heading = (heading + 180.0) % 360.0 - 180.0
-        self.x.set_text(f"{x:.1f}")
-        self.y.set_text(f"{y:.1f}")
-        self.heading.set_text(f"{heading:.1f}")
-        self.colour.set_text(obj.colour)
+        self._follow(force=True)
         parts = [f"sensor:{s.name}" for s in obj.sensors]
         parts += [f"effector:{e.name}" for e in obj.effectors] if obj.blueprint else []
         self._rebuild_menu("part", parts or ["(none)"])
         self._choose_part(parts[0] if parts else "(none)")
 
-    def _rebuild_menu(self, which: str, options: list[str]) -> None:
-        old = getattr(self, which)
-        rect = old.relative_rect
-        old.kill()
-        menu = UIDropDownMenu(
-            options, options[0], rect, self.screen.app.manager, container=self.panel
+    def _follow(self, force: bool = False) -> None:
+        """Put the active object's pose and colour in the fields, except in a field the
+        player is typing in or has typed in (until Apply, or another object is active)."""
+        world = self.screen.world
+        if self._shown is None or self._shown not in world.by_name:
+            return
+        (x, y), heading = world.pose(self._shown)
+        heading = (heading + 180.0) % 360.0 - 180.0
+        values = (
+            (self.x, f"{x:.1f}"),
+            (self.y, f"{y:.1f}"),
+            (self.heading, f"{heading:.1f}"),
+            (self.colour, world.by_name[self._shown].colour),
         )
-        setattr(self, which, menu)
+        for entry, text in values:
+            typed = entry.is_focused or entry.get_text() != self._written.get(id(entry))
+            if force or not typed:
+                entry.set_text(text)
+                self._written[id(entry)] = text
+
+    def _menu(self, which: str, options: list[str]) -> UIDropDownMenu:
+        room = pygame.Rect((0, 0), self.panel.get_container().get_rect().size)
+        return dropdown(
+            options,
+            options[0],
+            self._menu_rects[which],
+            self.screen.app.manager,
+            room,
+            container=self.panel,
+        )
+
+    def _rebuild_menu(self, which: str, options: list[str]) -> None:
+        getattr(self, which).kill()
+        setattr(self, which, self._menu(which, options))
 
     def _choose_part(self, part: str) -> None:
         spec = self.screen.part_spec(self._shown, part)
@@ -264,16 +300,18 @@ class Inspector:
         self._choose_field(fields[0] if fields else "(none)")
 
     def _choose_field(self, field: str) -> None:
-        spec = self.screen.part_spec(self._shown, _option(self.part))
+        spec = self.screen.part_spec(self._shown, chosen_option(self.part))
         value = spec.model_dump(mode="json").get(field, "") if spec is not None else ""
         self.value.set_text("" if value is None else _shown(value))
 
     def update(self, seconds: float) -> None:
+        self.message.update(seconds)
         self._since += seconds
         if self._since < REFRESH_SECONDS or self._shown is None:
             return
         self._since = 0.0
         self._set_lines(self.screen.describe(self._shown))
+        self._follow()
 
     def _set_lines(self, lines: list[str]) -> None:
         """Draw the live values with a plain font: pygame_gui labels cost a millisecond or more
@@ -300,7 +338,12 @@ class Inspector:
             )
             return True
         if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.set:
-            s.edit_part(self._shown, _option(self.part), _option(self.field), self.value.get_text())
+            s.edit_part(
+                self._shown,
+                chosen_option(self.part),
+                chosen_option(self.field),
+                self.value.get_text(),
+            )
             return True
         if (
             event.type in (pygame_gui.UI_CHECK_BOX_CHECKED, pygame_gui.UI_CHECK_BOX_UNCHECKED)
@@ -316,11 +359,6 @@ class Inspector:
                 self._choose_field(event.text)
                 return True
         return False
-
-
-def _option(menu: UIDropDownMenu) -> str:
-    chosen = menu.selected_option
-    return chosen[0] if isinstance(chosen, tuple) else chosen
 
 
 def _shown(value: object) -> str:

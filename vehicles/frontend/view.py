@@ -33,6 +33,7 @@ LINE_LENGTH = 28.0  # world units of a line at full intensity
 MIN_BRIGHTNESS = 0.25  # of a line at zero intensity
 ICON_MIN_ZOOM = 0.6  # below this zoom, icons are left out (they would be a pixel)
 WEDGE_SEGMENTS = 24  # segments of a drawn range wedge's arcs
+WIDE_HALF_ANGLE = 90.0  # degrees: a range at least this wide each side is drawn as an outline
 
 
 @dataclass
@@ -205,11 +206,24 @@ class WorldView:
     def _draw_trails(self, surface: pygame.Surface) -> None:
         self.trail_layer.draw(surface, self.trails, self.camera, self.world.moving)
 
+    def world_rect(self) -> pygame.Rect:
+        """The world's area on the screen, within the viewport (pixels)."""
+        w, h = self.world.spec.size
+        corners = self.camera.to_screen(np.array([[0.0, 0.0], [w, h]]))
+        left, right = sorted(corners[:, 0].tolist())
+        top, bottom = sorted(corners[:, 1].tolist())
+        area = pygame.Rect(round(left), round(top), round(right - left), round(bottom - top))
+        return area.clip(pygame.Rect(self.camera.viewport))
+
     def _draw_ranges(self, surface: pygame.Surface, position, angle) -> None:
+        """Each sensor's range as a tinted wedge (or ring), inside the world only; a range
+        that looks all around (paper: a sensor that sees everywhere) is an outline, so that
+        it does not tint the whole view."""
         obj = self.world.by_name[self.selected]
         if not obj.sensors:
             return
         overlay = pygame.Surface(surface.get_size(), pygame.SRCALPHA)
+        overlay.set_clip(self.world_rect())
         i = obj.body_index
         for sensor in obj.sensors:
             origin, axis = body_to_world(
@@ -225,7 +239,8 @@ class WorldView:
                 inner = centre[None, :]
             ring = np.concatenate((outer, inner)) if half < math.pi else outer
             outline = self.camera.to_screen(ring).tolist()
-            pygame.draw.polygon(overlay, RANGE_COLOUR, outline)
+            if sensor.angle < WIDE_HALF_ANGLE:
+                pygame.draw.polygon(overlay, RANGE_COLOUR, outline)
             pygame.draw.polygon(overlay, RANGE_EDGE, outline, 1)
         surface.blit(overlay, (0, 0))
 

@@ -42,7 +42,7 @@ import numpy as np
 from pydantic import BaseModel, ValidationError
 
 from vehicles.errors import Problem
-from vehicles.schema_types import Spec
+from vehicles.schema_types import PATTERN_HINTS, Spec
 
 
 @dataclass(frozen=True)
@@ -169,7 +169,8 @@ def _expected(error: Any) -> str:
     if kind == "literal_error":
         return f"expected {ctx.get('expected')}, got {_shown(got)}"
     if kind == "string_pattern_mismatch":
-        return f"expected a string matching {ctx.get('pattern')}, got {_shown(got)}"
+        hint = PATTERN_HINTS.get(str(ctx.get("pattern")), "not in the form expected here")
+        return f"{hint}; got {_shown(got)}"
     message = error["msg"]
     if message.startswith("Value error, "):
         message = message[len("Value error, ") :]

@@ -34,8 +34,8 @@ class Outcome:
         }[self.goal]
         reason = f" ({self.reason})" if self.reason else ""
         return (
-            f"{goal}{reason}: {self.steps} steps, {self.time:.2f} s simulated,"
-            f" {self.collisions} collisions"
+            f"{goal}{reason}: {_count(self.steps, 'step')}, {self.time:.2f} s simulated,"
+            f" {_count(self.collisions, 'collision')}"
         )
 
     def as_dict(self) -> dict[str, object]:
@@ -120,3 +120,8 @@ class _Progress:
 
 def stderr_if_tty() -> TextIO | None:
     return sys.stderr if sys.stderr.isatty() else None
+
+
+def _count(number: int, noun: str) -> str:
+    """``1 step``, ``2 steps``."""
+    return f"{number} {noun}{'' if number == 1 else 's'}"

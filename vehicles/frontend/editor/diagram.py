@@ -97,6 +97,7 @@ def diagram(ports: PortMap, network) -> list[Box]:
         node = network.node(slots.node_id)
         col = columns.get(slots.node_id, 1)
         y = heights.get(col, 0.0)
+        placed = node.at is not None
         x, y0 = node.at if node.at is not None else (COLUMN_GAP * col, y)
         box = Box(
             slots.node_id,
@@ -110,7 +111,8 @@ def diagram(ports: PortMap, network) -> list[Box]:
             tuple(range(slots.output_start, slots.output_start + len(slots.outputs))),
         )
         boxes.append(box)
-        heights[col] = y + box.height + ROW_GAP
+        if not placed:  # a placed box keeps no room in its column: the others stay put
+            heights[col] = y + box.height + ROW_GAP
     y = 0.0
     for k, name in enumerate(ports.effectors):
         x, y0 = network.layout.get(name, (last * COLUMN_GAP, y))

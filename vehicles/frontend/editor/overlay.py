@@ -20,7 +20,7 @@ import json
 import math
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -28,11 +28,12 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UIHorizontalSlider, UIPanel, UITextEntryLine
 
+from vehicles.autosave import data_folder, in_folder
 from vehicles.commands import CommandError, EditNetwork, Fork, Session, SetNetwork
 from vehicles.errors import InputError
 from vehicles.frontend.editor.diagram import BOX_WIDTH, PORT_RADIUS, Box, diagram
 from vehicles.frontend.editor.transfer_graph import TransferGraph
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, parse_number
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, Status, file_dialog, parse_number
 from vehicles.network.edits import (
     AddNode,
     Connect,
@@ -53,9 +54,11 @@ if TYPE_CHECKING:
     from vehicles.world.world import World
 
 SHADE = (12, 14, 20, 225)  # the overlay's background over the world
-NOTICE = (240, 192, 64)
+HOVER_TEXT = (255, 240, 160)
+HOVER_BACKGROUND = (20, 20, 28)  # behind a hover label, so it reads over the wires
+HOVER_BORDER = (90, 95, 115)
+HOVER_PAD = 4  # pixels around a hover label's text
 PORT_TEXT = (160, 165, 185)
-REFUSED = (255, 128, 128)
 BOX_COLOURS = {"sensor": (40, 70, 90), "node": (55, 55, 75), "effector": (90, 60, 40)}
 SELECTED = (255, 255, 255)
 TEXT = (225, 228, 236)
@@ -64,6 +67,7 @@ WIRE_NEGATIVE = np.array([90, 160, 255])
 WIRE_IDLE = (110, 112, 125)
 WIRE_PICK_PIXELS = 6.0  # how close a click must be to a wire
 MAX_WIRE_WIDTH = 6  # pixels, for a strong signal
+NETWORKS_FOLDER = "networks"  # in the user's data folder: where network files go
 SCOPE_SECONDS = 5.0  # of history in the scope
 SCOPE_SIZE = (260, 110)  # pixels
 TOOLBAR_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP  # pixels
@@ -75,12 +79,6 @@ ARROW_PAN = {  # pixels the diagram scrolls per arrow key press
     pygame.K_UP: (0, -40),
     pygame.K_DOWN: (0, 40),
 }
-
-
-@dataclass(frozen=True)
-class Message:
-    text: str = ""
-    refused: bool = False
 
 
 class NetworkEditor:
@@ -124,6 +122,7 @@ class NetworkEditor:
         self.widgets: list[Any] = []
         self.param_fields: dict[str, tuple[UITextEntryLine, UIHorizontalSlider | None]] = {}
         self.wants_close = False
+        self.file_dialog = None
         self.graph_panning = False
         self._build_toolbar()
         self._build_selection()
@@ -182,11 +181,14 @@ class NetworkEditor:
         self.fork = row.button("Fork", 50, "Give this vehicle a private copy of its network")
         self.undo_button = row.button("Undo", 56, "Undo (Ctrl+Z)")
         self.redo_button = row.button("Redo", 56, "Redo (Ctrl+Shift+Z or Ctrl+Y)")
-        self.path = row.entry(f"{self.vehicle}-network.toml", 180)
+        self.path = row.entry(str(data_folder(NETWORKS_FOLDER) / f"{self.vehicle}.toml"), 180)
+        self.choose_button = row.button("...", 30, "Choose the network file (a file dialog)")
         self.save_button = row.button("Save", 50, "Save this network as a file")
         self.load_button = row.button("Load", 50, "Load a network file into this vehicle")
         self.close_button = row.button("Close", 56, "Close the editor (N or Esc)")
-        self.message = Message()
+        area = self.area()
+        self.message = Status(m, area.x + GAP, area.y + GAP, area.width - 2 * GAP)
+        self.widgets.append(self.message)
 
     def _build_selection(self) -> None:
         """The row that edits the selected node's parameters or wire's scale and offset."""
@@ -247,13 +249,18 @@ class NetworkEditor:
         self.apply_button = row.button("Apply", 60, "Apply the values typed")
 
     def say(self, text: str, refused: bool = False) -> None:
-        """Tell the player what happened; drawn across the top of the diagram (it may be long,
-        a path for example, so it is not squeezed into a widget)."""
-        self.message = Message(text, refused)
+        """Tell the player what happened, across the top of the diagram (wrapped: it may be
+        long, a path for example)."""
+        self.message.say(text, refused)
+
+    def update(self, seconds: float) -> None:
+        self.message.update(seconds)
 
     def close(self) -> None:
         for widget in self.widgets:
             widget.kill()
+        if self.file_dialog is not None:
+            self.file_dialog.kill()
         self.selection_panel.kill()
         if self.graph is not None:
             self.graph = None
@@ -294,11 +301,6 @@ class NetworkEditor:
             box, k = self.wiring_from
             pygame.draw.line(surface, SELECTED, self.to_screen(*box.output_at(k)), self.pointer, 2)
         self._draw_hover(surface, boxes, network, outputs, inputs, effector_inputs, ports)
-        if self.message.text:
-            colour = REFUSED if self.message.refused else NOTICE
-            surface.blit(
-                self.font.render(self.message.text, True, colour), (area.x + 8, area.y + 6)
-            )
         node = self._single_node()
         if node is not None:
             self._draw_scope(surface, node, ports, outputs)
@@ -380,8 +382,12 @@ class NetworkEditor:
                 w = network.connections[wire]
                 text = f"{w.source} -> {w.target}: {self._wire_value(w, boxes, outputs):.3f}"
         if text:
-            label = self.font.render(text, True, (255, 240, 160), (20, 20, 28))
-            surface.blit(label, (self.pointer[0] + 14, self.pointer[1] + 10))
+            label = self.font.render(text, True, HOVER_TEXT)
+            where = pygame.Rect(self.pointer[0] + 14, self.pointer[1] + 10, *label.get_size())
+            back = where.inflate(2 * HOVER_PAD, 2 * HOVER_PAD)
+            pygame.draw.rect(surface, HOVER_BACKGROUND, back, border_radius=3)
+            pygame.draw.rect(surface, HOVER_BORDER, back, 1, border_radius=3)
+            surface.blit(label, where)
 
     def _single_node(self):
         if len(self.selected) != 1:
@@ -464,6 +470,12 @@ class NetworkEditor:
 
     def handle(self, event: pygame.event.Event) -> bool:
         """Use an event; True when it was the editor's."""
+        if event.type == pygame_gui.UI_FILE_DIALOG_PATH_PICKED and (
+            event.ui_element is self.file_dialog
+        ):
+            self.path.set_text(event.text)
+            self.say(f"Save and Load use {event.text}")
+            return True
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
             return self._button(event.ui_element)
         if event.type == pygame_gui.UI_HORIZONTAL_SLIDER_MOVED:
@@ -523,6 +535,11 @@ class NetworkEditor:
         if element is self.save_button:
             self._save()
             return True
+        if element is self.choose_button:
+            self.file_dialog = file_dialog(
+                self.manager, self.manager.window_resolution, "A network file", self._path()
+            )
+            return True
         if element is self.load_button:
             self._load()
             return True
@@ -567,11 +584,10 @@ class NetworkEditor:
             self.redo()
             return True
         if ctrl and event.key == pygame.K_c and self.selected:
-            self.clipboard = copy_nodes(self.network(), sorted(self.selected))
-            self.say(f"Copied {len(self.clipboard.nodes)} node(s)")
+            self.copy()
             return True
         if ctrl and event.key == pygame.K_v and self.clipboard is not None:
-            self.apply(self.clipboard)
+            self.paste()
             return True
         if event.key in ARROW_PAN:
             dx, dy = ARROW_PAN[event.key]
@@ -591,6 +607,40 @@ class NetworkEditor:
                 self._build_selection()
             return True
         return False
+
+    def copy(self) -> None:
+        """Copy the selected nodes (and the wires among them), each where it is drawn."""
+        boxes = self._boxes()
+        copied = copy_nodes(self.network(), sorted(self.selected))
+        placed = tuple(
+            n.model_copy(update={"at": (boxes[n.id].x, boxes[n.id].y)}) for n in copied.nodes
+        )
+        self.clipboard = Paste(placed, copied.connections)
+        noun = "node" if len(placed) == 1 else "nodes"
+        self.say(f"Copied {len(placed)} {noun} (Ctrl+V pastes at the pointer)")
+
+    def paste(self) -> None:
+        """Paste the copied nodes around the pointer (the diagram's middle when the pointer is
+        elsewhere); the copies become the selection and no other box moves."""
+        clip = self.clipboard
+        if clip is None or not clip.nodes:
+            return
+        area = self.area()
+        pointer = self.pointer if area.collidepoint(self.pointer) else area.center
+        target = self.to_editor(pointer)
+        corners = [n.at or (0.0, 0.0) for n in clip.nodes]
+        left = min(x for x, _ in corners)
+        top = min(y for _, y in corners)
+        right = max(x for x, _ in corners) + BOX_WIDTH
+        offset = (target[0] - (left + right) / 2, target[1] - top)
+        before = {n.id for n in self.network().nodes}
+        if self.apply(Paste(clip.nodes, clip.connections, offset)):
+            self.selected = {n.id for n in self.network().nodes} - before
+            self.selected_wire = None
+            self._build_selection()
+            count = len(self.selected)
+            noun = "node" if count == 1 else "nodes"
+            self.say(f"Pasted {count} {noun}: {', '.join(sorted(self.selected))}")
 
     def _press(self, event) -> bool:
         if self.graph is not None and self.graph.rect.collidepoint(event.pos):
@@ -709,17 +759,23 @@ class NetworkEditor:
             if changed:
                 self.apply(SetParams(node.id, changed))
 
+    def _path(self) -> Path:
+        """The network file named; a bare name is in the player's networks folder."""
+        return in_folder(data_folder(NETWORKS_FOLDER), self.path.get_text())
+
     def _save(self) -> None:
-        path = self.path.get_text().strip()
+        path = self._path()
         try:
+            path.parent.mkdir(parents=True, exist_ok=True)
             save_network(self.network(), path)
         except OSError as exc:
             self.say(f"Refused: cannot save {path}: {exc.strerror}", refused=True)
             return
-        self.say(f"Saved {path}")
+        self.path.set_text(str(path))
+        self.say(f"Saved the network as {path}")
 
     def _load(self) -> None:
-        path = self.path.get_text().strip()
+        path = self._path()
         obj = self.world.by_name[self.vehicle]
         try:
             network = load_network(

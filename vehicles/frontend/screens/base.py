@@ -27,3 +27,8 @@ class Screen:
         surface.fill((18, 20, 28))
 
     def close(self) -> None: ...
+
+    def idle(self) -> bool:
+        """Whether nothing on the screen changes until input arrives (the loop then waits
+        for events instead of drawing at the full frame rate)."""
+        return True

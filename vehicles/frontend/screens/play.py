@@ -17,7 +17,7 @@ import pygame
 import pygame_gui
 from pygame_gui.windows import UIConfirmationDialog
 
-from vehicles.autosave import Autosaves
+from vehicles.autosave import Autosaves, data_folder, in_folder
 from vehicles.commands import (
     AddObject,
     Command,
@@ -39,7 +39,7 @@ from vehicles.frontend.panels import CONTROL_HEIGHT, INSPECTOR_WIDTH, ControlPan
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import help_window
 from vehicles.frontend.view import WorldView
-from vehicles.frontend.widgets import parse_number
+from vehicles.frontend.widgets import chosen_option, file_dialog, parse_number
 from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import LevelSpec
 from vehicles.world import World
@@ -49,6 +49,16 @@ DOUBLE_CLICK_MS = 400  # two clicks on one object within this make a double-clic
 NEW_OBSTACLE = {"shape": {"box": [40.0, 40.0]}}
 NEW_PROP = {"shape": {"box": [24.0, 24.0]}, "mass": 1.0}
 DEFAULT_SAVE = "my-level.toml"
+LEVELS_FOLDER = "levels"  # in the user's data folder: where the player's levels go
+ACTIONS = {  # events that start something new: older messages are cleared
+    pygame.KEYDOWN,
+    pygame.MOUSEBUTTONDOWN,
+    pygame_gui.UI_BUTTON_PRESSED,
+    pygame_gui.UI_TEXT_ENTRY_FINISHED,
+    pygame_gui.UI_DROP_DOWN_MENU_CHANGED,
+    pygame_gui.UI_CHECK_BOX_CHECKED,
+    pygame_gui.UI_CHECK_BOX_UNCHECKED,
+}
 TOGGLE_KEYS = {
     pygame.K_t: "trails",
     pygame.K_s: "sensor_lines",
@@ -72,7 +82,8 @@ class PlayScreen(Screen):
         self.start_level = level
         self.source = source
         self.editable = level.editable
-        self.save_path = str(Path(source).with_name(DEFAULT_SAVE)) if source else DEFAULT_SAVE
+        self.save_path = str(data_folder(LEVELS_FOLDER) / DEFAULT_SAVE)
+        self.file_dialog = None
         self.session = Session(level)
         self.camera = Camera()
         self.view = WorldView(self.world, self.camera)
@@ -172,11 +183,17 @@ class PlayScreen(Screen):
         w, h = self._size
         self.restore_dialog = UIConfirmationDialog(
             pygame.Rect((w - 420) // 2, (h - 200) // 2, 420, 200),
-            f"{message}. Restore them?",
+            f"Your last edits of {self._level_name()} were kept. Restore them?",
             self.app.manager,
             window_title="Restore your work?",
             action_short_name="Restore",
         )
+
+    def _level_name(self) -> str:
+        """The level as the player knows it: its name, else its file's name."""
+        if self.start_level.name:
+            return f"\u201c{self.start_level.name}\u201d"
+        return Path(self.source).name if self.source else "this level"
 
     # -- the loop ------------------------------------------------------------------------
 
@@ -187,7 +204,10 @@ class PlayScreen(Screen):
             self.world.step()
             self.view.after_step()
         self.control.refresh()
+        self.control.message.update(seconds)
         self.inspector.update(seconds)
+        if self.editor is not None:
+            self.editor.update(seconds)
 
     def _follow_world(self) -> None:
         """After Reset, undo or an added or removed object, draw the world as it is now."""
@@ -220,6 +240,8 @@ class PlayScreen(Screen):
     # -- input ---------------------------------------------------------------------------
 
     def handle(self, event: pygame.event.Event) -> None:
+        if event.type in ACTIONS:
+            self.clear_messages()
         if event.type == pygame_gui.UI_CONFIRMATION_DIALOG_CONFIRMED and (
             event.ui_element is self.restore_dialog
         ):
@@ -232,6 +254,12 @@ class PlayScreen(Screen):
         ):
             self.session.restore()
             self._after_new_run("Level restored as shipped (Ctrl+Z brings your work back)")
+            return
+        if event.type == pygame_gui.UI_FILE_DIALOG_PATH_PICKED and (
+            event.ui_element is self.file_dialog
+        ):
+            self.control.save_path.set_text(event.text)
+            self.control.say(f"Save and Open use {event.text}")
             return
         if self.control.handle(event) or self.inspector.handle(event):
             return
@@ -260,6 +288,21 @@ class PlayScreen(Screen):
             self._motion(event)
         elif event.type == pygame.MOUSEWHEEL:
             self.camera.zoom_at(pygame.mouse.get_pos(), event.precise_y or event.y)
+
+    def clear_messages(self) -> None:
+        """A new action: what was said about the last one no longer applies."""
+        self.control.message.clear()
+        self.inspector.message.clear()
+        if self.editor is not None:
+            self.editor.message.clear()
+
+    def idle(self) -> bool:
+        """Nothing moves and nothing is fading: the window may wait for input."""
+        statuses = [self.control.message, self.inspector.message]
+        if self.editor is not None:
+            statuses.append(self.editor.message)
+        busy = self.dragging is not None or self.panning or any(m.fading for m in statuses)
+        return self.clock.paused and not self.clock.step_requested and not busy
 
     def in_view(self, pixel: tuple[int, int]) -> bool:
         return pygame.Rect(self.camera.viewport).collidepoint(pixel)
@@ -543,20 +586,32 @@ class PlayScreen(Screen):
             self.placing = which
             article = "an" if which[0] in "aeiou" else "a"
             self.control.say(
-                f"Click in the world to place {article} {which} (Esc or right click to stop)"
+                f"Click in the world to place {article} {which} (Esc or right click to stop)",
+                hold=math.inf,
             )
         elif which == "delete":
             self._delete(self.view.selected)
         elif which == "save":
             self._save(self.control.save_path.get_text())
         elif which == "open":
-            self.app.open_level(Path(self.control.save_path.get_text()))
+            self.app.open_level(self._level_path(self.control.save_path.get_text()))
+        elif which == "choose":
+            self.file_dialog = file_dialog(
+                self.app.manager,
+                self._size,
+                "Save or open a level",
+                self._level_path(self.control.save_path.get_text()),
+            )
+
+    def _level_path(self, text: str) -> Path:
+        """The level file the player named; a bare name is in their levels folder."""
+        return in_folder(data_folder(LEVELS_FOLDER), text.strip() or DEFAULT_SAVE)
 
     def _place(self, where: tuple[float, float]) -> None:
         kind = self.placing
         taken = set(self.world.by_name)
-        base = kind if kind != "vehicle" else self.control.blueprint.selected_option
-        base = base[0] if isinstance(base, tuple) else base
+        menu = self.control.blueprint
+        base = chosen_option(menu) if kind == "vehicle" and menu is not None else str(kind)
         number = 1
         while f"{base}{number}" in taken:
             number += 1
@@ -584,7 +639,7 @@ class PlayScreen(Screen):
             self.control.say(f"Deleted {name} (Ctrl+Z brings it back)")
 
     def _save(self, path_text: str) -> None:
-        path = Path(path_text.strip() or DEFAULT_SAVE)
+        path = self._level_path(path_text)
         if path.suffix != ".toml":
             self.control.say("Refused: a level file name ends in .toml", refused=True)
             return
@@ -592,6 +647,7 @@ class PlayScreen(Screen):
         try:
             check = level.model_dump(mode="json", by_alias=True, exclude_none=True)
             level_from_data(check, str(path))  # refuse before writing anything
+            path.parent.mkdir(parents=True, exist_ok=True)
             save_level(level, path)
         except InputError as exc:
             first = exc.problems[0].render("").lstrip(": ")
@@ -600,7 +656,8 @@ class PlayScreen(Screen):
         except OSError as exc:
             self.control.say(f"Refused: cannot save {path}: {exc.strerror}", refused=True)
             return
-        self.control.say(f"Saved {path}")
+        self.control.save_path.set_text(str(path))
+        self.control.say(f"Saved the level as {path}")
 
 
 def _typed(text: str, current: object) -> object:
