@@ -37,10 +37,15 @@ def _part(world: World, blueprint: str, table: str, part: str) -> tuple[int, Any
     return index, getattr(spec, table)[index]
 
 
-def _field_value(spec: Any, field: str) -> Any:
-    data = spec.model_dump(mode="json", by_alias=True)
+def _set_field(world: World, blueprint: str, table: str, part: str, field: str, value: Any) -> Any:
+    """Change one field of a blueprint's sensor or effector; returns its value before."""
+    index, old = _part(world, blueprint, table, part)
+    data = old.model_dump(mode="json", by_alias=True)
     if field not in data:
-        raise CommandError(f"{spec.name} has no field {field!r}")
+        raise CommandError(f"{old.name} has no field {field!r}")
+    new = revalidated(old, {field: value})
+    replace = world.replace_sensor if table == "sensors" else world.replace_effector
+    replace(blueprint, index, new)
     return data[field]
 
 
@@ -55,9 +60,7 @@ class SetSensor(Command):
     value: Any
 
     def apply(self, world: World) -> list[Command]:
-        index, old = _part(world, self.blueprint, "sensors", self.sensor)
-        before = _field_value(old, self.field)
-        world.replace_sensor(self.blueprint, index, revalidated(old, {self.field: self.value}))
+        before = _set_field(world, self.blueprint, "sensors", self.sensor, self.field, self.value)
         return [SetSensor(self.blueprint, self.sensor, self.field, before)]
 
     def describe(self) -> str:
@@ -75,10 +78,9 @@ class SetEffector(Command):
     value: Any
 
     def apply(self, world: World) -> list[Command]:
-        index, old = _part(world, self.blueprint, "effectors", self.effector)
-        before = _field_value(old, self.field)
-        new = revalidated(old, {self.field: self.value})
-        world.replace_effector(self.blueprint, index, new)
+        before = _set_field(
+            world, self.blueprint, "effectors", self.effector, self.field, self.value
+        )
         return [SetEffector(self.blueprint, self.effector, self.field, before)]
 
     def describe(self) -> str:
