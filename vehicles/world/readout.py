@@ -59,6 +59,7 @@ class WorldReadout:
         position: ``(B, 2)`` world-frame centres of the moving bodies, in world body order.
         angle: ``(B,)`` their headings, radians.
         velocity: ``(B, 2)`` world-frame velocities, units per second.
+        angular_velocity: ``(B,)`` radians per second, counter-clockwise.
         sensors: every sensor.
         effectors: every effector.
     """
@@ -68,5 +69,6 @@ class WorldReadout:
     position: np.ndarray
     angle: np.ndarray
     velocity: np.ndarray
+    angular_velocity: np.ndarray
     sensors: PartsReadout
     effectors: PartsReadout

@@ -590,7 +590,14 @@ class World:
         )
         b = self.bodies
         return WorldReadout(
-            self.time, self.step_count, b.position, b.angle, b.velocity, sensors, effectors
+            self.time,
+            self.step_count,
+            b.position,
+            b.angle,
+            b.velocity,
+            b.angular_velocity,
+            sensors,
+            effectors,
         )
 
     @property

@@ -560,8 +560,9 @@ class PlayScreen(Screen):
         lines.append(f"position: {x:.1f}, {y:.1f}")
         lines.append(f"heading: {heading:.1f} deg")
         if obj.body_index >= 0:
-            v = w.bodies.velocity[obj.body_index]
-            spin = math.degrees(w.bodies.angular_velocity[obj.body_index])
+            now = w.readout()
+            v = now.velocity[obj.body_index]
+            spin = math.degrees(now.angular_velocity[obj.body_index])
             lines.append(f"velocity: {v[0]:.1f}, {v[1]:.1f} ({np.hypot(*v):.1f}/s)")
             lines.append(f"angular velocity: {spin:.1f} deg/s")
         tags = ", ".join(f"{k}={v:g}" for k, v in obj.tags.items())
