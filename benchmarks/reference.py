@@ -221,7 +221,7 @@ class ReferenceEvaluator:
         for x, _ in inputs:
             if kind == "avoid":
                 counts = low <= x < high
-                strengths.append(math.exp(params.steepness * (1 - x / high)) if counts else 0.0)
+                strengths.append(math.expm1(params.steepness * (1 - x / high)) if counts else 0.0)
             else:
                 strengths.append(abs(x) if low <= x <= high and x != 0 else 0.0)
         sx = sum(s * d[0] for s, (_, d) in zip(strengths, inputs, strict=True))
@@ -249,7 +249,7 @@ class ReferenceEvaluator:
         results = []
         for port, (_, d) in zip(outputs, inputs, strict=True):
             forward, torque = self.output_push[(node_id, port)]
-            value = params.forward_scale * _sign(forward)
+            value = params.forward_scale * _sign(forward) * (urgency if kind == "avoid" else 1.0)
             if turn * _sign(torque) > 0:
                 value += params.revolute_scale * urgency
             results.append((value, d))

@@ -45,6 +45,19 @@ def test_2a_fear_turns_away_from_a_light_off_its_axis():
     assert heading[-1] < heading[0] - 45  # it turned right, away from the light on its left
 
 
+def test_2a_fear_speeds_off_slower_as_the_light_fades_and_ends_in_the_far_corner():
+    data, light, _ = trace("2a", 3000)
+    position, _, speed = path_of(data)
+    distance = np.linalg.norm(position - light, axis=1)
+    travelled = np.linalg.norm(np.diff(position, axis=0), axis=1)
+    assert distance[500] > distance[0] + 150  # sped off
+    assert travelled[:500].sum() > 250  # and kept going, not stopping after a few units
+    assert speed[50] > speed[150] > speed[400] > 0  # slower as the light behind grows faint
+    corners = np.array([[0.0, 0.0], [800.0, 0.0], [0.0, 600.0], [800.0, 600.0]])
+    far_corner = corners[np.argmax(np.linalg.norm(corners - light, axis=1))]
+    assert np.linalg.norm(position[-1] - far_corner) < 50  # cowering in the farthest corner
+
+
 def test_2b_aggression_turns_toward_the_light_and_reaches_it():
     data, light, radius = trace("2b", 1500)
     position, heading, _ = path_of(data)

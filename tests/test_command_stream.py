@@ -272,4 +272,4 @@ def test_the_readmes_command_file_example_is_valid_and_takes_the_long_way(tmp_pa
     s = session()
     s.world.step(step)
     s.do(command)
-    assert s.world.network_of("seeker3").node("avoid").params["range"] == [0, 80]
+    assert s.world.network_of("seeker3").node("avoid").params["range"] == [0, 50]

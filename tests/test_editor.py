@@ -272,3 +272,29 @@ def test_a_fork_and_a_loaded_file_are_undone_like_any_edit(app, tmp_path):
     assert screen.world.network_of("seeker1").node("love").params["forward_scale"] == 0.25
     key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
     assert screen.world.network_of("seeker1") is shared
+
+
+def test_the_transfer_graph_makes_a_vertical_step_by_snapping_a_point_onto_its_neighbour():
+    import pygame as pg
+
+    from vehicles.frontend.editor.transfer_graph import MIN_GAP, TransferGraph
+    from vehicles.network.nodes import NODE_TYPES
+
+    graph = TransferGraph("f", pg.Rect(0, 0, 300, 200), [[0, 0], [0.5, 0.2], [1, 1]])
+    graph.dragging = 2
+    x, _ = graph.to_screen(0.5, 0)
+    graph.drag((x + 3, graph.to_screen(0.5, 0.9)[1]))  # three pixels right of the neighbour
+    points = graph.release()
+    assert points[2][0] == points[1][0] == 0.5  # a step at x = 0.5: 0.2 just left, 0.9 right
+    step = NODE_TYPES["transfer"].parse({"points": points})  # the file format accepts it
+    assert step.points[2][1] == pytest.approx(0.9, abs=0.02)
+    # a third point cannot join the step: it stops just short of it
+    graph.dragging = 0
+    graph.drag(graph.to_screen(0.7, 0))
+    assert graph.release()[0][0] == pytest.approx(0.5 - MIN_GAP)
+    # a click a few pixels from a lone point's x adds its partner exactly there
+    graph = TransferGraph("f", pg.Rect(0, 0, 300, 200), [[0, 0], [1, 1]])
+    x, y = graph.to_screen(1.0, 0.5)
+    added = graph.press((x - 2, y), 1)
+    assert [p[0] for p in added] == [0, 1.0, 1.0]
+    NODE_TYPES["transfer"].parse({"points": added})

@@ -170,8 +170,13 @@ def test_a_frame_shows_objects_where_the_world_says_and_lines_only_when_on(app):
     bank = world.sensors
     # a point two thirds of the way along the left eye's line
     value = bank.values[0]
-    origin = bank.world_position[0]
-    axis = bank.world_axis[0]
+    # drawn from the eye at the body's pose now (the body moved in the step it read)
+    (x, y), heading = world.pose("vehicle")
+    turn = np.radians(heading)
+    lx, ly = bank.local_position[0]
+    c, s = np.cos(turn), np.sin(turn)
+    origin = np.array([x + lx * c - ly * s, y + lx * s + ly * c])
+    axis = turn + bank.orientation[0]
     tip = origin + np.array([np.cos(axis), np.sin(axis)]) * 28.0 * value * 0.66
     pixel = tuple(int(v) for v in cam.point_to_screen(tip))
     lit = surface.get_at(pixel)[:3]
@@ -244,3 +249,65 @@ def test_building_in_the_sandbox_is_autosaved_and_offered_back(app):
     assert again.restore_dialog is not None
     press(app, again.restore_dialog.confirm_button)
     assert "obstacle1" in again.world.by_name
+
+
+def test_the_maximum_pulses_per_tick_is_set_from_the_control_panel(app):
+    screen = play(app)
+    assert screen.control.pulses.get_text() == str(screen.world.spec.max_pulses)
+    type_into(app, screen.control.pulses, "3")
+    assert screen.world.spec.max_pulses == 3
+    assert screen.world.evaluator.max_pulses == 3  # the network now pulses at most 3 times
+    type_into(app, screen.control.pulses, "100")
+    assert "Refused" in screen.control.message.text
+    assert screen.world.spec.max_pulses == 3
+    assert screen.control.pulses.get_text() == "3"
+
+
+def test_a_colour_effector_is_drawn_with_an_icon_and_an_intensity_line(app):
+    from tests.conftest import make_world, vehicle
+    from vehicles.frontend.camera import Camera
+    from vehicles.frontend.view import EFFECTOR_COLOUR, LINE_LENGTH, WorldView
+
+    def blusher(level):
+        return make_world(
+            blueprints={
+                "b": {
+                    "shape": {"circle": 10},
+                    "colour": "#000000",
+                    "effectors": [
+                        {
+                            "name": "skin",
+                            "kind": "colour",
+                            "position": [0, 12],
+                            "direction": 90,
+                            "colours": ["#000000", "#000000"],
+                        }
+                    ],
+                    "network": {
+                        "nodes": [{"id": "k", "type": "transfer", "points": [[0, level]]}],
+                        "connections": [{"from": "k", "to": "skin"}],
+                    },
+                }
+            },
+            vehicles=[vehicle("v", "b", (500, 500))],
+        )
+
+    pixels = {}
+    for level in (0.0, 0.75):
+        world = blusher(level)
+        world.step()
+        view = WorldView(world, Camera(centre=(500, 520), zoom=4.0))
+        view.options.trails = False
+        surface = pygame.Surface((800, 600))
+        view.draw(surface)
+        cam = view.camera
+        icon = cam.point_to_screen((500, 512))  # the effector's body point, facing +x
+        tip = cam.point_to_screen((500, 512 + LINE_LENGTH * 0.75 * 0.66))  # along +y
+        pixels[level] = (
+            surface.get_at(tuple(int(v) for v in icon))[:3],
+            surface.get_at(tuple(int(v) for v in tip))[:3],
+        )
+    icon_colour = tuple(int(c) for c in EFFECTOR_COLOUR)
+    assert pixels[0.0][0] == icon_colour and pixels[0.75][0] == icon_colour  # the icon, always
+    assert pixels[0.0][1] != pixels[0.75][1]  # the line only when it acts
+    assert pixels[0.75][1][0] > 150  # a bright effector line

@@ -68,7 +68,19 @@ BAD = {
     "bad_blueprint_ref": ("vehicles[0].blueprint", "no blueprint named 'hunter'"),
     "bad_version": ("version", "expected 1, got 7"),
     "bad_param": ("blueprints.seeker.network.nodes[0].slope", "unknown key"),
-    "bad_points": ("blueprints.seeker.network.nodes[0].points", "x must increase"),
+    "bad_points": ("blueprints.seeker.network.nodes[0].points", "x must not decrease"),
+    "bad_transfer_step": (
+        "blueprints.seeker.network.nodes[0].points",
+        "at most two points may share an x (a step): points 1, 2 and 3 all have x=1",
+    ),
+    "bad_distance_falloff": (
+        "blueprints.seeker.sensors[0]",
+        "a distance sensor reads a distance, so it takes no falloff (got 0.5)",
+    ),
+    "bad_proximity_scale": (
+        "blueprints.seeker.sensors[0]",
+        "a proximity sensor is the inverse of distance, so its scale must be",
+    ),
     "bad_duplicate_name": ("vehicles[0].name", "already used by obstacles[0]"),
     "bad_love_pairs": (
         "blueprints.seeker.network.nodes[0]",

@@ -30,9 +30,12 @@ def test_transfer_function_shapes_and_clamping():
     assert transfer([[0.49, 0], [0.51, 1]], [0.2, 0.8]) == pytest.approx([0, 1])
 
 
-def test_transfer_points_must_increase():
-    with pytest.raises(Exception, match="x must increase"):
-        NODE_TYPES["transfer"].parse({"points": [[0, 0], [0, 1]]})
+def test_transfer_points_must_not_decrease_and_step_at_most_once_per_x():
+    with pytest.raises(Exception, match="x must not decrease"):
+        NODE_TYPES["transfer"].parse({"points": [[1, 0], [0, 1]]})
+    with pytest.raises(Exception, match="at most two points may share an x"):
+        NODE_TYPES["transfer"].parse({"points": [[0, 0], [0, 1], [0, 2]]})
+    NODE_TYPES["transfer"].parse({"points": [[0, 0], [0, 1]]})  # one vertical step
 
 
 def evaluator(network, sensors=("a", "b"), effectors=("m",), copies=1, max_pulses=8):

@@ -135,7 +135,8 @@ def love_behind_a_wall(with_avoid):
     if with_avoid:
         nodes += [
             {"id": "avoid", "type": "avoid", "range": [0, 60], "forward_scale": 0.5},
-            {"id": "arb", "type": "arbitrate"},
+            # avoid fades to nothing at the edge of its range: some love must pass through
+            {"id": "arb", "type": "arbitrate", "pass_through": 0.5},
         ]
         connections = [
             *steer("love", ("arb.seek0", "arb.seek1")),
@@ -216,7 +217,7 @@ def startled(mode):
     }
     watcher = {
         "shape": {"circle": 10},
-        "sensors": [{"name": "near", "kind": "proximity", "range": [0, 150]}],
+        "sensors": [{"name": "near", "kind": "proximity", "range": [0, 150], "scale": [30, 30]}],
         "effectors": [
             {"name": "blush", "kind": "colour", "gain": 0.25, "colours": ["#000000", "#ff0000"]}
         ],

@@ -79,23 +79,30 @@ def test_angular_threshold_is_a_relay_with_hysteresis():
     assert prompt.tick([[1.0, 1.0]], [[d, d]]).tolist() == [[1.0, 0.0]]  # threshold 0: at once
 
 
-def test_avoid_grows_exponentially_as_distance_shrinks_and_vanishes_beyond_range():
+def test_avoid_grows_exponentially_in_both_parts_from_nothing_at_the_edge_of_its_range():
     avoid = NodeUnderTest(
         "avoid",
         push=REAR_MOTORS,
         range=[0, 100],
         revolute_scale=1.0,
-        forward_scale=0.0,
+        forward_scale=0.5,
         steepness=3.0,
     )
     # an obstacle ahead-left at distance d on the left sensor; the right sensor sees nothing
-    turning = []
-    for d in (150, 100, 75, 50, 25, 0):
+    distances = (150, 100, 99.999, 75, 50, 25, 0)
+    turning, forward = [], []
+    for d in distances:
         out = avoid.tick([[d, 200]], [[LEFT, [0, 0]]])[0]
-        turning.append(out[0])  # turning right: the left motor gets the push
-        assert out[1] == 0.0
-    assert turning[:2] == [0.0, 0.0]  # at and beyond the range: nothing
-    assert turning[2:] == pytest.approx([math.exp(3 * (1 - d / 100)) for d in (75, 50, 25, 0)])
+        turning.append(out[0] - out[1])  # turning right: the left motor gets the extra push
+        forward.append(out[1])  # the right motor gets only the forward part
+    assert turning[:2] == [0.0, 0.0] and forward[:2] == [0.0, 0.0]  # at and beyond the range
+    assert turning[2] < 1e-3 and forward[2] < 1e-3  # just inside: continuous, no jump
+    urgency = [math.expm1(3 * (1 - d / 100)) for d in distances[2:]]
+    assert turning[2:] == pytest.approx(urgency)
+    assert forward[2:] == pytest.approx([0.5 * u for u in urgency])
+    # exponential: equal steps nearer multiply (1 + urgency) by the same factor
+    ratios = np.diff(np.log1p(turning[3:]))
+    assert ratios == pytest.approx([0.75] * 3)
 
 
 def test_arbitrate_lets_the_highest_active_group_through():
@@ -168,3 +175,27 @@ def test_history_recovers_toward_its_initial_gain_without_input():
     node.tick([[1.0]])  # gain 1 -> 0.5
     node.tick([[0.0]])  # recovers half the way: 0.75
     assert node.tick([[1.0]])[0, 0] == pytest.approx(0.75)
+
+
+def test_a_transfer_function_may_step_vertically_at_a_threshold():
+    # 0 up to x = 1, then 5: the first point at x = 1 is the value just left of the step
+    step = NodeUnderTest("transfer", points=[[0, 0], [1, 0], [1, 5], [2, 5]])
+    inputs = [-1.0, 0.5, 1.0 - 1e-9, 1.0, 1.0 + 1e-9, 1.5, 3.0]
+    out = step.tick([[x] for x in inputs])[:, 0]
+    assert out.tolist() == [0.0, 0.0, 0.0, 5.0, 5.0, 5.0, 5.0]
+    # a step between two slopes keeps both slopes either side of it
+    ramp = NodeUnderTest("transfer", points=[[0, 0], [1, 1], [1, 3], [2, 4]])
+    out = ramp.tick([[0.5], [0.999], [1.0], [1.5], [5.0]])[:, 0]
+    assert out == pytest.approx([0.5, 0.999, 3.0, 3.5, 4.0])
+
+
+def test_the_reference_loop_agrees_with_the_transfer_step():
+    from benchmarks.reference import ReferenceEvaluator
+
+    points = [[0, 0], [1, 0], [1, 5], [2, 7]]
+    node = NodeUnderTest("transfer", points=points)
+    reference = ReferenceEvaluator.__new__(ReferenceEvaluator)
+    for x in (-1.0, 0.5, 1.0, 1.25, 2.0, 9.0):
+        node_row = ("f", "transfer", node.params, None, None, None)
+        expected = reference._node(node_row, [(x, (0, 0))], {}, {})
+        assert node.tick([[x]])[0, 0] == pytest.approx(expected[0][0])

@@ -71,7 +71,7 @@ def test_path_finding_a_short_avoid_range_passes_between_the_obstacles():
 
 def test_path_finding_a_long_avoid_range_takes_the_long_way_around():
     short = paths(traced(path_finding(25), 6000))
-    long = paths(traced(path_finding(80), 6000))
+    long = paths(traced(path_finding(50), 6000))  # twice the range: more than the gaps' half
     for name, path in long.items():
         where = crossing(path)
         assert where is None or abs(where) > LINE_HALF_LENGTH, name  # never between them

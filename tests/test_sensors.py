@@ -79,16 +79,20 @@ def test_angular_range_and_minimum_range_limit_what_is_sensed():
     wide = eye_world([sensor(angle=180, range=[0, 300])], behind)
     assert narrow.sensor_values("v")["s"] == 300.0
     assert wide.sensor_values("v")["s"] == pytest.approx(60.0)
-    too_close = eye_world([sensor(range=[100, 500])], [box("near", (600, 500))])
-    assert too_close.sensor_values("v")["s"] == 500.0  # 50 away: below the minimum range
+    # wholly nearer than the minimum range (its far corners are 51 away): not seen
+    too_close = eye_world([sensor(range=[100, 500])], [box("near", (540, 500), size=(20, 20))])
+    assert too_close.sensor_values("v")["s"] == 500.0
+    # from 50 to 150 ahead: its part inside the sector starts at the minimum range
+    crossing = eye_world([sensor(range=[100, 500])], [box("near", (600, 500))])
+    assert crossing.sensor_values("v")["s"] == pytest.approx(100.0)
 
 
-def test_proximity_scale_interpolates_over_the_range():
+def test_proximity_is_the_inverse_of_distance_times_the_interpolated_scale():
     obstacle = [box("b", (800, 500))]  # 250 away
     default = eye_world([sensor(kind="proximity", range=[0, 500])], obstacle)
-    assert default.sensor_values("v")["s"] == pytest.approx(0.5)
+    assert default.sensor_values("v")["s"] == pytest.approx(1 / 250)
     custom = eye_world([sensor(kind="proximity", range=[0, 500], scale=[2.0, 1.0])], obstacle)
-    assert custom.sensor_values("v")["s"] == pytest.approx(1.5)
+    assert custom.sensor_values("v")["s"] == pytest.approx(1.5 / 250)
 
 
 def test_nearest_and_average_modes():
@@ -97,8 +101,8 @@ def test_nearest_and_average_modes():
     avg = eye_world(
         [sensor(kind="proximity", range=[0, 400], angle=100, mode="average")], obstacles
     )
-    assert near.sensor_values("v")["s"] == pytest.approx(0.75)
-    assert avg.sensor_values("v")["s"] == pytest.approx((0.75 + 0.25) / 2)
+    assert near.sensor_values("v")["s"] == pytest.approx(1 / 100)
+    assert avg.sensor_values("v")["s"] == pytest.approx((1 / 100 + 1 / 300) / 2)
     # average direction leans toward the stronger (nearer) stimulus: between +x and +y
     d = direction(avg, "s")
     assert d[0] > d[1] > 0
@@ -156,14 +160,14 @@ def test_regions_are_seen_by_quality_not_by_proximity():
     region = {"name": "goal", "shape": {"circle": 50}, "position": [800, 500], "colour": "#ffffff"}
     w = eye_world(
         [
-            sensor("p", "proximity", range=[0, 500]),
-            sensor("q", "quality", range=[0, 500], filter={"colour": "#ffffff"}),
+            sensor("p", "proximity", range=[0, 400]),  # the border walls are 500 away
+            sensor("q", "quality", range=[0, 400], filter={"colour": "#ffffff"}),
         ],
         regions=[region],
     )
     values = w.sensor_values("v")
     assert values["p"] == 0.0
-    assert values["q"] == pytest.approx(1 - 250 / 500)
+    assert values["q"] == pytest.approx(1 - 250 / 400)
 
 
 def test_walls_are_sensed_at_the_world_border():
@@ -178,8 +182,8 @@ def test_falloff_weakens_stimuli_off_the_axis():
     fall = eye_world(
         [sensor(kind="proximity", range=[0, 400], angle=180, falloff=1.0)], obstacle, max_speed=100
     )
-    assert flat.sensor_values("v")["s"] == pytest.approx(1 - 295 / 400)
-    assert fall.sensor_values("v")["s"] == pytest.approx((1 - 295 / 400) * 0.5)
+    assert flat.sensor_values("v")["s"] == pytest.approx(1 / 295)
+    assert fall.sensor_values("v")["s"] == pytest.approx(1 / 295 * 0.5)
 
 
 def test_other_vehicles_are_sensed_but_never_the_sensor_s_own_body():

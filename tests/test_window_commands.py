@@ -77,9 +77,9 @@ def test_the_papers_experiment_lengthen_the_avoid_range_reset_and_they_take_the_
     press(app, editor.scope_button)  # edits for the whole blueprint
     click(app, centre(editor, "avoid"))
     field = editor.param_fields["range"][0]
-    field.set_text(field.get_text().replace("25", "80"))  # as shown: [0, 25]
+    field.set_text(field.get_text().replace("25", "50"))  # as shown: [0, 25]
     press(app, editor.apply_button)
-    assert screen.world.network_of("seeker3").node("avoid").params["range"] == [0, 80]
+    assert screen.world.network_of("seeker3").node("avoid").params["range"] == [0, 50]
     key(app, pygame.K_n, "n")  # close the editor
     key(app, pygame.K_SPACE, " ")
     for _ in range(30):
@@ -89,7 +89,7 @@ def test_the_papers_experiment_lengthen_the_avoid_range_reset_and_they_take_the_
     world = screen.world
     assert world.step_count == 0 and world.network_of("seeker1").node("avoid").params["range"] == [
         0,
-        80,
+        50,
     ]
     names = ["seeker1", "seeker2", "seeker3"]
     rows = [world.by_name[n].body_index for n in names]

@@ -160,11 +160,30 @@ class SensorSpec(Spec):
             raise ValueError(f"a {self.kind} sensor takes no filter")
         return self
 
+    @model_validator(mode="after")
+    def _kind_laws(self) -> SensorSpec:
+        if self.kind == "distance" and self.falloff != 0:
+            raise ValueError(
+                f"falloff weakens a stimulus off the axis; a distance sensor reads a distance,"
+                f" so it takes no falloff (got {self.falloff:g}): remove it or use a proximity"
+                f" sensor"
+            )
+        if self.kind == "proximity" and self.scale is not None:
+            near, far = self.scale
+            if near < 0 or far < 0 or far > near:
+                raise ValueError(
+                    f"a proximity sensor is the inverse of distance, so its scale must be"
+                    f" [at minimum, at maximum] with both >= 0 and the second not above the"
+                    f" first (got [{near:g}, {far:g}])"
+                )
+        return self
+
     def scales(self) -> tuple[float, float]:
-        """Scale at the minimum and at the maximum range (defaults: distance 1, 1; else 1, 0)."""
+        """Scale at the minimum and at the maximum range (defaults: distance and proximity
+        1, 1; quality 1, 0)."""
         if self.scale is not None:
             return self.scale
-        return (1.0, 1.0) if self.kind == "distance" else (1.0, 0.0)
+        return (1.0, 0.0) if self.kind == "quality" else (1.0, 1.0)
 
 
 class EffectorSpec(Spec):

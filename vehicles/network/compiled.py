@@ -132,18 +132,19 @@ def _output_push(ports: PortMap, scale: np.ndarray, effector_push: np.ndarray) -
     """Forward force and torque per unit of every output slot, through wires and routes.
 
     An effector input pushes as the effector does; a node input that the node routes to one of
-    its outputs pushes as that output does; an output pushes as the sum of the inputs it is
-    wired to, times the wires' scales. Iterated once per node (enough for any chain; a cycle
-    simply stops there).
+    its outputs pushes as that output does, times the node's ``route_gain``; an output pushes as
+    the sum of the inputs it is wired to, times the wires' scales. Iterated once per node
+    (enough for any chain; a cycle simply stops there).
     """
     n = ports.node_input_count
     route = np.zeros((n, ports.output_count))
     for slots in ports.nodes:
+        gain = slots.node_type.route_gain(slots.params)
         for source, target in slots.node_type.routes(slots.params):
             route[
                 slots.input_start + slots.inputs.index(source),
                 slots.output_start + slots.outputs.index(target),
-            ] = 1.0
+            ] = gain
     push_in = np.zeros((ports.input_count, 2))
     push_in[n:] = effector_push
     push_out = scale @ push_in

@@ -120,6 +120,7 @@ class PortMap:
                 self.wires.append((source, target, connection.scale, connection.offset))
         if pairs:
             self._check_pairs(network, path)
+        self._check_steering_routes(network, path)
 
     def _check_pairs(self, network: Network, path: tuple[PathPart, ...]) -> None:
         """One-to-one node types: input i is wired exactly when output i is."""
@@ -141,6 +142,59 @@ class PortMap:
                         f" its wired outputs {listed(slots.outputs, outs)}",
                     )
                 )
+
+    def _check_steering_routes(self, network: Network, path: tuple[PathPart, ...]) -> None:
+        """Steering nodes learn which way their motors turn by following their wires through
+        the nodes' routes; refuse a wire that leads into a node that does not pass it on."""
+        index = {node.id: i for i, node in enumerate(network.nodes)}
+        owner = {}
+        for slots in self.nodes:
+            for k in range(len(slots.inputs)):
+                owner[slots.input_start + k] = slots
+        targets: dict[int, list[int]] = {}
+        for source, target, _, _ in self.wires:
+            targets.setdefault(source, []).append(target)
+        for slots in self.nodes:
+            if not getattr(slots.node_type, "steers", False):
+                continue
+            for k, port in enumerate(slots.outputs):
+                blocked = self._route_block(slots.output_start + k, owner, targets)
+                if blocked is None:
+                    continue
+                where, why = blocked
+                self.problems.append(
+                    Problem(
+                        (*path, "nodes", index[slots.node_id]),
+                        f"{slots.node_type.name} node {slots.node_id!r} learns from its wiring"
+                        f" which motor turns the body which way, but its output {port} reaches"
+                        f" {where.node_type.name} node {where.node_id!r}, which {why}: wire it"
+                        f" to the motors directly or through arbitrate, history or rising or"
+                        f" falling transfer nodes",
+                    )
+                )
+
+    def _route_block(
+        self, start: int, owner: Mapping[int, NodeSlots], targets: Mapping[int, list[int]]
+    ) -> tuple[NodeSlots, str] | None:
+        """The first node on the wires from an output slot that does not pass it on."""
+        seen, todo = {start}, [start]
+        while todo:
+            for target in targets.get(todo.pop(), []):
+                node = owner.get(target)
+                if node is None:
+                    continue  # an effector
+                name = node.inputs[target - node.input_start]
+                routed = [o for i, o in node.node_type.routes(node.params) if i == name]
+                if not routed:
+                    return node, f"does not pass input {name} on"
+                if node.node_type.route_gain(node.params) == 0:
+                    return node, "neither only rises nor only falls with its input"
+                for out in routed:
+                    slot = node.output_start + node.outputs.index(out)
+                    if slot not in seen:
+                        seen.add(slot)
+                        todo.append(slot)
+        return None
 
     @property
     def ok(self) -> bool:

@@ -16,7 +16,12 @@ A type may also declare:
   ``out0``). The compiler follows wires and routes from each node output to the motors it
   finally drives, and hands ``prepare`` a :class:`NodeContext` saying, per output, how much
   forward push and turning torque one unit of that output makes. That is how love, hate and
-  avoid know which motor turns the body which way, for any motor layout.
+  avoid know which motor turns the body which way, for any motor layout. ``route_gain`` says
+  how the output follows the routed input: +1 rising with it (the default), -1 falling (a
+  falling transfer function), 0 not in one direction (a transfer function that rises and
+  falls, or a constant). A node without routes (and, or, not, random, the steering nodes)
+  passes nothing on; the port checks refuse a steering output whose wires reach a motor only
+  through such a node or a zero gain (the turning signs would silently be 0).
 - ``one_to_one``: inputs and outputs pair up by position (love, hate, avoid); the checks refuse
   a wiring where input i is connected and output i is not, or the other way round.
 - ``uses_directions``: whether ``pulse`` reads the direction vectors; when no node of a network
@@ -76,6 +81,10 @@ class NodeType:
     def routes(self, params: Any) -> tuple[tuple[str, str], ...]:
         """``(input, output)`` pairs along which the node passes signals on."""
         return ()
+
+    def route_gain(self, params: Any) -> float:
+        """How each routed output follows its input: +1 rises, -1 falls, 0 neither."""
+        return 1.0
 
     def parse(self, raw: Mapping[str, Any], path: tuple[str | int, ...] = ()) -> Any:
         """Validate raw parameters into ``Params``.

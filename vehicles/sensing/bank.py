@@ -9,8 +9,8 @@ Each sensor asks for the shapes whose centres lie within the channel's largest m
 plus the largest bounding radius in the tree, so a query costs O(log M + k) for k candidates
 and the whole read O((S + M) log M + pairs) for S sensors, not O(S x M). The four border walls
 are tested directly: a sensor is paired with a wall only when the wall is within its range.
-Exact distances to the nearest points are then computed for every candidate pair at once
-(:mod:`vehicles.sensing.geometry`).
+Exact distances to the nearest points inside each sensor's sector are then computed for every
+candidate pair at once (:mod:`vehicles.sensing.sector`).
 """
 
 from __future__ import annotations
@@ -22,11 +22,12 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from vehicles.level.schema import QualityFilter, SensorSpec
-from vehicles.sensing.geometry import nearest_on_circles, nearest_on_polygons, nearest_on_walls
-from vehicles.sensing.shapes import CIRCLE, POLYGON, WALL, ShapeTable
+from vehicles.sensing.sector import sector_nearest
+from vehicles.sensing.shapes import WALL, ShapeTable
 
 DISTANCE, PROXIMITY, QUALITY = 0, 1, 2
 KINDS = {"distance": DISTANCE, "proximity": PROXIMITY, "quality": QUALITY}
+PROXIMITY_UNIT = 1.0  # world units: nearer than this, a proximity reads as at this distance
 
 
 #: The per-sensor arrays of a bank, one row per sensor (see :meth:`SensorBank.splice`).
@@ -255,50 +256,38 @@ class SensorBank:
     def _reduce(
         self, sensor: np.ndarray, shape: np.ndarray, match: np.ndarray, position: np.ndarray
     ) -> None:
-        shapes = self.shapes
-        points = position[sensor]
-        distance = np.empty(len(sensor))
-        nearest = np.empty((len(sensor), 2))
-        kind = shapes.kind[shape]
-        for code in (CIRCLE, POLYGON, WALL):
-            rows = np.flatnonzero(kind == code)
-            if not len(rows):
-                continue
-            j = shape[rows]
-            if code == CIRCLE:
-                d, q = nearest_on_circles(points[rows], shapes.centre[j], shapes.radius[j])
-            elif code == POLYGON:
-                d, q = nearest_on_polygons(points[rows], shapes.vertices[j])
-            else:
-                d, q = nearest_on_walls(points[rows], shapes.wall[j], self.world_size)
-            distance[rows], nearest[rows] = d, q
-        toward = nearest - points
-        touching = distance <= 0.0
-        centre_dir = shapes.centre[shape] - points
-        toward[touching] = centre_dir[touching]
-        norm = np.hypot(toward[:, 0], toward[:, 1])
-        unit = np.divide(toward, norm[:, None], out=np.zeros_like(toward), where=norm[:, None] > 0)
+        rmin, rmax = self.range_min[sensor], self.range_max[sensor]
         axis = self.world_axis[sensor]
-        ca, sa = np.cos(axis), np.sin(axis)
-        along = unit[:, 0] * ca + unit[:, 1] * sa
-        across = -unit[:, 0] * sa + unit[:, 1] * ca
+        near, far, unit = sector_nearest(
+            position[sensor],
+            shape,
+            axis,
+            self.half_angle[sensor],
+            rmin,
+            self.shapes,
+            self.world_size,
+        )
+        sensed = (near <= rmax) & (far >= rmin) & (match > 0)
+        distance = np.maximum(near, rmin)
+        sensor, distance, unit, match, axis = (
+            a[sensed] for a in (sensor, distance, unit, match, axis)
+        )
+        shape = shape[sensed]
+        along = unit[:, 0] * np.cos(axis) + unit[:, 1] * np.sin(axis)
+        across = -unit[:, 0] * np.sin(axis) + unit[:, 1] * np.cos(axis)
         bearing = np.abs(np.arctan2(across, along))
         rmin, rmax = self.range_min[sensor], self.range_max[sensor]
-        sensed = (
-            (distance >= rmin)
-            & (distance <= rmax)
-            & (touching | (along >= self.cos_half[sensor] - 1e-12))
-            & (match > 0)
-        )
-        sensor, shape, distance, unit, bearing, match = (
-            a[sensed] for a in (sensor, shape, distance, unit, bearing, match)
-        )
-        t = (distance - rmin[sensed]) / (rmax[sensed] - rmin[sensed])
+        t = (distance - rmin) / (rmax - rmin)
         scale = self.scale_min[sensor] + (self.scale_max[sensor] - self.scale_min[sensor]) * t
         off_axis = 1.0 - self.falloff[sensor] * np.minimum(bearing / self.half_angle[sensor], 1.0)
-        is_distance = self.kind[sensor] == DISTANCE
-        reading = np.where(is_distance, scale * distance, scale * off_axis * match)
-        weight = np.where(is_distance, 1.0, np.abs(reading))
+        kind = self.kind[sensor]
+        inverse = 1.0 / np.maximum(distance, PROXIMITY_UNIT)
+        reading = np.select(
+            (kind == DISTANCE, kind == PROXIMITY),
+            (scale * distance, scale * off_axis * inverse),
+            scale * off_axis * match,
+        )
+        weight = np.where(kind == DISTANCE, inverse, np.abs(reading))
         # Body-frame unit vectors: rotate by minus the body's heading.
         heading = self.world_axis[sensor] - self.orientation[sensor]
         ch, sh = np.cos(heading), np.sin(heading)

@@ -21,7 +21,7 @@ _STATE = (
     | batch.BodyFields.VELOCITY
     | batch.BodyFields.ANGULAR_VELOCITY
 )
-_PUSH = batch.BodyFields.FORCE | batch.BodyFields.TORQUE
+_MOTION = batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY
 
 
 class BodyIO:
@@ -38,7 +38,7 @@ class BodyIO:
         self.count = len(bodies)
         self._buffer = batch.Buffer()
         self._layout = batch.get_body_layout(_STATE)
-        self._push_layout = batch.get_body_layout(_PUSH)
+        self._motion_layout = batch.get_body_layout(_MOTION)
         batch.get_space_bodies(space, _STATE, self._buffer)
         ids = np.frombuffer(self._buffer.int_buf(), dtype=np.uintp).copy()
         order = np.argsort(ids, kind="stable")
@@ -76,13 +76,14 @@ class BodyIO:
         self.velocity = data[:, v : v + 2].copy()
         self.angular_velocity = data[:, layout[batch.BodyFields.ANGULAR_VELOCITY][0]].copy()
 
-    def push(self, force: np.ndarray, torque: np.ndarray) -> None:
-        """Set every moving body's force (world frame) and torque for the next step."""
-        stride = self._push_layout.float_stride
-        records = np.zeros((self._total, stride))
-        f = self._push_layout[batch.BodyFields.FORCE][0]
-        records[self._rows, f : f + 2] = force
-        records[self._rows, self._push_layout[batch.BodyFields.TORQUE][0]] = torque
+    def set_velocities(self, velocity: np.ndarray, angular_velocity: np.ndarray) -> None:
+        """Set every moving body's velocity (world frame, units/s) and angular velocity
+        (radians/s) for the next step; the static body's record stays at rest."""
+        layout = self._motion_layout
+        records = np.zeros((self._total, layout.float_stride))
+        v = layout[batch.BodyFields.VELOCITY][0]
+        records[self._rows, v : v + 2] = velocity
+        records[self._rows, layout[batch.BodyFields.ANGULAR_VELOCITY][0]] = angular_velocity
         buffer = batch.Buffer()
         buffer.set_float_buf(records.tobytes())
-        batch.set_space_bodies(self.space, _PUSH, buffer)
+        batch.set_space_bodies(self.space, _MOTION, buffer)

@@ -1,4 +1,21 @@
-"""Counting collision events: every new contact between two solid objects (paper 2.4)."""
+"""Collisions (paper 2.4): counting every new contact, and each contact's restitution.
+
+Restitution per contact: every solid object either follows the world (``world.collision`` and
+``world.restitution``) or sets its own (an obstacle's or a blueprint's or prop's ``collision``
+and ``restitution``). An object's own restitution is 0 when its mode is inelastic, else its
+``restitution`` (the world's when it gives none). A contact takes:
+
+- the world's restitution when neither object sets its own;
+- the one object's own restitution when only one does (it overrides the world);
+- the smaller of the two when both do (the softer surface decides: an elastic ball does not
+  bounce off an inelastic pad, whatever the world says).
+
+Shapes that follow the world carry elasticity ``sqrt(world restitution)`` (0 when the world is
+inelastic), so pymunk's product of the two elasticities already gives the world's value; shapes
+with their own setting carry :data:`OWN_RESPONSE` as collision type, and a ``pre_solve``
+handler sets the arbiter's restitution by the rule above. Friction is the world's for every
+contact.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +24,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import pymunk
+
+OWN_RESPONSE = 1  # pymunk collision type of shapes that set their own collision response
 
 
 @dataclass(frozen=True)
@@ -19,7 +38,8 @@ class CollisionEvent:
 
 
 class CollisionLog:
-    """Records a :class:`CollisionEvent` each time two solid shapes begin to touch.
+    """Records a :class:`CollisionEvent` each time two solid shapes begin to touch, and which
+    shapes are touching something solid now.
 
     Args:
         space: the space to watch (pymunk 7's ``Space.on_collision``, all collision types).
@@ -31,7 +51,9 @@ class CollisionLog:
         self.step = 0
         self.events: list[CollisionEvent] = []  # events of the last step
         self.total = 0
-        space.on_collision(begin=self._begin)
+        #: How many solid contacts each shape is in, for the shapes in at least one.
+        self.contacts: dict[pymunk.Shape, int] = {}
+        space.on_collision(begin=self._begin, separate=self._separate)
 
     def name_shapes(self, names: Mapping[pymunk.Shape, str]) -> None:
         """The object name of every shape, after objects were added or removed."""
@@ -42,6 +64,7 @@ class CollisionLog:
 
     def forget(self, shape: pymunk.Shape) -> None:
         self._names.pop(shape, None)
+        self.contacts.pop(shape, None)
 
     def name_of(self, shape: pymunk.Shape) -> str:
         return self._names.get(shape, "a wall")
@@ -50,10 +73,60 @@ class CollisionLog:
         self.step = step
         self.events = []
 
+    def touching(self) -> list[str]:
+        """Names of the objects touching something solid now."""
+        return [self._names[s] for s in self.contacts if s in self._names]
+
     def _begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
         first, second = arbiter.shapes
         if first.sensor or second.sensor:
             return
-        a, b = sorted((self._names[first], self._names[second]))
+        a, b = sorted((self.name_of(first), self.name_of(second)))
         self.events.append(CollisionEvent(self.step, a, b))
         self.total += 1
+        for shape in (first, second):
+            self.contacts[shape] = self.contacts.get(shape, 0) + 1
+
+    def _separate(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        first, second = arbiter.shapes
+        if first.sensor or second.sensor:
+            return
+        for shape in (first, second):
+            left = self.contacts.get(shape, 0) - 1
+            if left > 0:
+                self.contacts[shape] = left
+            else:
+                self.contacts.pop(shape, None)
+
+
+class ContactResponse:
+    """Sets the restitution of every contact that involves an object with its own setting.
+
+    Args:
+        space: the space.
+        world_restitution: the world's restitution (0 when the world is inelastic).
+    """
+
+    def __init__(self, space: pymunk.Space, world_restitution: float) -> None:
+        self.world_restitution = world_restitution
+        self.own: dict[pymunk.Shape, float] = {}
+        space.on_collision(OWN_RESPONSE, None, pre_solve=self._pre_solve)
+
+    def set_own(self, shape: pymunk.Shape, restitution: float | None) -> None:
+        """Give a shape its own restitution (None: it follows the world)."""
+        if restitution is None:
+            self.forget(shape)
+            return
+        self.own[shape] = restitution
+        shape.collision_type = OWN_RESPONSE
+
+    def forget(self, shape: pymunk.Shape) -> None:
+        self.own.pop(shape, None)
+
+    def restitution(self, first: pymunk.Shape, second: pymunk.Shape) -> float:
+        """The restitution of a contact between two shapes, by the rule of the module."""
+        given = [self.own[s] for s in (first, second) if s in self.own]
+        return min(given) if given else self.world_restitution
+
+    def _pre_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        arbiter.restitution = self.restitution(*arbiter.shapes)

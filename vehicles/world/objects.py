@@ -3,11 +3,11 @@
 The space is built in one fixed order (walls, obstacles, regions, props, vehicles, each in file
 order) with one thread, so the same level always gives the same space and the same run.
 
-Collision response (paper 2.4) is pymunk's: each shape gets an elasticity, and pymunk multiplies
-the two elasticities of a contact. An inelastic object has elasticity 0; an elastic one the
-square root of its restitution, so a contact between two elastic objects has the geometric mean
-of their restitutions (the restitution itself when they agree) and any contact with an inelastic
-object removes the velocity into the contact. Friction is treated the same way.
+Collision response (paper 2.4) is pymunk's, with each contact's restitution chosen by the rule
+in :mod:`vehicles.world.collisions`: shapes that follow the world get elasticity
+``sqrt(world restitution)`` (so pymunk's product of two gives the world's), and every object that
+sets its own ``collision`` or ``restitution`` says so in :attr:`WorldObject.own_restitution`.
+Friction is the world's for every contact (each shape carries its square root).
 """
 
 from __future__ import annotations
@@ -81,13 +81,23 @@ class WorldObject:
     network_key: str = ""
     behaviour: bool = True
     body_id: int = 0  # pymunk's Body.id of a moving object, kept (reading it is slow)
+    own_restitution: float | None = None  # set when the object overrides the world's response
 
 
-def contact_elasticity(world: WorldSpec, mode: str | None, restitution: float | None) -> float:
-    mode = mode or world.collision
-    if mode == "inelastic":
+def world_restitution(world: WorldSpec) -> float:
+    """The restitution of a contact between two objects that follow the world."""
+    return 0.0 if world.collision == "inelastic" else world.restitution
+
+
+def own_restitution(world: WorldSpec, mode: str | None, restitution: float | None) -> float | None:
+    """An object's own restitution, or None when it sets neither ``collision`` nor
+    ``restitution`` (it follows the world). Inelastic is 0; elastic is its restitution, or the
+    world's when it gives none."""
+    if mode is None and restitution is None:
+        return None
+    if (mode or world.collision) == "inelastic":
         return 0.0
-    return math.sqrt(world.restitution if restitution is None else restitution)
+    return world.restitution if restitution is None else restitution
 
 
 def make_shape(body: pymunk.Body, spec: ShapeSpec, offset: bool = False) -> pymunk.Shape:
@@ -164,7 +174,7 @@ def build_walls(world: WorldSpec, space: pymunk.Space) -> list[WorldObject]:
                 (x - w / 2, y + h / 2),
             ],
         )
-        wall.elasticity = contact_elasticity(world, None, None)
+        wall.elasticity = math.sqrt(world_restitution(world))
         wall.friction = friction
         space.add(wall)
         objects.append(
@@ -175,9 +185,11 @@ def build_walls(world: WorldSpec, space: pymunk.Space) -> list[WorldObject]:
 
 def build_obstacle(world: WorldSpec, obstacle: ObstacleSpec, space: pymunk.Space) -> WorldObject:
     solid = _add_fixed(space, obstacle)
-    solid.elasticity = contact_elasticity(world, obstacle.collision, obstacle.restitution)
+    solid.elasticity = math.sqrt(world_restitution(world))
     solid.friction = math.sqrt(world.friction)
-    return _fixed_object(obstacle, "obstacle", solid)
+    obj = _fixed_object(obstacle, "obstacle", solid)
+    obj.own_restitution = own_restitution(world, obstacle.collision, obstacle.restitution)
+    return obj
 
 
 def build_region(region: RegionSpec, space: pymunk.Space) -> WorldObject:
@@ -224,7 +236,7 @@ def _build_mover(
     body.position = placed.position
     body.angle = math.radians(placed.heading)
     shape = make_shape(body, body_spec.shape)
-    shape.elasticity = contact_elasticity(world, body_spec.collision, body_spec.restitution)
+    shape.elasticity = math.sqrt(world_restitution(world))
     shape.friction = math.sqrt(world.friction)
     space.add(body, shape)
     return WorldObject(
@@ -241,6 +253,7 @@ def _build_mover(
         pm_body=body,
         pm_shape=shape,
         body_id=body.id,
+        own_restitution=own_restitution(world, body_spec.collision, body_spec.restitution),
     )
 
 

@@ -7,8 +7,12 @@ A motion step (``world.time_step`` seconds) is:
    between the ticks of one step, so the readings stay the same), each pulsing the nodes until
    they settle (paper 3);
 3. act: effector values from the last tick set colours and motor forces, and the dynamics law
-   turns the forces into what pymunk integrates;
-4. move: one ``pymunk.Space.step`` with collision response, then the goal is checked.
+   turns the forces into the velocities of this step (:mod:`vehicles.world.dynamics`);
+4. move: one ``pymunk.Space.step`` moves every body by those velocities and solves the contacts
+   it meets (their response carries into the next step), then the goal is checked.
+
+So a stimulus sensed at the start of a step moves the body in that same step. Each contact's
+restitution follows the rule in :mod:`vehicles.world.collisions`.
 
 All randomness comes from ``World.rng``, seeded from the level (or the seed given), so the same
 level, seed and commands give the same run bit for bit; :meth:`World.state_hash` fingerprints
@@ -48,7 +52,7 @@ from vehicles.schema_types import colour_rgb, rgb_colour
 from vehicles.sensing.bank import DISTANCE, SensorBank
 from vehicles.sensing.shapes import ShapeEntry, ShapeTable
 from vehicles.world.bodies import BodyIO
-from vehicles.world.collisions import CollisionLog
+from vehicles.world.collisions import CollisionLog, ContactResponse
 from vehicles.world.dynamics import Dynamics
 from vehicles.world.effectors import EffectorBank
 from vehicles.world.goal import GoalMonitor, GoalStatus
@@ -62,6 +66,7 @@ from vehicles.world.objects import (
     build_region,
     build_vehicle,
     level_networks,
+    world_restitution,
 )
 from vehicles.world.readout import PartsReadout, WorldReadout
 
@@ -130,6 +135,7 @@ class World:
         if private:  # older files: a vehicle's own network is a fork named after it
             self.level = with_networks(level, self.networks, self.fork_blueprints, private)
         self.collisions = CollisionLog(self.space, {})
+        self.contact_response = ContactResponse(self.space, world_restitution(self.spec))
         self.evaluator = Evaluator([], registry, self.spec.max_pulses)
         self.goal: GoalMonitor | None = None
         #: Counts changes to which objects exist; a front end redraws its caches when it moves.
@@ -174,6 +180,9 @@ class World:
         self.collisions.name_shapes(
             {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
         )
+        for o in self.objects:
+            if o.pm_shape is not None:
+                self.contact_response.set_own(o.pm_shape, o.own_restitution)
         self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
         self.goal = self._goal_monitor(None)
         self._observe()
@@ -201,6 +210,7 @@ class World:
         self.by_name[obj.name] = obj
         if obj.pm_shape is not None:
             self.collisions.name_shape(obj.pm_shape, obj.name)
+            self.contact_response.set_own(obj.pm_shape, obj.own_restitution)
         bodies = len(self.moving)
         same = np.arange(bodies)
         moving = obj.role in ("prop", "vehicle")
@@ -236,6 +246,7 @@ class World:
         del self.by_name[obj.name]
         if obj.pm_shape is not None:
             self.collisions.forget(obj.pm_shape)
+            self.contact_response.forget(obj.pm_shape)
         keep_shapes = np.flatnonzero(np.arange(len(self.shapes.names)) != row)
         bodies = len(self.moving)
         body_map = np.arange(bodies)
@@ -306,21 +317,31 @@ class World:
             self.shapes.set_colour(body, rgb)
             self.moving[body].colour = rgb_colour(tuple(rgb))
         push, turn = self.effectors.body_push()
-        force, torque = self.dynamics.forces(
+        velocity, spin = self.dynamics.velocities(
             push, turn, bodies.angle, bodies.velocity, bodies.angular_velocity
         )
-        bodies.push(force, torque)
+        bodies.set_velocities(velocity, spin)
         clock.lap("act")
         self.collisions.begin_step(self.step_count + 1)
         self.space.step(self.spec.time_step)
         clock.lap("move")
         self.step_count += 1
         self._observe()
+        self.dynamics.after_step(bodies.velocity, bodies.angular_velocity, self._touching())
         if self.goal is not None:
             self.goal.update(
                 self.shapes, bodies.position, self.time, self.collisions.events, self.solid_names
             )
         clock.lap("observe")
+
+    def _touching(self) -> np.ndarray:
+        """``(B,)`` whether each moving body touches something solid after the step."""
+        touching = np.zeros(len(self.moving), dtype=bool)
+        for name in self.collisions.touching():
+            obj = self.by_name.get(name)
+            if obj is not None and obj.body_index >= 0:
+                touching[obj.body_index] = True
+        return touching
 
     def _observe(self) -> None:
         self.bodies.read()
@@ -523,7 +544,9 @@ class World:
         elapsed = self.time
         self.level, self.spec = level, level.world
         self.evaluator.max_pulses = self.spec.max_pulses
-        self.dynamics = Dynamics(self.spec, self.dynamics.mass, self.dynamics.moment)
+        dynamics = Dynamics(self.spec, self.dynamics.mass, self.dynamics.moment)
+        dynamics.carry_over(self.dynamics)
+        self.dynamics = dynamics
         self.space.damping = self.dynamics.space_damping
         self._time_offset = elapsed - self.step_count * self.spec.time_step
 
@@ -549,6 +572,7 @@ class World:
             obj.pm_body.angle = math.radians(heading)
         obj.pm_body.velocity = (0.0, 0.0)
         obj.pm_body.angular_velocity = 0.0
+        self.dynamics.placed(obj.body_index)
         self.space.reindex_shapes_for_body(obj.pm_body)
         self._observe()
         if self.step_count == 0 and not keep_start:

@@ -3,7 +3,10 @@
 Click empty space to add a point, drag a point to move it, right-click (or select and press
 Delete) to remove it; the wheel zooms and a middle-button drag pans; a dot shows the node's
 current input and output on the curve. Points keep
-increasing x: a point dragged past a neighbour stops just short of it.
+their order in x: a point dragged past a neighbour stops at it. Dragged (or added) within a few
+pixels of a neighbour's x, a point snaps onto it and makes a vertical step (a threshold, paper
+2.3); a neighbour already in a step keeps the dragged point just short of it, since at most two
+points share an x.
 """
 
 from __future__ import annotations
@@ -18,7 +21,8 @@ CURVE = (240, 200, 80)
 POINT = (255, 255, 255)
 LIVE = (120, 220, 255)
 PICK_PIXELS = 8.0  # how close a click must be to a point
-MIN_GAP = 1e-3  # smallest x step between neighbouring points
+MIN_GAP = 1e-3  # smallest x step beside a vertical step (which two points already share)
+SNAP_PIXELS = 6.0  # this close to a neighbour's x, a point snaps onto it: a vertical step
 MARGIN = 0.25  # of the points' span added round the view
 ZOOM_STEP = 1.2  # one wheel notch
 
@@ -79,8 +83,10 @@ class TransferGraph:
             self.dragging = self.selected = hit
             return None
         x, y = self.to_graph(pixel)
-        if any(abs(x - p[0]) < MIN_GAP for p in self.points):
-            return None
+        near = [p[0] for p in self.points if self._snaps(x, p[0])]
+        if len(near) > 1:
+            return None  # at most two points share an x (or it is too close to tell which)
+        x = near[0] if near else x
         self.points.append([x, y])
         self.points.sort(key=lambda p: p[0])
         self.selected = next(i for i, p in enumerate(self.points) if p == [x, y])
@@ -88,10 +94,26 @@ class TransferGraph:
 
     def drag(self, pixel) -> None:
         i = self.dragging
+        points = self.points
         x, y = self.to_graph(pixel)
-        low = self.points[i - 1][0] + MIN_GAP if i > 0 else -math.inf
-        high = self.points[i + 1][0] - MIN_GAP if i + 1 < len(self.points) else math.inf
-        self.points[i] = [min(max(x, low), high), y]
+        low = points[i - 1][0] if i > 0 else -math.inf
+        high = points[i + 1][0] if i + 1 < len(points) else math.inf
+        # a neighbour already in a step keeps this point just off its x
+        if i > 1 and points[i - 2][0] == low:
+            low += MIN_GAP
+        elif self._snaps(x, low):
+            x = low
+        if i + 2 < len(points) and points[i + 2][0] == high:
+            high -= MIN_GAP
+        elif self._snaps(x, high):
+            x = high
+        points[i] = [min(max(x, low), high), y]
+
+    def _snaps(self, x: float, target: float) -> bool:
+        """Whether graph x lies within :data:`SNAP_PIXELS` of a finite target x on screen."""
+        if not math.isfinite(target):
+            return False
+        return abs(self.to_screen(x, 0.0)[0] - self.to_screen(target, 0.0)[0]) <= SNAP_PIXELS
 
     def zoom(self, pixel, notches: float) -> None:
         """Zoom the view about a pixel (the wheel), keeping the point under it in place."""

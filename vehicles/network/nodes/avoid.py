@@ -1,13 +1,18 @@
 """The avoid node (paper 2.3): like hate, fed by distance, growing exponentially when close.
 
 Its inputs are distances (from distance sensors). An input counts when it is within ``range``
-(its maximum is the distance at which avoidance starts; beyond it the outputs vanish). The
-nearer an object, the harder the node turns away: the turning outputs scale by
-``exp(steepness * (1 - d / range_max))``, where ``d`` is the smallest counting distance: 1 at
-the edge of the range, growing exponentially as ``d`` shrinks. The direction to steer away from
-is that of the inputs, weighted by the same growth.
-Turning and outputs follow :mod:`vehicles.network.nodes.steering`; ``forward_scale`` defaults to
-0 (avoid only turns; make it negative to brake).
+(its maximum ``R`` is the distance at which avoidance starts; beyond it the outputs vanish). The
+nearer an object, the harder the node pushes: its *urgency* is
+
+    ``u = exp(steepness * (1 - d / R)) - 1``
+
+where ``d`` is the smallest counting distance: 0 at the edge of the range (so the outputs grow
+continuously from nothing as an object comes into range), ``exp(steepness) - 1`` at contact, and
+going up exponentially as ``d`` shrinks (paper 2.3). Both parts of every output scale by it:
+output i is ``u * (forward_scale * forward sign + revolute_scale * [its motor turns the body
+away])``. The direction to steer away from is that of the inputs, each weighted by its own
+``u``. Turning follows :mod:`vehicles.network.nodes.steering`; ``forward_scale`` defaults to 0
+(avoid only turns; make it negative to brake).
 """
 
 from __future__ import annotations
@@ -38,8 +43,11 @@ class Avoid(SteeringNode):
     def strength(self, prepared: Steering, values: np.ndarray) -> np.ndarray:
         low, high = prepared.params.range
         counts = (values >= low) & (values < high)
-        growth = np.exp(prepared.params.steepness * (1.0 - values / high))
+        growth = np.expm1(prepared.params.steepness * (1.0 - values / high))
         return np.where(counts, growth, 0.0)
 
     def urgency(self, prepared: Steering, values: np.ndarray, strength: np.ndarray) -> np.ndarray:
         return strength.max(axis=1, initial=0.0)
+
+    def forward_urgency(self, urgency: np.ndarray) -> np.ndarray:
+        return urgency

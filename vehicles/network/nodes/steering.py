@@ -16,7 +16,8 @@ direction vectors that ride with them (body frame, from the sensors):
    direction is the node's state, kept per vehicle and changed once per network tick.
 4. Output i is ``forward_scale`` times the sign of the forward push its motor gives (so a
    positive push always drives the body forward), plus ``revolute_scale`` times the node's
-   urgency (1 for love and hate; growing as obstacles near for avoid) if its motor's torque
+   urgency (1 for love and hate; for avoid, both parts scale by an urgency that grows from 0
+   at the edge of its range, see :mod:`vehicles.network.nodes.avoid`) if its motor's torque
    turns the body the way it should turn. Which motor does what comes from the wiring
    (:class:`~vehicles.network.registry.NodeContext`), so any motor layout works.
 
@@ -75,6 +76,7 @@ class SteeringNode(NodeType):
     Params = SteeringParams
     one_to_one = True
     uses_directions = True
+    steers = True  # its outputs' turning signs come from the wiring (checked by the ports)
     away = False
 
     def inputs(self, params: Any) -> tuple[str, ...]:
@@ -109,6 +111,10 @@ class SteeringNode(NodeType):
         """``(V,)`` how hard to turn: 1 for love and hate whenever an input counts."""
         return (strength.sum(axis=1) > 0).astype(np.float64)
 
+    def forward_urgency(self, urgency: np.ndarray) -> np.ndarray:
+        """``(V,)`` how hard to push forward: 1 for love and hate (avoid: its urgency)."""
+        return np.ones_like(urgency)
+
     def pulse(self, prepared, values, directions, state):
         strength = self.strength(prepared, values)
         summed = (strength[:, :, None] * directions).sum(axis=1)
@@ -122,7 +128,8 @@ class SteeringNode(NodeType):
         state[:, 1] = turn
         p = prepared.params
         helps = (turn[:, None] * prepared.turn_sign[None, :]) > 0
-        out = p.forward_scale * prepared.forward_sign[None, :] + (
+        forward = self.forward_urgency(urgency)[:, None]
+        out = p.forward_scale * prepared.forward_sign[None, :] * forward + (
             p.revolute_scale * urgency[:, None] * helps
         )
         return out * sensed[:, None], directions
