@@ -2,7 +2,9 @@
 
 Kept here only to check and time :mod:`vehicles.network.evaluator` against: it follows the
 paper's timing literally (synchronous pulses until nothing changes, or the pulse limit) and
-writes each node type the slow, obvious way. It knows the node types the benchmark uses:
+writes each node type the slow, obvious way. It applies the same finite-state rule
+(:mod:`vehicles.network.signals`): sensor values, node inputs, node outputs and effector inputs
+are clamped to ``SIGNAL_LIMIT``. It knows the node types the benchmark uses:
 transfer, love, hate, avoid and arbitrate.
 """
 
@@ -15,6 +17,7 @@ from collections.abc import Mapping, Sequence
 from vehicles.network.model import Network, split_port
 from vehicles.network.nodes.steering import BEHIND
 from vehicles.network.registry import NodeType
+from vehicles.network.signals import bounded_value
 
 SETTLED = 1e-9  # as the evaluator
 
@@ -143,7 +146,7 @@ class ReferenceEvaluator:
     def _tick_vehicle(self, v: int, values, dirs) -> list[float]:
         out = self.outputs[v]
         for name, value, d in zip(self.sensors, values, dirs, strict=True):
-            out[(name, "")] = (float(value), (float(d[0]), float(d[1])))
+            out[(name, "")] = (bounded_value(float(value)), (float(d[0]), float(d[1])))
         memory = self.turn_memory[v]
         scratch = dict(memory)
         for _ in range(self.max_pulses):
@@ -152,7 +155,8 @@ class ReferenceEvaluator:
             for node in self.nodes:
                 inputs = self._gather(out, node[0], node[3])
                 results = self._node(node, inputs, memory, scratch)
-                for port, value in zip(node[4], results, strict=True):
+                for port, (raw, d) in zip(node[4], results, strict=True):
+                    value = (bounded_value(raw), d)
                     old = out.get((node[0], port), (0.0, (0.0, 0.0)))[0]
                     changed = max(changed, abs(value[0] - old))
                     new[(node[0], port)] = value
@@ -165,7 +169,7 @@ class ReferenceEvaluator:
         for sn, sp, tn, _, scale, offset in self.wires:
             if tn in sums:
                 sums[tn] += scale * out.get((sn, sp), (0.0, (0.0, 0.0)))[0] + offset
-        return [sums[name] for name in self.effectors]
+        return [bounded_value(sums[name]) for name in self.effectors]
 
     def _gather(self, out, name, ports):
         """Each input's summed value and its magnitude-weighted direction."""
@@ -180,7 +184,9 @@ class ReferenceEvaluator:
                     dx += weight * sx
                     dy += weight * sy
             norm = math.hypot(dx, dy)
-            gathered.append((total, (dx / norm, dy / norm) if norm > 0 else (0.0, 0.0)))
+            gathered.append(
+                (bounded_value(total), (dx / norm, dy / norm) if norm > 0 else (0.0, 0.0))
+            )
         return gathered
 
     def _node(self, node, inputs, memory, scratch):

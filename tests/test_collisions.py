@@ -52,7 +52,8 @@ def test_an_object_can_override_the_level_response():
     w = coasting("elastic", obstacles=[soft], restitution=1.0)
     v = run_until_contact(w)
     assert v[0] == pytest.approx(0.0, abs=1e-6)
-    assert w.collisions.events == [] or w.collisions.total == 1
+    assert w.by_name["v"].pm_body.position.x < 960 - 10  # stopped at the pad, short of the wall
+    assert w.collisions.total == 1  # the pad, once: it never bounced back to hit it again
 
 
 def test_collisions_are_counted_once_per_contact():

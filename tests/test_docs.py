@@ -17,3 +17,32 @@ def test_the_annotated_example_level_is_valid_and_runs():
     assert world.pose("scout")[0][0] > 100  # it drove off toward home
     assert {v.name for v in level.vehicles} == {"scout", "loner"}
     assert level.vehicles[1].network is not None and level.props[0].network.nodes
+
+
+def test_the_documented_limits_are_the_enforced_ones():
+    from vehicles.level import schema
+    from vehicles.network import model, signals
+    from vehicles.network.nodes.transfer import MAX_POINTS
+    from vehicles.reading import MAX_DEPTH, MAX_FILE_BYTES, MAX_STRING, MAX_VALUES
+    from vehicles.sensing.bank import PAIRS_PER_PASS
+
+    text = (LEVELS / "README.md").read_text()
+    limits = text[text.index("## Limits") :]
+    expected = [
+        f"{MAX_FILE_BYTES // 1024} KiB ({MAX_FILE_BYTES:,} bytes)",
+        f"| {MAX_DEPTH} deep |",
+        f"| {MAX_VALUES:,} |",
+        f"| {MAX_STRING:,} characters",
+        f"| {schema.MAX_OBJECTS:,} each |",
+        f"| blueprints | {schema.MAX_BLUEPRINTS} |",
+        f"| {schema.MAX_SENSORS} each |",
+        f"| tags of an object | {schema.MAX_TAGS} |",
+        f"| {model.MAX_NODES} / {model.MAX_CONNECTIONS:,} / {model.MAX_PARAMS} |",
+        f"| points of a transfer function | {MAX_POINTS} |",
+        f"| vertices of a polygon | {schema.MAX_POLYGON_VERTICES} |",
+        f"| {schema.MAX_PULSES_LIMIT} / {schema.MAX_TICKS_PER_STEP} |",
+        f"±{signals.SIGNAL_LIMIT:,.0f}",
+        f"at most {PAIRS_PER_PASS:,} candidate",
+    ]
+    missing = [e for e in expected if e not in limits]
+    assert missing == []

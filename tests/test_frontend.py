@@ -233,7 +233,7 @@ def test_sandbox_building_saves_a_level_that_loads_back_unchanged(app, tmp_path)
 def test_the_layout_follows_the_window_size(app):
     screen = play(app)
     frame(app, pygame.event.Event(pygame.VIDEORESIZE, size=(1000, 640), w=1000, h=640))
-    app.resize((1000, 640))
+    assert app.window.get_size() == (1000, 640)
     assert screen.camera.viewport[2] == 1000 - 330
     assert screen.control.panel.rect.width == 1000
 
@@ -311,3 +311,18 @@ def test_a_colour_effector_is_drawn_with_an_icon_and_an_intensity_line(app):
     assert pixels[0.0][0] == icon_colour and pixels[0.75][0] == icon_colour  # the icon, always
     assert pixels[0.0][1] != pixels[0.75][1]  # the line only when it acts
     assert pixels[0.75][1][0] > 150  # a bright effector line
+
+
+def test_declining_the_restore_offer_is_remembered(app):
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    screen = app.screen
+    press(app, screen.control.tools["obstacle"])
+    click(app, screen.camera.point_to_screen((500, 300)))
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    declined = app.screen
+    assert declined.restore_dialog is not None
+    press(app, declined.restore_dialog.cancel_button)
+    frame(app)  # the dialog's close event arrives
+    assert "obstacle1" not in declined.world.by_name
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    assert app.screen.restore_dialog is None  # not offered again

@@ -139,11 +139,23 @@ def test_a_missing_file_is_bad_input():
 
 def test_several_problems_are_all_reported():
     text = (DATA / "good_minimal.toml").read_text()
-    text = text.replace("mass = 1.0", "mass = 0").replace('name = "v"', 'name = "rock"')
+    schema = text.replace("mass = 1.0", "mass = 0").replace("limit = 100", 'limit = "a lot"')
     with pytest.raises(InputError) as caught:
-        parse_level(text, "two.toml")
-    # the schema pass stops before the cross-checks, so the mass problem comes alone
-    assert [p.message for p in caught.value.problems] == ["expected a number above 0, got 0"]
+        parse_level(schema, "two.toml")
+    assert {(p.path, p.message) for p in caught.value.problems} == {
+        (("blueprints", "seeker", "mass"), "expected a number above 0, got 0"),
+        (("blueprints", "seeker", "effectors", 0, "limit"), "expected a number, got 'a lot'"),
+    }
+    # the cross-checks, which run once the schema holds, also report everything they find
+    checks = text.replace('name = "v"', 'name = "rock"').replace(
+        '"f", to = "motor"', '"f", to = "wheel"'
+    )
+    with pytest.raises(InputError) as caught:
+        parse_level(checks, "two.toml")
+    paths = [p.path for p in caught.value.problems]
+    assert ("vehicles", 0, "name") in paths
+    assert any(path[:3] == ("blueprints", "seeker", "network") for path in paths)
+    assert len(caught.value.render().splitlines()) == len(paths) >= 2
 
 
 def test_saving_never_leaves_a_half_written_file(tmp_path, monkeypatch):

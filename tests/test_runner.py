@@ -122,7 +122,13 @@ def test_a_long_run_shows_progress_on_the_stream_given():
     world = World(load_level(LEVELS / "braitenberg-2a.toml"))
     stream = io.StringIO()
     run(world, 600, progress=stream)
-    assert "100% step 600/600" in stream.getvalue()
+    assert "600/600" in stream.getvalue()
+
+
+def test_a_short_run_or_no_stream_shows_no_progress():
+    stream = io.StringIO()
+    run(World(load_level(LEVELS / "braitenberg-2a.toml")), 20, progress=stream)
+    assert stream.getvalue() == ""
 
 
 def test_the_paper_path_finding_level_is_solved_by_its_transfer_function_wiring():

@@ -2,8 +2,12 @@
 
 Each level has one autosave file, the edited world as a level (so it is checked like any level
 when offered back). It is written atomically (a temporary file, then a rename), so a game closed
-or killed mid-write leaves the previous autosave whole. An autosave that cannot be read is
-moved aside (``.corrupt`` added to its name) and reported, never loaded.
+or killed mid-write leaves the previous autosave whole (and the next save cleans up what the
+killed write left, see :mod:`vehicles.atomic`). An autosave that cannot be read, for whatever
+reason, is moved aside (``.corrupt`` added to its name, then ``.corrupt-2`` and so on, so an
+earlier one is never overwritten) and reported, never loaded, and the level opens as shipped.
+An autosave the player declined to restore is moved aside as ``.declined`` and not offered
+again; the next edit starts a new autosave.
 """
 
 from __future__ import annotations
@@ -21,6 +25,8 @@ from vehicles.level.schema import LevelSpec
 
 APP_NAME = "vehicles"
 CORRUPT_SUFFIX = ".corrupt"
+DECLINED_SUFFIX = ".declined"
+MAX_ASIDE = 1000  # numbered copies set aside per autosave, at most (then the oldest is reused)
 
 
 DATA_DIR_VARIABLE = "VEHICLES_DATA_DIR"  # overrides the user's data folder (tests use it)
@@ -69,9 +75,30 @@ class Autosaves:
                 path, pairs=False
             ), f"Your last edits of this level were kept in {path}"
         except InputError as exc:
-            aside = path.with_name(path.name + CORRUPT_SUFFIX)
-            path.replace(aside)
-            return None, f"An autosave could not be read and was set aside: {exc.first_line}"
+            reason = exc.first_line
+        try:
+            aside = set_aside(path, CORRUPT_SUFFIX)
+        except OSError as exc:
+            return None, f"An autosave could not be read nor set aside ({exc.strerror}): {reason}"
+        return None, f"An autosave could not be read and was set aside as {aside.name}: {reason}"
+
+    def decline(self, level_source: str) -> None:
+        """The player chose not to restore: keep the file aside and never offer it again."""
+        path = self.path_for(level_source)
+        if path.exists():
+            set_aside(path, DECLINED_SUFFIX, replace=True)
 
     def discard(self, level_source: str) -> None:
         self.path_for(level_source).unlink(missing_ok=True)
+
+
+def set_aside(path: Path, suffix: str, replace: bool = False) -> Path:
+    """Rename ``path`` to ``path + suffix`` (or, unless ``replace``, the first of ``-2``,
+    ``-3``, ... not yet taken) and return the new path."""
+    aside = path.with_name(path.name + suffix)
+    for number in range(2, MAX_ASIDE + 1):
+        if replace or not aside.exists():
+            break
+        aside = path.with_name(f"{path.name}{suffix}-{number}")
+    path.replace(aside)
+    return aside

@@ -1,7 +1,9 @@
 """Errors for bad input: each names the file, the path inside it and what was expected.
 
 A path is written the way the file is read: ``blueprints.seeker.sensors[0].range``. The command
-line turns :class:`InputError` into one line on stderr and exit status 2.
+line turns :class:`InputError` into one line on stderr and exit status 2. Control characters
+from a file (an escape sequence, a newline in a key) are shown escaped, so a problem is always
+one line and never drives the terminal.
 """
 
 from __future__ import annotations
@@ -9,6 +11,17 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 PathPart = str | int
+
+
+def printable(text: str) -> str:
+    """``text`` with control characters escaped (``\\x1b``, ``\\n``): safe as one terminal
+    line."""
+    if text.isprintable():
+        return text
+    return "".join(
+        char if char.isprintable() or char == " " else char.encode("unicode_escape").decode()
+        for char in text
+    )
 
 
 def format_path(path: Sequence[PathPart]) -> str:
@@ -32,8 +45,9 @@ class Problem:
         self.message = message
 
     def render(self, source: str) -> str:
-        where = format_path(self.path)
-        return f"{source}: {where}: {self.message}" if where else f"{source}: {self.message}"
+        where = printable(format_path(self.path))
+        message, source = printable(self.message), printable(source)
+        return f"{source}: {where}: {message}" if where else f"{source}: {message}"
 
     def __repr__(self) -> str:
         return f"Problem({format_path(self.path)!r}, {self.message!r})"
@@ -57,4 +71,4 @@ class InputError(Exception):
 
     @property
     def first_line(self) -> str:
-        return self.problems[0].render(self.source) if self.problems else self.source
+        return self.problems[0].render(self.source) if self.problems else printable(self.source)

@@ -9,12 +9,35 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
+#: Every number a schema accepts is at most this in size, and every positive one at least
+#: MIN_POSITIVE, so that products and quotients of them (force over mass, gain times signal)
+#: stay finite; files are held to the same by vehicles.reading, typed values by these types.
+MAX_MAGNITUDE = 1e9
+MIN_POSITIVE = 1e-9
+
+
+def _not_huge(value: float) -> float:
+    # A validator rather than ge/le, so the editor does not take it for a slider's range.
+    if abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f"expected a number of size at most {MAX_MAGNITUDE:g}, got {value:.3g}")
+    return value
+
+
+def _not_tiny(value: float) -> float:
+    if value < MIN_POSITIVE:
+        raise ValueError(f"expected a number of at least {MIN_POSITIVE:g}, got {value:g}")
+    return value
+
+
+_Finite = Field(strict=True, allow_inf_nan=False)
 #: A finite real number; integers are accepted, strings and booleans are not.
-Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-PositiveNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0)]
-NonNegativeNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
+Number = Annotated[float, _Finite, AfterValidator(_not_huge)]
+PositiveNumber = Annotated[
+    float, _Finite, Field(gt=0), AfterValidator(_not_huge), AfterValidator(_not_tiny)
+]
+NonNegativeNumber = Annotated[float, _Finite, Field(ge=0), AfterValidator(_not_huge)]
 PositiveInt = Annotated[int, Field(strict=True, gt=0)]
 #: A point or vector ``[x, y]`` in world units.
 Vec2 = tuple[Number, Number]
@@ -50,6 +73,7 @@ def colour_rgb(colour: str) -> tuple[float, float, float]:
 
 
 def rgb_colour(rgb: tuple[float, float, float]) -> str:
-    """Red, green and blue in [0, 1] as ``#rrggbb``."""
-    r, g, b = (max(0, min(255, round(c * 255.0))) for c in rgb)
+    """Red, green and blue in [0, 1] as ``#rrggbb``; values outside are clamped, and a value
+    that is not a number counts as 0."""
+    r, g, b = (round(min(1.0, max(0.0, c)) * 255.0) if c == c else 0 for c in rgb)
     return f"#{r:02x}{g:02x}{b:02x}"

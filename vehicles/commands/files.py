@@ -21,7 +21,6 @@ expected (:class:`~vehicles.errors.InputError`).
 from __future__ import annotations
 
 import json
-import tomllib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -32,6 +31,7 @@ from vehicles.atomic import write_atomic
 from vehicles.commands.base import Command, CommandError, command_from_data, command_to_data
 from vehicles.commands.session import Session
 from vehicles.errors import InputError, Problem
+from vehicles.reading import load_json, load_toml
 
 FORMAT = "vehicles-commands"
 VERSION = 1
@@ -86,15 +86,7 @@ def load_commands(path: str | Path) -> list[Timed]:
         InputError: the file cannot be read or its content does not fit (see the module).
     """
     source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-        raise InputError(source, [Problem((), f"cannot read the file: {reason}")]) from None
-    try:
-        data = json.loads(text) if source.endswith(".json") else tomllib.loads(text)
-    except (json.JSONDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(source, [Problem((), f"not valid {_kind(source)}: {exc}")]) from None
+    data = load_json(path) if source.endswith(".json") else load_toml(path)
     return parse_commands(data, source)
 
 

@@ -23,6 +23,7 @@ WINDOW_SIZE = (1280, 720)  # pixels, at start
 MIN_WINDOW = (960, 600)  # pixels
 FRAME_RATE = 60  # frames per second aimed at
 IDLE_WAIT_MS = 250  # while nothing moves, a frame waits this long for input at most
+EXIT_BAD_INPUT = 2  # as vehicles.run.cli
 THEME = ASSETS_DIR / "theme.json"
 TITLE = "Vehicles"
 PRELOADED_FONTS = [  # fonts the theme and help text use, loaded once at start
@@ -68,8 +69,8 @@ class App:
 
         self.switch(TitleScreen(self))
 
-    def open_level(self, path: Path | str, sandbox: bool = False) -> None:
-        """Play a level file, or show what is wrong with it."""
+    def open_level(self, path: Path | str, sandbox: bool = False) -> bool:
+        """Play a level file, or show what is wrong with it; whether it opened."""
         from vehicles.frontend.screens.error import ErrorScreen
         from vehicles.frontend.screens.play import PlayScreen
 
@@ -77,12 +78,13 @@ class App:
             level = load_level(path)
         except InputError as exc:
             self.switch(ErrorScreen(self, exc))
-            return
+            return False
         if sandbox:
             level = level.model_copy(update={"editable": True})
         screen = PlayScreen(self, level, str(path))
         self.switch(screen)
         screen.offer_autosave()
+        return True
 
     # -- the loop ------------------------------------------------------------------------
 
@@ -92,8 +94,11 @@ class App:
             if event.type == pygame.QUIT:
                 self.running = False
                 continue
-            if event.type in (pygame.VIDEORESIZE, pygame.WINDOWSIZECHANGED):
-                self.resize(self.window.get_size())
+            if event.type == pygame.VIDEORESIZE:
+                self.resize(event.size)
+                continue
+            if event.type == pygame.WINDOWSIZECHANGED:
+                self.resize((event.x, event.y))
                 continue
             if self.manager.process_events(event):
                 continue
@@ -150,12 +155,15 @@ class App:
 
 
 def play(path: str | None = None, sandbox: bool = False) -> int:
-    """Open the game: the title screen, a level, or the sandbox."""
+    """Open the game: the title screen, a level, or the sandbox. Exit status 2 (bad input)
+    if the level given could not be opened, once the player closes its error screen."""
     from vehicles.frontend.screens.title import SANDBOX_LEVEL
 
     app = App()
+    opened = True
     if sandbox:
-        app.open_level(SANDBOX_LEVEL, sandbox=True)
+        opened = app.open_level(SANDBOX_LEVEL, sandbox=True)
     elif path is not None:
-        app.open_level(path)
-    return app.run()
+        opened = app.open_level(path)
+    status = app.run()
+    return status if opened else EXIT_BAD_INPUT

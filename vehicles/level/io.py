@@ -1,8 +1,8 @@
-"""Reading and writing level files (TOML; read with tomllib, written with tomli-w)."""
+"""Reading and writing level files (TOML; read through :mod:`vehicles.reading`, written with
+tomli-w)."""
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -11,11 +11,12 @@ import tomli_w
 from pydantic import ValidationError
 
 from vehicles.atomic import write_atomic
-from vehicles.errors import InputError, Problem
+from vehicles.errors import InputError
 from vehicles.level.checks import check_level
 from vehicles.level.schema import LevelSpec
 from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import NodeType, problems_from_validation
+from vehicles.reading import parse_toml, read_text
 
 
 def load_level(
@@ -25,15 +26,11 @@ def load_level(
 
     Raises:
         InputError: naming the file, the path inside it and what was expected, for a file that
-            cannot be read, is not TOML, or breaks the schema or its cross-checks.
+            cannot be read, is not TOML, breaks a limit of :mod:`vehicles.reading`, or breaks
+            the schema or its cross-checks.
     """
     source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-        raise InputError(source, [Problem((), f"cannot read the file: {reason}")]) from None
-    return parse_level(text, source, registry, pairs)
+    return parse_level(read_text(path), source, registry, pairs)
 
 
 def parse_level(
@@ -43,11 +40,7 @@ def parse_level(
     pairs: bool = True,
 ) -> LevelSpec:
     """Validate level text; ``source`` names it in errors."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(source, [Problem((), f"not valid TOML: {exc}")]) from None
-    return level_from_data(data, source, registry, pairs)
+    return level_from_data(parse_toml(text, source), source, registry, pairs)
 
 
 def level_from_data(

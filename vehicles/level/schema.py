@@ -10,6 +10,7 @@ ports, the world's bounds, the no-tunnelling bound) live in :mod:`vehicles.level
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
@@ -31,6 +32,13 @@ LEVEL_VERSION = 1
 MAX_POLYGON_VERTICES = 16  # vertices of one convex polygon shape
 MAX_PULSES_LIMIT = 64  # pulses per network tick, at most
 MAX_TICKS_PER_STEP = 64  # network ticks per motion step, at most
+# Sizes, so that loading and every step stay bounded (levels/README.md, "Limits"):
+MAX_OBJECTS = 5_000  # entries in each of obstacles, props, regions and vehicles, at most
+MAX_BLUEPRINTS = 256  # blueprints in one level, at most
+MAX_SENSORS = 64  # sensors of one blueprint, at most
+MAX_EFFECTORS = 64  # effectors of one blueprint or prop, at most
+MAX_TAGS = 32  # tags of one object, at most
+MAX_TEXT = 10_000  # characters of a level's name or description, at most
 
 Degrees = Number
 HalfAngle = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=180)]
@@ -92,7 +100,7 @@ class ShapeSpec(Spec):
         """Distance from the centre to the farthest point of the shape, world units."""
         if self.circle is not None:
             return self.circle
-        return max((x * x + y * y) ** 0.5 for x, y in self.vertices())
+        return max(math.hypot(x, y) for x, y in self.vertices())
 
     def half_size(self) -> float:
         """Half the shape's smallest width: how far it can move in one step without tunnelling."""
@@ -103,9 +111,10 @@ class ShapeSpec(Spec):
         widths = []
         for i in range(n):
             a, b = verts[i], verts[(i + 1) % n]
-            length = ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2) ** 0.5
-            widths.append(max(abs(_cross(a, b, v)) / length for v in verts))
-        return min(widths) / 2.0
+            length = math.hypot(b[0] - a[0], b[1] - a[1])
+            if length > 0:  # a convex polygon has none of length 0; a box so small may
+                widths.append(max(abs(_cross(a, b, v)) / length for v in verts))
+        return min(widths, default=0.0) / 2.0
 
 
 class QualityFilter(Spec):
@@ -217,7 +226,7 @@ class BodySpec(Spec):
 
     shape: ShapeSpec
     colour: Colour = "#c8c8c8"
-    tags: dict[Name, Number] = Field(default_factory=dict)
+    tags: dict[Name, Number] = Field(default_factory=dict, max_length=MAX_TAGS)
 
 
 class Placed(Spec):
@@ -249,7 +258,7 @@ class MovingSpec(BodySpec):
     moment: PositiveNumber | None = None
     collision: CollisionMode | None = None
     restitution: Fraction | None = None
-    effectors: tuple[EffectorSpec, ...] = ()
+    effectors: Annotated[tuple[EffectorSpec, ...], Field(max_length=MAX_EFFECTORS)] = ()
     network: Network = Network()
 
 
@@ -268,7 +277,7 @@ class BlueprintSpec(MovingSpec):
     """A kind of vehicle: body, sensors, effectors and the network its vehicles share."""
 
     colour: Colour = "#e8c040"
-    sensors: tuple[SensorSpec, ...] = ()
+    sensors: Annotated[tuple[SensorSpec, ...], Field(max_length=MAX_SENSORS)] = ()
 
 
 class VehicleSpec(Placed):
@@ -337,14 +346,14 @@ class LevelSpec(Spec):
 
     format: Literal["vehicles-level"]
     version: Literal[1]
-    name: str = ""
-    description: str = ""
+    name: Annotated[str, Field(max_length=MAX_TEXT)] = ""
+    description: Annotated[str, Field(max_length=MAX_TEXT)] = ""
     editable: bool = True  # whether the player may add and delete objects while playing
     world: WorldSpec
-    obstacles: tuple[ObstacleSpec, ...] = ()
-    props: tuple[PropSpec, ...] = ()
-    regions: tuple[RegionSpec, ...] = ()
-    blueprints: dict[Name, BlueprintSpec] = Field(default_factory=dict)
-    vehicles: tuple[VehicleSpec, ...] = ()
-    forks: dict[Name, ForkSpec] = Field(default_factory=dict)
+    obstacles: Annotated[tuple[ObstacleSpec, ...], Field(max_length=MAX_OBJECTS)] = ()
+    props: Annotated[tuple[PropSpec, ...], Field(max_length=MAX_OBJECTS)] = ()
+    regions: Annotated[tuple[RegionSpec, ...], Field(max_length=MAX_OBJECTS)] = ()
+    blueprints: dict[Name, BlueprintSpec] = Field(default_factory=dict, max_length=MAX_BLUEPRINTS)
+    vehicles: Annotated[tuple[VehicleSpec, ...], Field(max_length=MAX_OBJECTS)] = ()
+    forks: dict[Name, ForkSpec] = Field(default_factory=dict, max_length=MAX_OBJECTS)
     goal: GoalSpec | None = None

@@ -13,6 +13,10 @@ the order nodes are listed in, and with one pulse per tick a chain sensor -> nod
 effector reaches the effector on the second tick. Cycles are allowed; the pulse limit bounds
 them.
 
+Every sensor value, node input, node output and effector input is clamped to
+:data:`~vehicles.network.signals.SIGNAL_LIMIT` (the finite-state rule of
+:mod:`vehicles.network.signals`), so feedback never makes a signal infinite or NaN.
+
 Groups are kept in the order of their first vehicle, and nodes in network order, so every run
 draws from the world's generator in the same order and repeats bit for bit.
 """
@@ -27,6 +31,7 @@ import numpy as np
 from vehicles.network.compiled import CompiledNetwork
 from vehicles.network.model import Network
 from vehicles.network.registry import NodeType
+from vehicles.network.signals import bounded
 
 SETTLED = 1e-9  # largest change of any node output that still counts as settled
 
@@ -237,9 +242,12 @@ class Evaluator:
             effector_inputs: ``(total effectors,)``, filled with each effector's summed input.
             rng: the world's generator, for stochastic nodes.
         """
-        for group in self.groups:
-            self._tick_group(group, sensor_values, sensor_directions, rng)
-            effector_inputs[group.effector_index] = group.effector_inputs
+        # Extreme but valid parameters may overflow inside a node; the result is clamped
+        # (vehicles.network.signals), so numpy's warnings about it would only be noise.
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            for group in self.groups:
+                self._tick_group(group, sensor_values, sensor_directions, rng)
+                effector_inputs[group.effector_index] = group.effector_inputs
 
     def _tick_group(
         self,
@@ -252,7 +260,7 @@ class Evaluator:
         s = net.sensor_count
         outputs = group.outputs
         directions = group.directions
-        outputs[:, :s] = sensor_values[group.sensor_index]
+        outputs[:, :s] = bounded(sensor_values[group.sensor_index])
         directions[:, :s] = sensor_directions[group.sensor_index]
         for node, state in zip(net.nodes, group.states, strict=True):
             if state is not None:
@@ -265,7 +273,7 @@ class Evaluator:
             pulses = min(net.depth + 1, self.max_pulses)
         elif net.nodes:
             for pulses in range(1, self.max_pulses + 1):  # noqa: B007
-                inputs = outputs @ net.node_scale + net.node_offset
+                inputs = bounded(outputs @ net.node_scale + net.node_offset)
                 if net.uses_directions:
                     input_dirs = _input_directions(outputs, directions, net.node_weight)
                 else:
@@ -279,6 +287,7 @@ class Evaluator:
                     new_outputs[:, node.outputs] = values
                     if net.uses_directions:
                         new_dirs[:, node.outputs] = dirs
+                new_outputs[:, s:] = bounded(new_outputs[:, s:])
                 change = np.max(np.abs(new_outputs[:, s:] - outputs[:, s:]), initial=0.0)
                 outputs, directions = new_outputs, new_dirs
                 if change <= SETTLED:
@@ -292,7 +301,7 @@ class Evaluator:
         group.directions = directions
         group.inputs = inputs
         group.pulses = pulses
-        group.effector_inputs = outputs @ net.effector_scale + net.effector_offset
+        group.effector_inputs = bounded(outputs @ net.effector_scale + net.effector_offset)
 
     @staticmethod
     def _settle_in_order(group: Group) -> None:
@@ -307,13 +316,13 @@ class Evaluator:
             node = net.nodes[k]
             node_type = node.slots.node_type
             source = outputs[:, node.sources]
-            values = source @ node.in_scale + node.in_offset
+            values = bounded(source @ node.in_scale + node.in_offset)
             if node_type.uses_directions:
                 dirs = _input_directions(source, directions[:, node.sources], node.in_weight)
             else:
                 dirs = group.no_directions[:, node.inputs]
             out, out_dirs = node_type.pulse(node.prepared, values, dirs, group.states[k])
-            outputs[:, node.outputs] = out
+            outputs[:, node.outputs] = bounded(out)
             if net.uses_directions:
                 directions[:, node.outputs] = out_dirs
             inputs[:, node.inputs] = values

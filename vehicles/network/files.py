@@ -14,7 +14,6 @@ problems with the file and the path inside it.
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Literal
@@ -23,10 +22,11 @@ import tomli_w
 from pydantic import ValidationError
 
 from vehicles.atomic import write_atomic
-from vehicles.errors import InputError, Problem
+from vehicles.errors import InputError
 from vehicles.network.model import Network
 from vehicles.network.ports import PortMap
 from vehicles.network.registry import NodeType, problems_from_validation
+from vehicles.reading import load_toml
 
 NETWORK_FORMAT = "vehicles-network"
 
@@ -57,12 +57,7 @@ def load_network(
         InputError: naming the file, the path inside it and what was expected.
     """
     source = str(path)
-    try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(source, [Problem((), f"cannot read the file: {exc.strerror}")]) from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(source, [Problem((), f"not valid TOML: {exc}")]) from None
+    data = load_toml(path)
     try:
         parsed = NetworkFile.model_validate(data)
     except ValidationError as exc:

@@ -19,13 +19,16 @@ against the type's parameter schema (see :mod:`vehicles.network.registry`).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
 from pydantic import Field, model_serializer, model_validator
 
 from vehicles.schema_types import Name, Number, Spec, Vec2
 
 NODE_FIXED_KEYS = ("id", "type", "at")
+MAX_NODES = 512  # nodes in one network, at most
+MAX_CONNECTIONS = 2048  # connections in one network, at most
+MAX_PARAMS = 32  # parameters of one node, at most
 
 
 class Node(Spec):
@@ -37,7 +40,7 @@ class Node(Spec):
 
     id: Name
     type: Name
-    params: dict[str, Any] = Field(default_factory=dict)
+    params: dict[str, Any] = Field(default_factory=dict, max_length=MAX_PARAMS)
     at: Vec2 | None = None
 
     @model_validator(mode="before")
@@ -73,9 +76,9 @@ class Network(Spec):
     by name); nodes keep theirs in ``at``. Neither affects behaviour.
     """
 
-    nodes: tuple[Node, ...] = ()
-    connections: tuple[Connection, ...] = ()
-    layout: dict[Name, Vec2] = Field(default_factory=dict)
+    nodes: Annotated[tuple[Node, ...], Field(max_length=MAX_NODES)] = ()
+    connections: Annotated[tuple[Connection, ...], Field(max_length=MAX_CONNECTIONS)] = ()
+    layout: dict[Name, Vec2] = Field(default_factory=dict, max_length=MAX_NODES + 128)
 
     def node(self, node_id: str) -> Node:
         for node in self.nodes:

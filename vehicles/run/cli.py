@@ -3,18 +3,24 @@
 
 Exit status: 0 goal met (or no goal, or every file valid), 1 goal not met, 2 bad input. Bad
 input is reported as one line per problem on stderr, naming the file, the path inside it and
-what was expected, never as a traceback.
+what was expected, never as a traceback. ``check`` with no file checks every shipped level. The
+window commands need a display: without one (no ``DISPLAY`` or ``WAYLAND_DISPLAY`` on a Unix
+desktop, and no ``SDL_VIDEODRIVER`` chosen) they say so in one line and exit 2, and a level
+given on the command line that cannot be opened exits 2 once its error screen is closed.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import NoReturn
 
-from vehicles.errors import InputError, Problem
+from vehicles.atomic import check_writable
+from vehicles.errors import InputError, Problem, printable
 from vehicles.level.io import load_level
+from vehicles.resources import shipped_levels
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -51,7 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     check = commands.add_parser("check", help="validate level files")
-    check.add_argument("levels", nargs="+", help="level files (TOML)")
+    check.add_argument("levels", nargs="*", help="level files (TOML); default: every shipped level")
     play = commands.add_parser("play", help="open a level in the game window")
     play.add_argument("level", help="a level file (TOML)")
     commands.add_parser("sandbox", help="open an empty world to build in")
@@ -82,7 +88,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "run":
             return _run(args)
         if args.command == "check":
-            return _check(args.levels)
+            return _check(args.levels or [str(p) for p in shipped_levels()])
+        missing = no_display(os.environ, sys.platform)
+        if missing:
+            print(f"{parser.prog}: {missing}", file=sys.stderr)
+            return EXIT_BAD_INPUT
         from vehicles.frontend.app import play  # the window: only now is pygame imported
 
         if args.command == "play":
@@ -95,17 +105,43 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
 
 
+def no_display(environ: Mapping[str, str], platform: str) -> str:
+    """Why the game window cannot open here, or ``""`` if it can (as far as we can tell).
+
+    On Linux and the BSDs a window needs an X11 or Wayland display; without one SDL falls back
+    to an offscreen driver and the game would run invisibly. Choosing a driver explicitly
+    (``SDL_VIDEODRIVER``, as the tests do with ``dummy``) is respected.
+    """
+    if environ.get("SDL_VIDEODRIVER") or platform in ("win32", "cygwin", "darwin"):
+        return ""
+    if environ.get("DISPLAY") or environ.get("WAYLAND_DISPLAY"):
+        return ""
+    return (
+        "no display to open the game window on (DISPLAY and WAYLAND_DISPLAY are not set);"
+        " use 'run' or 'check' to work headless"
+    )
+
+
 def _run(args: argparse.Namespace) -> int:
     from vehicles.commands import Session
     from vehicles.commands.files import Script, load_commands
     from vehicles.run.runner import run, stderr_if_tty, steps_for
     from vehicles.run.trace import TraceRecorder
 
+    if args.trace is not None:
+        try:
+            check_writable(args.trace)
+        except OSError as exc:
+            raise InputError(
+                args.trace or "--trace", [Problem((), f"cannot write the trace: {exc.strerror}")]
+            ) from None
     level = load_level(args.level)
     session = Session(level, seed=args.seed)
     script = Script(load_commands(args.commands), args.commands) if args.commands else None
     world = session.world
-    recorder = TraceRecorder(world, args.level, args.trace_every) if args.trace else None
+    recorder = (
+        TraceRecorder(world, args.level, args.trace_every) if args.trace is not None else None
+    )
     steps = steps_for(world, args.steps)
     progress = None if args.quiet else stderr_if_tty()
     outcome = run(
@@ -138,5 +174,5 @@ def _check(paths: Sequence[str]) -> int:
             print(exc.render(), file=sys.stderr)
             failed = True
         else:
-            print(f"{path}: ok")
+            print(f"{printable(path)}: ok")
     return EXIT_BAD_INPUT if failed else EXIT_OK

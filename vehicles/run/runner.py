@@ -3,16 +3,14 @@
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TextIO
 
+from vehicles.run.progressbar import progress_bar, stderr_if_tty
 from vehicles.world.world import World
 
 DEFAULT_STEPS = 3000  # motion steps for a level without a goal time limit
-PROGRESS_MIN_STEPS = 500  # runs shorter than this show no progress bar
-PROGRESS_WIDTH = 30  # characters in the progress bar
 
 
 @dataclass(frozen=True)
@@ -68,23 +66,25 @@ def run(
     """Step the world until the goal is met or failed, or ``steps`` steps have run.
 
     ``before_step`` runs before each step (a script applying its commands); it may not
-    replace the world."""
-    bar = (
-        _Progress(progress, steps) if progress is not None and steps >= PROGRESS_MIN_STEPS else None
-    )
-    for _ in range(steps):
-        if before_step is not None:
-            before_step()
-        world.step()
-        if after_step is not None:
-            after_step()
-        if bar is not None:
-            bar.update(world.step_count)
-        status = world.goal_status
-        if status is not None and status.state != "running":
-            break
-    if bar is not None:
-        bar.close()
+    replace the world.
+
+    Args:
+        world: the world to step.
+        steps: motion steps at most.
+        after_step: called after every step (a trace recorder).
+        progress: where to draw a progress bar (a terminal), or None.
+    """
+    with progress_bar(steps, "run", progress) as advance:
+        for _ in range(steps):
+            if before_step is not None:
+                before_step()
+            world.step()
+            if after_step is not None:
+                after_step()
+            advance(1)
+            status = world.goal_status
+            if status is not None and status.state != "running":
+                break
     status = world.goal_status
     return Outcome(
         goal="none" if status is None else status.state,
@@ -95,33 +95,9 @@ def run(
     )
 
 
-class _Progress:
-    """A one-line progress bar, redrawn at most once per percent."""
-
-    def __init__(self, stream: TextIO, total: int) -> None:
-        self.stream = stream
-        self.total = total
-        self.shown = -1
-
-    def update(self, done: int) -> None:
-        percent = done * 100 // self.total
-        if percent == self.shown:
-            return
-        self.shown = percent
-        filled = PROGRESS_WIDTH * done // self.total
-        bar = "#" * filled + "-" * (PROGRESS_WIDTH - filled)
-        self.stream.write(f"\r[{bar}] {percent:3d}% step {done}/{self.total}")
-        self.stream.flush()
-
-    def close(self) -> None:
-        self.stream.write("\r" + " " * (PROGRESS_WIDTH + 30) + "\r")
-        self.stream.flush()
-
-
-def stderr_if_tty() -> TextIO | None:
-    return sys.stderr if sys.stderr.isatty() else None
-
-
 def _count(number: int, noun: str) -> str:
     """``1 step``, ``2 steps``."""
     return f"{number} {noun}{'' if number == 1 else 's'}"
+
+
+__all__ = ["DEFAULT_STEPS", "Outcome", "run", "stderr_if_tty", "steps_for"]

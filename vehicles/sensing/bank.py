@@ -10,7 +10,10 @@ plus the largest bounding radius in the tree, so a query costs O(log M + k) for 
 and the whole read O((S + M) log M + pairs) for S sensors, not O(S x M). The four border walls
 are tested directly: a sensor is paired with a wall only when the wall is within its range.
 Exact distances to the nearest points inside each sensor's sector are then computed for every
-candidate pair at once (:mod:`vehicles.sensing.sector`).
+candidate pair at once (:mod:`vehicles.sensing.sector`). Memory is bounded: sensors are
+queried in chunks small enough that a chunk can have at most :data:`PAIRS_PER_PASS` candidate
+pairs, and pairs are reduced to readings whenever that many are held, so a crowd in which
+every sensor sees every shape is slow but never runs out of memory.
 """
 
 from __future__ import annotations
@@ -28,6 +31,9 @@ from vehicles.sensing.shapes import WALL, ShapeTable
 DISTANCE, PROXIMITY, QUALITY = 0, 1, 2
 KINDS = {"distance": DISTANCE, "proximity": PROXIMITY, "quality": QUALITY}
 PROXIMITY_UNIT = 1.0  # world units: nearer than this, a proximity reads as at this distance
+#: Candidate sensor-shape pairs handled at once, at most: a world in which every sensor is in
+#: range of every shape takes longer to read, never more memory (about 400 bytes a pair).
+PAIRS_PER_PASS = 500_000
 
 
 #: The per-sensor arrays of a bank, one row per sensor (see :meth:`SensorBank.splice`).
@@ -219,32 +225,69 @@ class SensorBank:
         )
         self.world_position = position
         self.world_axis = angle + self.orientation
-        sensor_parts, shape_parts, match_parts = [], [], []
+        values = self.empty_value.copy()
+        directions = np.zeros((self.count, 2))
+        parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        held = 0  # candidate pairs in parts
         shapes = self.shapes
         for key, members in self.channels.items():
             matches = shapes.match(key)  # every shape's match with this channel, once a read
             moving = _Candidates(shapes, self._moving[matches[self._moving] > 0])
-            channel_sensors, channel_shapes = [], []
-            for candidates in (self._fixed_trees[key], moving):
-                si, sj = candidates.query(position[members], self.range_max[members])
-                channel_sensors.append(members[si])
-                channel_shapes.append(sj)
-            for wall in self._walls[matches[self._walls] > 0]:
-                near = (
-                    self._wall_gap(position[members], shapes.wall[wall]) <= self.range_max[members]
+            walls = self._walls[matches[self._walls] > 0]
+            reach = len(self._fixed_trees[key].rows) + len(moving.rows) + len(walls)
+            chunk = max(1, PAIRS_PER_PASS // max(1, reach))
+            for start in range(0, len(members), chunk):
+                part = self._candidates(
+                    members[start : start + chunk], position, key, moving, walls
                 )
-                channel_sensors.append(members[near])
-                channel_shapes.append(np.full(int(near.sum()), wall, dtype=np.intp))
-            shape_rows = np.concatenate(channel_shapes)
-            sensor_parts.append(np.concatenate(channel_sensors))
-            shape_parts.append(shape_rows)
-            match_parts.append(matches[shape_rows])
-        sensor = np.concatenate(sensor_parts)
-        shape = np.concatenate(shape_parts)
-        match = np.concatenate(match_parts)
-        own = shapes.body[shape] == self.body[sensor]
+                if held + len(part[0]) > PAIRS_PER_PASS and parts:
+                    self._reduce_parts(parts, position, values, directions)
+                    parts, held = [], 0
+                parts.append((*part, matches[part[1]]))
+                held += len(part[0])
+        self._reduce_parts(parts, position, values, directions)
+        self.values = values
+        self.directions = directions
+
+    def _candidates(
+        self,
+        members: np.ndarray,
+        position: np.ndarray,
+        key: QualityFilter | None,
+        moving: _Candidates,
+        walls: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Candidate ``(sensor, shape row)`` pairs of some sensors of one channel."""
+        channel_sensors, channel_shapes = [], []
+        for candidates in (self._fixed_trees[key], moving):
+            si, sj = candidates.query(position[members], self.range_max[members])
+            channel_sensors.append(members[si])
+            channel_shapes.append(sj)
+        for wall in walls:
+            near = (
+                self._wall_gap(position[members], self.shapes.wall[wall]) <= self.range_max[members]
+            )
+            channel_sensors.append(members[near])
+            channel_shapes.append(np.full(int(near.sum()), wall, dtype=np.intp))
+        return np.concatenate(channel_sensors), np.concatenate(channel_shapes)
+
+    def _reduce_parts(
+        self,
+        parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+        position: np.ndarray,
+        values: np.ndarray,
+        directions: np.ndarray,
+    ) -> None:
+        """Readings of the sensors in ``parts`` (each sensor's pairs all in them) into
+        ``values`` and ``directions``."""
+        if not parts:
+            return
+        sensor = np.concatenate([p[0] for p in parts])
+        shape = np.concatenate([p[1] for p in parts])
+        match = np.concatenate([p[2] for p in parts])
+        own = self.shapes.body[shape] == self.body[sensor]
         sensor, shape, match = sensor[~own], shape[~own], match[~own]
-        self._reduce(sensor, shape, match, position)
+        self._reduce(sensor, shape, match, position, values, directions)
 
     def _wall_gap(self, points: np.ndarray, wall: int) -> np.ndarray:
         """Distance from points to one border wall (0 left, 1 right, 2 bottom, 3 top)."""
@@ -254,7 +297,13 @@ class SensorBank:
         return np.abs(points[:, axis] - edge)
 
     def _reduce(
-        self, sensor: np.ndarray, shape: np.ndarray, match: np.ndarray, position: np.ndarray
+        self,
+        sensor: np.ndarray,
+        shape: np.ndarray,
+        match: np.ndarray,
+        position: np.ndarray,
+        values: np.ndarray,
+        directions: np.ndarray,
     ) -> None:
         rmin, rmax = self.range_min[sensor], self.range_max[sensor]
         axis = self.world_axis[sensor]
@@ -294,8 +343,6 @@ class SensorBank:
         body_unit = np.stack(
             (unit[:, 0] * ch + unit[:, 1] * sh, -unit[:, 0] * sh + unit[:, 1] * ch), axis=1
         )
-        values = self.empty_value.copy()
-        directions = np.zeros((self.count, 2))
         average = self.average[sensor]
         # nearest mode: the pair with the smallest distance, ties to the lowest shape row
         near = ~average
@@ -321,8 +368,6 @@ class SensorBank:
             summed = np.stack((dx, dy), axis=1)[got]
             norm = np.hypot(summed[:, 0], summed[:, 1])[:, None]
             directions[got] = np.divide(summed, norm, out=np.zeros_like(summed), where=norm > 0)
-        self.values = values
-        self.directions = directions
 
 
 class _Candidates:

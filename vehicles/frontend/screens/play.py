@@ -245,9 +245,14 @@ class PlayScreen(Screen):
         if event.type == pygame_gui.UI_CONFIRMATION_DIALOG_CONFIRMED and (
             event.ui_element is self.restore_dialog
         ):
+            self.restore_dialog = None
             self.session = Session(self.start_level, start=self.restorable)
             self._follow_world()
             self.control.say("Your work is back")
+            return
+        if event.type == pygame_gui.UI_WINDOW_CLOSE and event.ui_element is self.restore_dialog:
+            self.restore_dialog = None  # declined: not offered again
+            self.autosaves.decline(self.source)
             return
         if event.type == pygame_gui.UI_CONFIRMATION_DIALOG_CONFIRMED and (
             event.ui_element is self.restore_level_dialog

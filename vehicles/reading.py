@@ -1,0 +1,240 @@
+"""The one guarded loader for every file the game reads: levels, networks, autosaves, and any
+TOML or JSON document that comes later (campaigns, progress, replays).
+
+Whatever the bytes, reading ends in a document (plain dicts, lists, strings and numbers) or in
+an :class:`~vehicles.errors.InputError` naming the file, the path inside it and what was
+expected; never in another exception, a hang or unbounded memory. In order:
+
+1. only a regular file is read (a FIFO, a device such as ``/dev/zero`` or a folder is refused
+   before anything is read; the file is opened without blocking), and at most
+   :data:`MAX_FILE_BYTES`;
+2. the text must be UTF-8 and its line endings LF or CRLF (TOML refuses a bare CR, and so do we,
+   for JSON too, so that one problem is one line);
+3. the parser's own errors, nesting deep enough to exhaust Python's stack and integers too long
+   for Python to convert become one problem each;
+4. :func:`check_document` walks the result without recursion and refuses nesting deeper than
+   :data:`MAX_DEPTH`, more than :data:`MAX_VALUES` values, numbers that are not finite or whose
+   size is outside :data:`MIN_MAGNITUDE` to :data:`MAX_MAGNITUDE` (zero is always fine),
+   strings longer than :data:`MAX_STRING` and control characters in keys or strings (tab and
+   newline are allowed in strings, not in keys).
+
+The schemas (pydantic) then say what each key means; these limits only keep every later step
+bounded in time and memory. ``levels/README.md`` lists them with the per-table limits.
+
+Hand-written because no parsing library bounds the input like this: tomllib and json have no
+size, depth or integer-length limits of their own and report those cases as other exceptions.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import stat
+import tomllib
+from collections.abc import Callable
+from typing import Any
+
+from vehicles.errors import InputError, PathPart, Problem, printable
+from vehicles.schema_types import MAX_MAGNITUDE  # size of any number, at most
+
+MAX_FILE_BYTES = 512 * 1024  # bytes in one file, at most (tomllib reads about 1 MB/s)
+MAX_DEPTH = 24  # tables and lists nested in each other, at most
+MAX_VALUES = 100_000  # values (tables, lists, strings, numbers) in one document, at most
+MAX_STRING = 10_000  # characters in one string or key, at most
+MIN_MAGNITUDE = 1e-9  # size of any number other than zero, at least
+MAX_PROBLEMS = 20  # problems reported from one walk, at most
+# Control characters (Unicode category Cc) and lone surrogates; a string may hold tab and newline.
+_KEY_CONTROLS = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+_STRING_CONTROLS = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\ud800-\udfff]")
+
+Document = dict[str, Any]
+
+
+def read_text(path: str | os.PathLike[str], max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The text of a regular file of at most ``max_bytes`` bytes, UTF-8, LF or CRLF lines.
+
+    Raises:
+        InputError: naming the file, for anything else.
+    """
+    source = str(path)
+    raw = _read_bytes(source, max_bytes)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise _error(source, (), f"not UTF-8 text: byte {exc.start} cannot be decoded") from None
+    cr = text.find("\r")
+    while cr != -1:
+        if not text.startswith("\r\n", cr):
+            line = text.count("\n", 0, cr) + 1
+            raise _error(
+                source, (), f"line {line}: a carriage return without a line feed; use LF or CRLF"
+            )
+        cr = text.find("\r", cr + 2)
+    return text
+
+
+def _read_bytes(source: str, max_bytes: int) -> bytes:
+    if not source:
+        raise _error(source or "''", (), "no file name given")
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0)
+    try:
+        fd = os.open(source, flags)
+    except OSError as exc:
+        raise _error(source, (), f"cannot read the file: {exc.strerror or exc}") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise _error(source, (), f"not a regular file ({_file_kind(info.st_mode)})")
+        if info.st_size > max_bytes:
+            raise _error(source, (), _too_big(info.st_size, max_bytes))
+        chunks, total = [], 0
+        while total <= max_bytes:
+            chunk = os.read(fd, max_bytes + 1 - total)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+        if total > max_bytes:  # it grew while we read it
+            raise _error(source, (), _too_big(total, max_bytes))
+        return b"".join(chunks)
+    except OSError as exc:
+        raise _error(source, (), f"cannot read the file: {exc.strerror or exc}") from None
+    finally:
+        os.close(fd)
+
+
+def _too_big(size: int, max_bytes: int) -> str:
+    return f"the file has {size:,} bytes or more; at most {max_bytes:,} are read"
+
+
+def _file_kind(mode: int) -> str:
+    kinds = [
+        (stat.S_ISDIR, "a folder"),
+        (stat.S_ISFIFO, "a pipe"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    ]
+    return next((name for test, name in kinds if test(mode)), "a special file")
+
+
+def parse_toml(text: str, source: str = "<string>") -> Document:
+    """A TOML document checked by :func:`check_document`.
+
+    Raises:
+        InputError: for text that is not TOML or breaks a limit.
+    """
+    return _parse(tomllib.loads, "TOML", text, source)
+
+
+def parse_json(text: str, source: str = "<string>") -> Any:
+    """A JSON document (``NaN`` and ``Infinity`` refused) checked by :func:`check_document`.
+
+    Raises:
+        InputError: for text that is not JSON or breaks a limit.
+    """
+
+    def loads(raw: str) -> Any:
+        return json.loads(raw, parse_constant=_refuse_constant)
+
+    return _parse(loads, "JSON", text, source)
+
+
+class _NotFiniteError(ValueError):
+    """JSON's ``NaN``, ``Infinity`` or ``-Infinity``."""
+
+
+def _refuse_constant(name: str) -> Any:
+    raise _NotFiniteError(f"{name} is not a finite number")
+
+
+def _parse(loads: Callable[[str], Any], kind: str, text: str, source: str) -> Any:
+    try:
+        data = loads(text)
+    except RecursionError:
+        raise _error(
+            source, (), f"nested too deeply to read (at most {MAX_DEPTH} levels)"
+        ) from None
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError, _NotFiniteError) as exc:
+        raise _error(source, (), f"not valid {kind}: {exc}") from None
+    except (ValueError, OverflowError):  # int() of thousands of digits, float overflow
+        raise _error(source, (), "a number has too many digits to read") from None
+    problems = check_document(data)
+    if problems:
+        raise InputError(source, problems)
+    return data
+
+
+def load_toml(path: str | os.PathLike[str]) -> Document:
+    """:func:`read_text` then :func:`parse_toml`."""
+    return parse_toml(read_text(path), str(path))
+
+
+def load_json(path: str | os.PathLike[str]) -> Any:
+    """:func:`read_text` then :func:`parse_json`."""
+    return parse_json(read_text(path), str(path))
+
+
+def check_document(data: Any) -> list[Problem]:
+    """Every limit of the module docstring that ``data`` breaks (up to :data:`MAX_PROBLEMS`)."""
+    problems: list[Problem] = []
+    stack: list[tuple[Any, tuple[PathPart, ...]]] = [(data, ())]
+    seen = 0
+    while stack and len(problems) < MAX_PROBLEMS:
+        value, path = stack.pop()
+        seen += 1
+        if seen > MAX_VALUES:
+            problems.append(Problem((), f"more than {MAX_VALUES:,} values in one file"))
+            break
+        if isinstance(value, dict | list) and len(path) >= MAX_DEPTH:
+            problems.append(Problem(path, f"nested more than {MAX_DEPTH} deep"))
+            continue
+        if isinstance(value, dict):
+            children: list[tuple[Any, tuple[PathPart, ...]]] = []
+            for key, item in value.items():
+                problem = _string_problem(str(key), key=True)
+                if problem:
+                    problems.append(Problem(path, f"key '{printable(str(key))}': {problem}"))
+                    continue
+                children.append((item, (*path, key)))
+            stack.extend(reversed(children))
+        elif isinstance(value, list):
+            stack.extend((item, (*path, i)) for i, item in reversed(list(enumerate(value))))
+        elif isinstance(value, str):
+            problem = _string_problem(value, key=False)
+            if problem:
+                problems.append(Problem(path, problem))
+        elif isinstance(value, bool):
+            continue
+        elif isinstance(value, int | float):
+            problem = _number_problem(value)
+            if problem:
+                problems.append(Problem(path, problem))
+    return problems
+
+
+def _number_problem(value: int | float) -> str:
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"expected a finite number, got {value!r}"
+    size = abs(value)
+    if size > MAX_MAGNITUDE:
+        shown = f"{value:.3g}" if isinstance(value, float) or size < 10**30 else "a huge integer"
+        return f"expected a number of size at most {MAX_MAGNITUDE:g}, got {shown}"
+    if 0 < size < MIN_MAGNITUDE:
+        return f"expected 0 or a number of size at least {MIN_MAGNITUDE:g}, got {value:.3g}"
+    return ""
+
+
+def _string_problem(text: str, key: bool) -> str:
+    if len(text) > MAX_STRING:
+        return f"{len(text):,} characters; at most {MAX_STRING:,} are allowed"
+    found = (_KEY_CONTROLS if key else _STRING_CONTROLS).search(text)
+    if found:
+        return f"control character {printable(found.group())} is not allowed"
+    return ""
+
+
+def _error(source: str, path: tuple[PathPart, ...], message: str) -> InputError:
+    return InputError(source, [Problem(path, message)])

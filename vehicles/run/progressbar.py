@@ -1,0 +1,83 @@
+"""A progress display for long jobs (runs, exports, campaign checks), drawn by rich.
+
+Usage::
+
+    with progress_bar(total=steps, label="run", stream=stderr_if_tty()) as advance:
+        for _ in range(steps):
+            ...
+            advance(1)
+
+With ``stream=None`` (not a terminal, ``--quiet``) or a job shorter than ``min_total`` units,
+nothing is drawn and ``advance`` costs one call. The bar is redrawn a few times a second, never
+per unit, and removed when the job ends, so the job's own output line stands alone.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import TextIO
+
+MIN_TOTAL = 500  # jobs of fewer units than this show no bar
+REFRESHES_PER_SECOND = 4
+
+Advance = Callable[[int], None]
+
+
+def _ignore(units: int) -> None:
+    """Advance nothing (no bar is shown)."""
+
+
+@contextmanager
+def progress_bar(
+    total: int, label: str, stream: TextIO | None, min_total: int = MIN_TOTAL
+) -> Iterator[Advance]:
+    """A bar of ``total`` units on ``stream`` for the duration of the ``with`` block.
+
+    Args:
+        total: how many units (steps, files, frames) the job has.
+        label: what the job is, shown before the bar.
+        stream: where to draw (a terminal), or None for no bar.
+        min_total: below this many units no bar is shown.
+
+    Yields:
+        ``advance(units)``, to call as units are done.
+    """
+    if stream is None or total < min_total:
+        yield _ignore
+        return
+    # rich is imported only when a bar is drawn, so quiet and piped runs start faster.
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeRemainingColumn,
+    )
+
+    console = Console(file=stream, force_terminal=True)
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+    )
+    with Progress(
+        *columns,
+        console=console,
+        transient=True,
+        refresh_per_second=REFRESHES_PER_SECOND,
+    ) as progress:
+        task = progress.add_task(label, total=total)
+
+        def advance(units: int) -> None:
+            progress.advance(task, units)
+
+        yield advance
+
+
+def stderr_if_tty() -> TextIO | None:
+    """Standard error if it is a terminal (where a bar belongs), else None."""
+    return sys.stderr if sys.stderr.isatty() else None
