@@ -10,6 +10,9 @@ SIMULATION_MODULES = [
     "vehicles.level",
     "vehicles.run.cli",
     "vehicles.run.trace",
+    "vehicles.study.execute",
+    "vehicles.study.plan",
+    "vehicles.study.summary",
 ]
 
 

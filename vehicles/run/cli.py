@@ -1,5 +1,5 @@
 """The command line: the game (``python main.py``, ``play LEVEL``, ``sandbox``), and headless
-``run LEVEL`` and ``check LEVEL...``.
+``run LEVEL``, ``check LEVEL...`` and ``sweep LEVEL`` (:mod:`vehicles.study.command`).
 
 Exit status: 0 goal met (or no goal, or every file valid), 1 goal not met, 2 bad input. Bad
 input is reported as one line per problem on stderr, naming the file, the path inside it and
@@ -21,6 +21,7 @@ from vehicles.atomic import check_writable
 from vehicles.errors import InputError, Problem, printable
 from vehicles.level.io import load_level
 from vehicles.resources import shipped_levels
+from vehicles.study.command import add_sweep_arguments
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -61,6 +62,8 @@ def build_parser() -> argparse.ArgumentParser:
     play = commands.add_parser("play", help="open a level in the game window")
     play.add_argument("level", help="a level file (TOML)")
     commands.add_parser("sandbox", help="open an empty world to build in")
+    sweep = commands.add_parser("sweep", help="run a level over varied parameters and seeds")
+    add_sweep_arguments(sweep, _positive_int, _non_negative_int)
     return parser
 
 
@@ -89,6 +92,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run(args)
         if args.command == "check":
             return _check(args.levels or [str(p) for p in shipped_levels()])
+        if args.command == "sweep":
+            from vehicles.study.command import sweep
+
+            return sweep(args)
         missing = no_display(os.environ, sys.platform)
         if missing:
             print(f"{parser.prog}: {missing}", file=sys.stderr)

@@ -69,6 +69,27 @@ class GoalMonitor:
                             "failed", f"{mine} collided with {other}", self._reached()
                         )
                         return self.status
+        self.reached |= self.distances(shapes, body_position) <= 0.0
+        done = self.reached.all() if spec.require == "all" else self.reached.any()
+        if done:
+            self.status = GoalStatus("met", f"reached {spec.region}", self._reached())
+        elif spec.time_limit is not None and time >= spec.time_limit - 1e-9:
+            missing = [n for n, r in zip(self.names, self.reached, strict=True) if not r]
+            self.status = GoalStatus(
+                "failed",
+                f"time limit {spec.time_limit:g} s passed; not reached: {', '.join(missing)}",
+                self._reached(),
+            )
+        return self.status
+
+    def distances(self, shapes: ShapeTable, body_position: np.ndarray) -> np.ndarray:
+        """Distance from each counted vehicle's centre to the region, world units; 0 or less
+        inside it.
+
+        Args:
+            shapes: the world's shape table (the region's current pose).
+            body_position: ``(B, 2)`` world-frame positions of the moving bodies.
+        """
         points = body_position[self.bodies]
         j = self.region_row
         count = len(points)
@@ -82,18 +103,7 @@ class GoalMonitor:
             distance, _ = nearest_on_polygons(
                 points, np.repeat(shapes.vertices[j : j + 1], count, 0)
             )
-        self.reached |= distance <= 0.0
-        done = self.reached.all() if spec.require == "all" else self.reached.any()
-        if done:
-            self.status = GoalStatus("met", f"reached {spec.region}", self._reached())
-        elif spec.time_limit is not None and time >= spec.time_limit - 1e-9:
-            missing = [n for n, r in zip(self.names, self.reached, strict=True) if not r]
-            self.status = GoalStatus(
-                "failed",
-                f"time limit {spec.time_limit:g} s passed; not reached: {', '.join(missing)}",
-                self._reached(),
-            )
-        return self.status
+        return distance
 
     def _reached(self) -> tuple[str, ...]:
         return tuple(n for n, r in zip(self.names, self.reached, strict=True) if r)
