@@ -18,7 +18,8 @@ def test_check_with_no_file_checks_every_shipped_level_one_line_each(tmp_path):
     out = command("-m", "vehicles", "check", cwd=tmp_path)  # from another folder
     assert out.returncode == 0, out.stderr
     lines = out.stdout.strip().splitlines()
-    shipped = sorted(LEVELS.glob("*.toml"))
+    levels = sorted(p for p in LEVELS.glob("*.toml") if p.name != "campaign.toml")
+    shipped = [*levels, LEVELS / "campaign.toml", *sorted(LEVELS.glob("campaign/*.toml"))]
     assert lines == [f"{path}: ok" for path in shipped]
 
 

@@ -9,9 +9,10 @@ from tests.conftest import DATA, LEVELS, ROOT
 from vehicles.errors import InputError
 from vehicles.level import load_level, save_level
 from vehicles.level.io import level_to_toml, parse_level
+from vehicles.resources import shipped_levels
 from vehicles.world import World
 
-SHIPPED = sorted(LEVELS.glob("*.toml"))
+SHIPPED = shipped_levels() + sorted((LEVELS / "campaign").glob("*.toml"))
 
 
 def test_levels_are_shipped():
@@ -94,6 +95,21 @@ BAD = {
         "blueprints.seeker.network.nodes[1].angular_threshold",
         "expected a number of at most 180, got 400",
     ),
+    "bad_goal_region_outside": ("regions[0].position", "must lie inside the world"),
+    "bad_goal_vehicle": ("goal.vehicles[0]", "no vehicle named 'ghost'"),
+    "bad_goal_collisions": ("goal.max_collisions", "allow_collisions = false already allows"),
+    "bad_constraint_node_type": ("constraints.node_types[1]", "unknown node type 'teleport'"),
+    "bad_constraint_part": (
+        "constraints.movable[1]",
+        "blueprint 'seeker' has no sensor or effector named 'wheel'",
+    ),
+    "bad_constraint_fixed": ("constraints.fixed[0]", "has no node 'brain'"),
+    "bad_constraint_start_budget": (
+        "blueprints.seeker.network",
+        "the starting network breaks the level's rules: 3 parts (1 node + 2 connections) is"
+        " over the level's budget of 1",
+    ),
+    "bad_constraint_blueprint": ("constraints.blueprint", "no blueprint named 'hunter'"),
 }
 
 

@@ -34,8 +34,15 @@ def shipped_root() -> Path:
 SHIPPED_ROOT = shipped_root()
 LEVELS_DIR = SHIPPED_ROOT / "levels"
 ASSETS_DIR = SHIPPED_ROOT / "assets"
+CAMPAIGN_FILE = LEVELS_DIR / "campaign.toml"  # the campaign's levels in order (not a level)
 
 
 def shipped_levels() -> list[Path]:
-    """Every level file in ``levels/``, sorted by name."""
-    return sorted(LEVELS_DIR.glob("*.toml"))
+    """Every level file in ``levels/`` (the campaign's are in ``levels/campaign/``), by name."""
+    return sorted(p for p in LEVELS_DIR.glob("*.toml") if p != CAMPAIGN_FILE)
+
+
+def shipped_files() -> list[Path]:
+    """Every file ``check`` looks at by default: the shipped levels, the campaign file and the
+    campaign's levels."""
+    return [*shipped_levels(), CAMPAIGN_FILE, *sorted((LEVELS_DIR / "campaign").glob("*.toml"))]

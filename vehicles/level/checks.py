@@ -9,6 +9,7 @@ import math
 from collections.abc import Iterable, Mapping
 
 from vehicles.errors import PathPart, Problem
+from vehicles.level.constraints import check_constraints
 from vehicles.level.schema import LevelSpec, Placed, ShapeSpec
 from vehicles.network.model import Network
 from vehicles.network.ports import PortMap
@@ -28,6 +29,7 @@ def check_level(
     problems += _check_blueprints(level, registry, pairs)
     problems += _check_bounds(level)
     problems += _check_goal(level)
+    problems += check_constraints(level, registry)
     problems += check_speed(level)
     return problems
 
@@ -225,6 +227,13 @@ def _check_goal(level: LevelSpec) -> list[Problem]:
     )
     if not counted and not problems:
         problems.append(Problem(("goal",), "the goal counts no vehicle"))
+    if goal.max_collisions is not None and not goal.allow_collisions:
+        problems.append(
+            Problem(
+                ("goal", "max_collisions"),
+                "allow_collisions = false already allows none; give one or the other",
+            )
+        )
     return problems
 
 

@@ -310,7 +310,8 @@ class GoalSpec(Spec):
     ``vehicles`` lists names; ``blueprint`` picks all vehicles of that blueprint; with neither,
     every vehicle counts. A vehicle reaches the region when its centre is inside it. With
     ``allow_collisions = false`` a counted vehicle touching an obstacle, wall, prop or vehicle
-    fails the goal.
+    fails the goal; with ``max_collisions = n`` the goal fails at the counted vehicles'
+    ``n + 1``-th collision with a solid.
     """
 
     region: Name
@@ -319,6 +320,27 @@ class GoalSpec(Spec):
     require: Literal["all", "any"] = "all"
     time_limit: PositiveNumber | None = None
     allow_collisions: bool = True
+    max_collisions: Annotated[int, Field(strict=True, ge=0)] | None = None
+
+
+class ConstraintSpec(Spec):
+    """What the player may change to solve a level: one blueprint's network, within limits.
+
+    The blueprint's network in the level is the starting network (empty or partly wired); the
+    player rewires it. ``node_types`` lists the node types the player may add (all when left
+    out; the starting network's own nodes are always allowed); ``parts`` caps nodes plus
+    connections; ``fixed`` names nodes of the starting network whose type, parameters and
+    inputs the player may not change; ``movable`` names the sensors and effectors the player
+    may move (position and orientation or direction) and ``tunable`` those whose other
+    parameters may be retuned; every other part stays as the level has it.
+    """
+
+    blueprint: Name | None = None
+    node_types: tuple[Name, ...] | None = None
+    parts: Annotated[int, Field(strict=True, ge=0)] | None = None
+    fixed: tuple[Name, ...] = ()
+    movable: tuple[Name, ...] = ()
+    tunable: tuple[Name, ...] = ()
 
 
 class WorldSpec(Spec):
@@ -357,3 +379,6 @@ class LevelSpec(Spec):
     vehicles: Annotated[tuple[VehicleSpec, ...], Field(max_length=MAX_OBJECTS)] = ()
     forks: dict[Name, ForkSpec] = Field(default_factory=dict, max_length=MAX_OBJECTS)
     goal: GoalSpec | None = None
+    briefing: str = ""  # a few sentences shown before a puzzle starts
+    hint: str | None = None
+    constraints: ConstraintSpec | None = None

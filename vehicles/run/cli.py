@@ -1,7 +1,10 @@
 """The command line: the game (``python main.py``, ``play LEVEL``, ``sandbox``), and headless
-``run LEVEL``, ``check LEVEL...`` and ``sweep LEVEL`` (:mod:`vehicles.study.command`).
+``run LEVEL [--solution FILE]``, ``check LEVEL...``, ``campaign`` and ``sweep LEVEL``
+(:mod:`vehicles.study.command`).
 
-Exit status: 0 goal met (or no goal, or every file valid), 1 goal not met, 2 bad input. Bad
+Exit status: 0 goal met (or no goal, or every file valid, or every campaign level's reference
+solution meets its goal), 1 goal not met, 2 bad input (a solution breaking a rule of the level
+is bad input). Bad
 input is reported as one line per problem on stderr, naming the file, the path inside it and
 what was expected, never as a traceback. ``check`` with no file checks every shipped level. The
 window commands need a display: without one (no ``DISPLAY`` or ``WAYLAND_DISPLAY`` on a Unix
@@ -20,7 +23,7 @@ from typing import NoReturn
 from vehicles.atomic import check_writable
 from vehicles.errors import InputError, Problem, printable
 from vehicles.level.io import load_level
-from vehicles.resources import shipped_levels
+from vehicles.resources import shipped_files
 from vehicles.study.command import add_sweep_arguments
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
@@ -57,8 +60,21 @@ def build_parser() -> argparse.ArgumentParser:
         help="apply the commands of a command file at their steps (see vehicles.commands.files)",
     )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
-    check = commands.add_parser("check", help="validate level files")
-    check.add_argument("levels", nargs="*", help="level files (TOML); default: every shipped level")
+    run.add_argument(
+        "--solution",
+        metavar="FILE",
+        help="a network file for the level's wired blueprint, checked against its rules",
+    )
+    campaign = commands.add_parser(
+        "campaign", help="run every campaign level's reference solution and print its par"
+    )
+    campaign.add_argument(
+        "file", nargs="?", default=None, help="a campaign file (default levels/campaign.toml)"
+    )
+    check = commands.add_parser("check", help="validate level (and campaign) files")
+    check.add_argument(
+        "levels", nargs="*", help="level or campaign files (TOML); default: every shipped level"
+    )
     play = commands.add_parser("play", help="open a level in the game window")
     play.add_argument("level", help="a level file (TOML)")
     commands.add_parser("sandbox", help="open an empty world to build in")
@@ -91,7 +107,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "run":
             return _run(args)
         if args.command == "check":
-            return _check(args.levels or [str(p) for p in shipped_levels()])
+            return _check(args.levels or [str(p) for p in shipped_files()])
+        if args.command == "campaign":
+            from vehicles.campaign.report import report_campaign
+
+            return report_campaign(args.file)
         if args.command == "sweep":
             from vehicles.study.command import sweep
 
@@ -143,6 +163,10 @@ def _run(args: argparse.Namespace) -> int:
                 args.trace or "--trace", [Problem((), f"cannot write the trace: {exc.strerror}")]
             ) from None
     level = load_level(args.level)
+    if args.solution is not None:
+        from vehicles.campaign.attempt import apply_solution, load_solution
+
+        level = apply_solution(level, load_solution(level, args.solution))
     session = Session(level, seed=args.seed)
     script = Script(load_commands(args.commands), args.commands) if args.commands else None
     world = session.world
@@ -167,16 +191,28 @@ def _run(args: argparse.Namespace) -> int:
                 args.trace, [Problem((), f"cannot write the trace: {exc.strerror}")]
             ) from None
     print(outcome.line())
+    if args.solution is not None:
+        from vehicles.level.constraints import count, parts_used, rules_of, wired_blueprint
+
+        budget = rules_of(level).parts
+        used = parts_used(level.blueprints[str(wired_blueprint(level))].network)
+        of = f" of a budget of {budget}" if budget is not None else ""
+        print(f"{args.solution}: {count(used, 'part')}{of}")
     if outcome.goal in ("met", "none"):
         return EXIT_OK
     return EXIT_NOT_MET
 
 
 def _check(paths: Sequence[str]) -> int:
+    from vehicles.campaign.entries import is_campaign, load_campaign
+
     failed = False
     for path in paths:
         try:
-            load_level(path)
+            if is_campaign(path):
+                load_campaign(path)
+            else:
+                load_level(path)
         except InputError as exc:
             print(exc.render(), file=sys.stderr)
             failed = True

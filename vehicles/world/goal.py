@@ -18,9 +18,17 @@ GoalState = Literal["running", "met", "failed"]
 
 @dataclass(frozen=True)
 class GoalStatus:
+    """Where a goal stands: running, met or failed and why.
+
+    ``time`` is the simulated time (seconds) at which it was decided (None while running) and
+    ``collisions`` how many times the counted vehicles have begun touching a solid so far.
+    """
+
     state: GoalState
     reason: str = ""
     reached: tuple[str, ...] = ()
+    time: float | None = None
+    collisions: int = 0
 
 
 class GoalMonitor:
@@ -40,6 +48,7 @@ class GoalMonitor:
         self.bodies = np.array([b for _, b in vehicles], dtype=np.intp)
         self.region_row = region_row
         self.reached = np.zeros(len(vehicles), dtype=bool)
+        self.collisions = 0  # counted vehicles' collisions with solids so far
         self.status = GoalStatus("running")
 
     def carry_over(self, previous: GoalMonitor) -> None:
@@ -60,26 +69,31 @@ class GoalMonitor:
         if self.status.state != "running":
             return self.status
         spec = self.spec
-        if not spec.allow_collisions:
-            counted = set(self.names)
-            for event in collisions:
-                for mine, other in ((event.a, event.b), (event.b, event.a)):
-                    if mine in counted and other in solid:
-                        self.status = GoalStatus(
-                            "failed", f"{mine} collided with {other}", self._reached()
-                        )
-                        return self.status
+        allowed = 0 if not spec.allow_collisions else spec.max_collisions
+        counted = set(self.names)
+        for event in collisions:
+            mine = _counted_side(event, counted, solid)
+            if mine is None:
+                continue
+            self.collisions += 1
+            if allowed is not None and self.collisions > allowed:
+                other = event.b if mine == event.a else event.a
+                limit = "" if allowed == 0 else f" (collision {self.collisions}, {allowed} allowed)"
+                self.status = self._decided("failed", f"{mine} collided with {other}{limit}", time)
+                return self.status
         self.reached |= self.distances(shapes, body_position) <= 0.0
         done = self.reached.all() if spec.require == "all" else self.reached.any()
         if done:
-            self.status = GoalStatus("met", f"reached {spec.region}", self._reached())
+            self.status = self._decided("met", f"reached {spec.region}", time)
         elif spec.time_limit is not None and time >= spec.time_limit - 1e-9:
             missing = [n for n, r in zip(self.names, self.reached, strict=True) if not r]
-            self.status = GoalStatus(
+            self.status = self._decided(
                 "failed",
                 f"time limit {spec.time_limit:g} s passed; not reached: {', '.join(missing)}",
-                self._reached(),
+                time,
             )
+        elif self.collisions != self.status.collisions:
+            self.status = GoalStatus("running", collisions=self.collisions)
         return self.status
 
     def distances(self, shapes: ShapeTable, body_position: np.ndarray) -> np.ndarray:
@@ -105,5 +119,16 @@ class GoalMonitor:
             )
         return distance
 
+    def _decided(self, state: GoalState, reason: str, time: float) -> GoalStatus:
+        return GoalStatus(state, reason, self._reached(), time, self.collisions)
+
     def _reached(self) -> tuple[str, ...]:
         return tuple(n for n, r in zip(self.names, self.reached, strict=True) if r)
+
+
+def _counted_side(event: CollisionEvent, counted: set[str], solid: set[str]) -> str | None:
+    """The counted vehicle of a collision with a solid, or None when it involves none."""
+    for mine, other in ((event.a, event.b), (event.b, event.a)):
+        if mine in counted and other in solid:
+            return mine
+    return None

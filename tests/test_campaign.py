@@ -1,0 +1,204 @@
+"""The campaign: every level is a real puzzle, par comes from running its reference solution,
+and solutions are checked against the level's rules headless."""
+
+import io
+import subprocess
+import sys
+
+import pytest
+from rich.console import Console
+
+from tests.conftest import DATA, LEVELS, ROOT
+from vehicles.campaign.attempt import (
+    Score,
+    apply_solution,
+    attempt,
+    load_solution,
+    starting_network,
+)
+from vehicles.campaign.entries import load_campaign, par
+from vehicles.campaign.report import report_campaign
+from vehicles.errors import InputError
+from vehicles.level.constraints import parts_used, wired_blueprint
+from vehicles.level.io import load_level
+from vehicles.resources import CAMPAIGN_FILE, shipped_levels
+from vehicles.run.runner import steps_for
+from vehicles.world import World
+
+ENTRIES = load_campaign(CAMPAIGN_FILE)
+KEYS = [e.key for e in ENTRIES]
+AVOID_LEVEL = LEVELS / "campaign" / "05-avoid.toml"
+
+
+@pytest.fixture(scope="module")
+def pars() -> dict[str, Score]:
+    return {e.key: par(e) for e in ENTRIES}
+
+
+def test_the_campaign_has_at_least_twelve_puzzles_each_with_its_words_and_rules():
+    assert len(ENTRIES) >= 12
+    assert len(set(KEYS)) == len(KEYS)
+    for entry in ENTRIES:
+        level = entry.level
+        assert level.name and len(level.briefing.split(".")) >= 3, entry.key
+        assert level.goal is not None and level.goal.time_limit is not None
+        assert level.constraints is not None and wired_blueprint(level) is not None
+    assert CAMPAIGN_FILE not in shipped_levels()  # the title screen's list holds levels only
+
+
+@pytest.mark.parametrize("index", range(len(ENTRIES)), ids=KEYS)
+def test_the_reference_solution_meets_the_goal_within_the_rules(index, pars):
+    entry = ENTRIES[index]
+    score = pars[entry.key]
+    goal, rules = entry.level.goal, entry.level.constraints
+    assert score.met, score.line()
+    assert score.time < goal.time_limit
+    assert score.parts == parts_used(entry.solution) <= rules.parts
+    if not goal.allow_collisions:
+        assert score.collisions == 0
+    if goal.max_collisions is not None:
+        assert score.collisions <= goal.max_collisions
+
+
+@pytest.mark.parametrize("index", range(len(ENTRIES)), ids=KEYS)
+def test_the_starting_network_alone_does_not_meet_the_goal(index):
+    entry = ENTRIES[index]
+    score = attempt(entry.level, starting_network(entry.level))
+    assert not score.met, score.line()
+    assert score.reason
+
+
+def test_par_is_what_the_world_and_its_goal_monitor_measure(pars):
+    """The par is not typed anywhere: stepping the world by hand gives the same figures."""
+    for entry in ENTRIES[:3]:
+        world = World(apply_solution(entry.level, entry.solution))
+        for _ in range(steps_for(world, None)):
+            world.step()
+            if world.goal_status.state != "running":
+                break
+        status = world.goal_status
+        score = pars[entry.key]
+        assert status.state == "met"
+        assert (status.time, status.collisions) == (score.time, score.collisions)
+        assert score == par(entry)  # and it repeats bit for bit
+
+
+def test_the_campaign_command_prints_every_par_it_measured(pars):
+    out = io.StringIO()
+    status = report_campaign(CAMPAIGN_FILE, Console(file=out, width=200))
+    text = out.getvalue()
+    assert status == 0
+    for entry in ENTRIES:
+        stem = entry.level_path.stem
+        line = next(row for row in text.splitlines() if f" {stem} " in row)
+        assert f"{pars[entry.key].time:.2f}" in line and "meets the goal" in line
+    assert f"{len(ENTRIES)} of {len(ENTRIES)} reference solutions meet their goal" in text
+
+
+def _main(*args):
+    return subprocess.run(
+        [sys.executable, "main.py", *args], cwd=ROOT, capture_output=True, text=True
+    )
+
+
+def test_run_with_a_solution_exits_0_when_met_and_1_when_not():
+    solution = "levels/solutions/05-avoid.toml"
+    met = _main("run", "levels/campaign/05-avoid.toml", "--solution", solution)
+    assert met.returncode == 0, met.stderr
+    assert met.stdout.startswith("goal met")
+    crashes = _main(
+        "run",
+        "levels/campaign/05-avoid.toml",
+        "--solution",
+        "tests/data/solutions/good_but_crashes.toml",
+    )
+    assert crashes.returncode == 1
+    assert "goal failed (rover collided with block1)" in crashes.stdout
+
+
+BAD_SOLUTIONS = {
+    "bad_forbidden_type": (
+        "nodes[1].type",
+        "node type 'love' is not allowed in this level; allowed: transfer, hate, avoid",
+    ),
+    "bad_over_budget": ("", "11 parts (3 nodes + 8 connections) is over the level's budget of 8"),
+    "bad_fixed_removed": ("nodes", "the node 'cruise' is fixed; keep it"),
+    "bad_fixed_changed": ("nodes[0]", "'cruise' is fixed; its type and parameters cannot change"),
+    "bad_port": ("connections[1].from", "no sensor or node named 'nose'"),
+    "bad_toml": ("", "not valid TOML"),
+    "bad_format": ("format", "expected 'vehicles-network', got 'vehicles-level'"),
+}
+
+
+def test_every_bad_solution_has_a_case():
+    assert {p.stem for p in (DATA / "solutions").glob("bad_*.toml")} == set(BAD_SOLUTIONS)
+
+
+@pytest.mark.parametrize("name", sorted(BAD_SOLUTIONS))
+def test_a_bad_solution_names_the_file_the_path_and_the_broken_rule(name):
+    where, expected = BAD_SOLUTIONS[name]
+    source = str(DATA / "solutions" / f"{name}.toml")
+    with pytest.raises(InputError) as caught:
+        load_solution(load_level(AVOID_LEVEL), source)
+    assert len(caught.value.problems) == 1, caught.value.render()
+    line = caught.value.render()
+    assert line.startswith(f"{source}: {where}: " if where else f"{source}: "), line
+    assert expected in line
+
+
+@pytest.mark.parametrize("name", ["bad_forbidden_type", "bad_over_budget", "bad_toml"])
+def test_run_refuses_a_bad_solution_with_status_2_and_one_line(name):
+    path = f"tests/data/solutions/{name}.toml"
+    out = _main("run", "levels/campaign/05-avoid.toml", "--solution", path)
+    assert out.returncode == 2
+    assert "Traceback" not in out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(path)
+
+
+def test_run_refuses_a_missing_solution_file():
+    out = _main("run", "levels/campaign/05-avoid.toml", "--solution", "no/such.toml")
+    assert out.returncode == 2
+    assert out.stderr.strip() == "no/such.toml: cannot read the file: No such file or directory"
+
+
+BAD_CAMPAIGNS = {
+    "bad_missing_level": (
+        "levels[1].level",
+        "no such file '../../../levels/campaign/99-no-such-level.toml' (paths are relative",
+    ),
+    "bad_no_goal": ("levels[0].level", "has no goal with a time limit"),
+    "bad_unknown_key": ("levels[0].par", "unknown key"),
+    "bad_empty": ("levels", "expected at least one [[levels]] entry"),
+}
+
+
+def test_every_bad_campaign_has_a_case():
+    assert {p.stem for p in (DATA / "campaign").glob("bad_*.toml")} == set(BAD_CAMPAIGNS)
+
+
+@pytest.mark.parametrize("name", sorted(BAD_CAMPAIGNS))
+def test_a_bad_campaign_names_the_file_the_path_and_what_was_expected(name):
+    where, expected = BAD_CAMPAIGNS[name]
+    source = str(DATA / "campaign" / f"{name}.toml")
+    with pytest.raises(InputError) as caught:
+        load_campaign(source)
+    assert len(caught.value.problems) == 1, caught.value.render()
+    line = caught.value.render()
+    assert line.startswith(f"{source}: {where}: "), line
+    assert expected in line
+
+
+def test_the_campaign_command_reports_a_bad_campaign_with_status_2():
+    path = "tests/data/campaign/bad_missing_level.toml"
+    out = _main("campaign", path)
+    assert out.returncode == 2
+    assert "Traceback" not in out.stderr
+    assert out.stderr.strip().startswith(f"{path}: levels[1].level: no such file '")
+
+
+def test_check_validates_a_campaign_file_like_a_level():
+    good = _main("check", "levels/campaign.toml")
+    assert (good.returncode, good.stdout.strip()) == (0, "levels/campaign.toml: ok")
+    bad = _main("check", "tests/data/campaign/bad_no_goal.toml")
+    assert bad.returncode == 2 and "has no goal with a time limit" in bad.stderr

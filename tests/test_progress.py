@@ -1,0 +1,130 @@
+"""Progress: bests per measure with their solutions, earlier attempts, locked/open/solved, and a
+file that survives a killed process."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+from tests.conftest import ROOT
+from vehicles.campaign.attempt import Score
+from vehicles.campaign.progress import (
+    MAX_ATTEMPTS,
+    Progress,
+    ProgressStore,
+    level_states,
+    read_progress,
+    with_attempt,
+)
+from vehicles.network.model import Connection, Network
+
+ONE_WIRE = Network(connections=(Connection(source="eye", target="motor"),))
+TWO_WIRES = Network(
+    connections=(
+        Connection(source="eye", target="motor"),
+        Connection(source="eye", target="motor", scale=2.0),
+    )
+)
+
+
+def _score(met=True, time=5.0, parts=1, collisions=0):
+    return Score(met, "reached light" if met else "time limit", time, parts, collisions)
+
+
+def test_each_measure_keeps_its_own_best_and_the_solution_that_made_it():
+    progress = with_attempt(Progress(), "a", _score(time=6.0, parts=1, collisions=2), ONE_WIRE)
+    progress = with_attempt(progress, "a", _score(time=4.0, parts=2, collisions=3), TWO_WIRES)
+    best = progress.of("a").best
+    assert (best["time"].value, best["time"].solution) == (4.0, TWO_WIRES)
+    assert (best["parts"].value, best["parts"].solution) == (1, ONE_WIRE)
+    assert (best["collisions"].value, best["collisions"].solution) == (2, ONE_WIRE)
+    assert [a.time for a in progress.of("a").attempts] == [6.0, 4.0]
+
+
+def test_a_failed_attempt_is_remembered_but_never_a_best():
+    progress = with_attempt(Progress(), "a", _score(met=False, time=1.0), ONE_WIRE)
+    assert not progress.of("a").solved
+    assert progress.of("a").best == {}
+    assert len(progress.of("a").attempts) == 1
+
+
+def test_earlier_attempts_are_capped_keeping_the_latest():
+    progress = Progress()
+    for i in range(MAX_ATTEMPTS + 5):
+        progress = with_attempt(progress, "a", _score(met=False, time=float(i)), ONE_WIRE)
+    times = [a.time for a in progress.of("a").attempts]
+    assert len(times) == MAX_ATTEMPTS and times[-1] == MAX_ATTEMPTS + 4
+
+
+def test_a_level_opens_when_the_one_before_it_is_solved():
+    keys = ["one", "two", "three"]
+    assert level_states(keys, Progress()) == ["open", "locked", "locked"]
+    progress = with_attempt(Progress(), "one", _score(), ONE_WIRE)
+    assert level_states(keys, progress) == ["solved", "open", "locked"]
+    progress = with_attempt(progress, "two", _score(met=False), ONE_WIRE)
+    assert level_states(keys, progress) == ["solved", "open", "locked"]
+    progress = with_attempt(progress, "three", _score(), ONE_WIRE)  # solved out of order
+    assert level_states(keys, progress) == ["solved", "open", "solved"]
+
+
+def test_the_store_lives_in_the_data_folder_and_reads_back_what_it_wrote(tmp_path, monkeypatch):
+    monkeypatch.setenv("VEHICLES_DATA_DIR", str(tmp_path / "data"))
+    store = ProgressStore()
+    assert store.path == tmp_path / "data" / "progress.json"
+    assert store.load() == (Progress(), "")
+    written = store.record("a", _score(time=3.5), TWO_WIRES)
+    assert ProgressStore().load() == (written, "")
+    assert written.of("a").best["time"].solution == TWO_WIRES
+
+
+def test_an_unreadable_file_is_set_aside_and_reported(tmp_path):
+    path = tmp_path / "progress.json"
+    path.write_text(json.dumps({"format": "vehicles-progress", "version": 1, "levels": 3}))
+    progress, message = ProgressStore(path).load()
+    assert progress == Progress()
+    assert "could not be read and was set aside" in message and "levels" in message
+    assert not path.exists() and (tmp_path / "progress.json.corrupt").exists()
+
+
+WRITER = """
+import sys
+from vehicles.campaign.attempt import Score
+from vehicles.campaign.progress import ProgressStore
+from vehicles.network.model import Network
+
+store = ProgressStore(sys.argv[1])
+nodes = [{"id": f"n{i}", "type": "transfer"} for i in range(40)]
+network = Network.model_validate({"nodes": nodes})
+i = 0
+while True:
+    store.record(f"level{i % 3}", Score(i % 2 == 0, "r", float(i), i, 0), network)
+    i += 1
+    if i == 5:
+        print("writing", flush=True)
+"""
+
+
+def test_progress_survives_a_kill_at_any_moment(tmp_path):
+    """A writer recording attempts in a loop is killed with SIGKILL again and again; the file
+    always loads, and attempts only ever accumulate."""
+    path = tmp_path / "progress.json"
+    seen = 0
+    for round_ in range(6):
+        writer = subprocess.Popen(
+            [sys.executable, "-c", WRITER, str(path)],
+            cwd=ROOT,
+            stdout=subprocess.PIPE,
+            text=True,
+            env={**os.environ, "PYTHONPATH": str(ROOT)},
+        )
+        assert writer.stdout.readline() == "writing\n"
+        time.sleep(0.01 + 0.037 * round_)  # a different moment each round
+        os.kill(writer.pid, signal.SIGKILL)
+        writer.wait()
+        progress = read_progress(path)  # raises if the file were torn
+        total = sum(len(p.attempts) for p in progress.levels.values())
+        assert total >= seen
+        seen = total
+    assert not list(tmp_path.glob("*.corrupt"))

@@ -1,0 +1,121 @@
+"""The campaign file: the puzzle levels in order, each with its reference solution.
+
+Format ``vehicles-campaign`` version 1 (``levels/campaign.toml``)::
+
+    format = "vehicles-campaign"
+    version = 1
+    [[levels]]
+    level = "campaign/01-one-eye.toml"      # relative to the campaign file
+    solution = "solutions/01-one-eye.toml"  # a network file for the level's wired blueprint
+
+Every level must have a goal with a time limit, so a run of it always ends.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal, TextIO
+
+from pydantic import Field, ValidationError, field_validator
+
+from vehicles.campaign.attempt import Score, attempt, load_solution
+from vehicles.errors import InputError, Problem
+from vehicles.level.io import load_level
+from vehicles.level.schema import LevelSpec
+from vehicles.network.model import Network
+from vehicles.network.registry import problems_from_validation
+from vehicles.reading import load_toml
+from vehicles.schema_types import Spec
+
+CAMPAIGN_FORMAT = "vehicles-campaign"
+
+
+class EntrySpec(Spec):
+    level: str = Field(min_length=1)
+    solution: str = Field(min_length=1)
+
+
+class CampaignSpec(Spec):
+    format: Literal["vehicles-campaign"]
+    version: Literal[1]
+    levels: tuple[EntrySpec, ...]
+
+    @field_validator("levels")
+    @classmethod
+    def _some(cls, levels: tuple[EntrySpec, ...]) -> tuple[EntrySpec, ...]:
+        if not levels:
+            raise ValueError("expected at least one [[levels]] entry")
+        return levels
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One campaign level, loaded: ``key`` is its level file as the campaign names it (the key
+    of its progress); the paths are resolved against the campaign file's folder."""
+
+    key: str
+    level_path: Path
+    solution_path: Path
+    level: LevelSpec
+    solution: Network
+
+
+def is_campaign(path: str | Path) -> bool:
+    """Whether a file says it is a campaign (``format = "vehicles-campaign"``); False for a
+    file that cannot be read, which the level reader then reports."""
+    try:
+        data = load_toml(path)
+    except InputError:
+        return False
+    return data.get("format") == CAMPAIGN_FORMAT
+
+
+def load_campaign(path: str | Path) -> list[Entry]:
+    """Read a campaign file and every level and reference solution it names.
+
+    Raises:
+        InputError: for the campaign file (its path inside, e.g. ``levels[2].level``), or for a
+            level or solution file that is itself bad (naming that file).
+    """
+    source = str(path)
+    data = load_toml(path)  # the guarded reader: special files, sizes, nesting, limits
+    try:
+        spec = CampaignSpec.model_validate(data)
+    except ValidationError as exc:
+        raise InputError(source, problems_from_validation(exc)) from None
+    folder = Path(path).parent
+    entries, problems = [], []
+    for i, item in enumerate(spec.levels):
+        level_path, solution_path = folder / item.level, folder / item.solution
+        for key, file in (("level", level_path), ("solution", solution_path)):
+            if not file.is_file():
+                written = getattr(item, key)
+                problems.append(
+                    Problem(
+                        ("levels", i, key),
+                        f"no such file {written!r} (paths are relative to the campaign file)",
+                    )
+                )
+        if problems:
+            continue
+        level = load_level(level_path)
+        if level.goal is None or level.goal.time_limit is None:
+            problems.append(
+                Problem(
+                    ("levels", i, "level"),
+                    f"{os.path.normpath(level_path)} has no goal with a time limit",
+                )
+            )
+            continue
+        solution = load_solution(level, solution_path)
+        entries.append(Entry(item.level, level_path, solution_path, level, solution))
+    if problems:
+        raise InputError(source, problems)
+    return entries
+
+
+def par(entry: Entry, progress: TextIO | None = None) -> Score:
+    """A level's par: the score of its reference solution, run now (never typed in)."""
+    return attempt(entry.level, entry.solution, progress)
