@@ -18,8 +18,11 @@ from vehicles.commands import (
     Session,
     SetBehaviour,
     SetColour,
+    SetControl,
     SetEffector,
+    SetKeyframes,
     SetNetwork,
+    SetPresent,
     SetSensor,
     command_from_data,
     command_to_data,
@@ -27,6 +30,7 @@ from vehicles.commands import (
 from vehicles.commands.files import Script, load_commands, parse_commands, save_commands
 from vehicles.errors import InputError
 from vehicles.level import load_level, save_level
+from vehicles.level.schema import KeyframeSpec
 from vehicles.network.edits import AddNode, Connect, RemoveNode, SetParams
 from vehicles.run.cli import main
 from vehicles.world import World
@@ -59,6 +63,9 @@ def every_command(world: World) -> list:
         SetNetwork("extra", net.with_params("love", forward_scale=0.8)),
         Fork("seeker2", "calm"),
         AssignNetwork("calm", net, ("seeker3",)),
+        SetKeyframes("crate", (KeyframeSpec(time=0, position=(960.0, 40.0)),)),
+        SetControl("keyframes", "crate"),
+        SetPresent(1.5),
         RemoveObject("crate"),
     ]
 

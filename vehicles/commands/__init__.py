@@ -9,6 +9,7 @@ scripted (:mod:`vehicles.commands.files`) and replayed.
 """
 
 from vehicles.commands.base import Command, CommandError, command_from_data, command_to_data
+from vehicles.commands.keyframes import SetControl, SetKeyframes, SetPresent
 from vehicles.commands.networks import AssignNetwork, EditNetwork, Fork, SetNetwork
 from vehicles.commands.objects import AddObject, Move, RemoveObject, SetBehaviour, SetColour
 from vehicles.commands.parts import Retime, SetEffector, SetSensor
@@ -29,8 +30,11 @@ __all__ = [
     "Session",
     "SetBehaviour",
     "SetColour",
+    "SetControl",
     "SetEffector",
+    "SetKeyframes",
     "SetNetwork",
+    "SetPresent",
     "SetSensor",
     "command_from_data",
     "command_to_data",

@@ -14,7 +14,7 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UITextEntryLine
 
-from vehicles.errors import InputError
+from vehicles.errors import InputError, Problem
 from vehicles.frontend.screens.base import Screen
 from vehicles.level import load_level
 from vehicles.resources import ASSETS_DIR
@@ -86,6 +86,30 @@ class App:
         screen.offer_autosave()
         return True
 
+    def open_replay(self, path: Path | str) -> None:
+        """Play a replay file back, or show what is wrong with it."""
+        from vehicles.frontend.screens.error import ErrorScreen
+        from vehicles.frontend.screens.replay import ReplayScreen
+        from vehicles.replay.format import load_replay
+        from vehicles.replay.playback import DivergenceError
+
+        try:
+            replay = load_replay(path)
+            screen = ReplayScreen(self, replay, str(path))
+        except InputError as exc:
+            self.switch(ErrorScreen(self, exc, "This replay cannot be played"))
+            return
+        except DivergenceError as exc:
+            error = InputError(str(path), [Problem(("commands",), str(exc))])
+            self.switch(ErrorScreen(self, error, "This replay cannot be played"))
+            return
+        self.switch(screen)
+
+    def show_replays(self) -> None:
+        from vehicles.frontend.screens.replays import ReplayListScreen
+
+        self.switch(ReplayListScreen(self))
+
     # -- the loop ------------------------------------------------------------------------
 
     def frame(self, seconds: float, events: list[pygame.event.Event]) -> None:
@@ -150,6 +174,7 @@ class App:
             seconds = clock.tick(FRAME_RATE) / 1000.0
             self.frame(seconds, events)
             pygame.display.flip()
+        self.screen.close()  # a screen keeps what it must (a play screen: its replays)
         pygame.quit()
         return 0
 
@@ -167,3 +192,10 @@ def play(path: str | None = None, sandbox: bool = False) -> int:
         opened = app.open_level(path)
     status = app.run()
     return status if opened else EXIT_BAD_INPUT
+
+
+def play_replay(path: str) -> int:
+    """Open the game on a replay."""
+    app = App()
+    app.open_replay(path)
+    return app.run()

@@ -84,6 +84,13 @@ class ControlPanel:
             )
             row.x += 8 * len(text) + 8
             self.toggles[key] = box
+        self.keyframes = self.present = None
+        if any(o.keyframes for o in screen.world.moving):  # paper 3: keyframe control
+            self.keyframes = row.button(
+                "Keyframes", 80, "Switch the world between behavioural and keyframe control"
+            )
+            self.present = row.entry(f"{screen.world.present_time:g}", 44)
+            self.present.set_tooltip("The present time, s: keyframed objects go where it says")
         self.tools: dict[str, object] = {}
         if screen.editable:
             self.tools["obstacle"] = row.button("+ Obstacle", 90, "Click in the world to place")
@@ -96,7 +103,8 @@ class ControlPanel:
             self.blueprint = dropdown(blueprints, blueprints[0], place, m, window)
             self.tools["vehicle"] = row.button("+ Vehicle", 80, "Click in the world to place")
             self.tools["delete"] = row.button("Delete", 60, "Delete the active object (Del)")
-            self.save_path = row.entry(screen.save_path, 170)
+            path_width = 170 if self.keyframes is None else 90  # room for keyframe control
+            self.save_path = row.entry(screen.save_path, path_width)
             self.tools["choose"] = row.button("...", 30, "Choose the level file (a file dialog)")
             self.tools["save"] = row.button("Save", 50, "Save the world as a level (Ctrl+S)")
             self.tools["open"] = row.button("Open", 50, "Open the level file named")
@@ -119,6 +127,11 @@ class ControlPanel:
         speed = clock.speed
         self.speed.set_text(f"{speed:g}x" if speed >= 1 else f"1/{round(1 / speed)}x")
         self.time.set_text(f"t = {world.time:.2f} s")
+        if self.keyframes is not None:
+            keyed = any(o.control == "keyframes" for o in world.moving)
+            text = "Behaviour" if keyed else "Keyframes"  # what pressing it switches to
+            if self.keyframes.text != text:
+                self.keyframes.set_text(text)
         for key, box in self.toggles.items():
             want = getattr(self.screen.view.options, key)
             if box.is_checked != want:
@@ -142,6 +155,8 @@ class ControlPanel:
                 self.help: s.toggle_help,
                 self.menu: s.back_to_menu,
             }
+            if self.keyframes is not None:
+                actions[self.keyframes] = s.toggle_keyframe_control
             actions.update({b: (lambda k=k: s.tool(k)) for k, b in self.tools.items()})
             action = actions.get(event.ui_element)
             if action is not None:
@@ -161,6 +176,9 @@ class ControlPanel:
                 return True
             if event.ui_element is self.pulses:
                 s.retime(pulses=event.text)
+                return True
+            if self.present is not None and event.ui_element is self.present:
+                s.set_present(event.text)
                 return True
         return False
 

@@ -31,6 +31,7 @@ def check_level(
     problems += _check_goal(level)
     problems += check_constraints(level, registry)
     problems += check_speed(level)
+    problems += _check_keyframes(level)
     return problems
 
 
@@ -198,6 +199,37 @@ def _check_bounds(level: LevelSpec) -> list[Problem]:
                     f" inside the world, x 0 to {width:g} and y 0 to {height:g}",
                 )
             )
+    return problems
+
+
+KEYFRAME_SLACK = 1.0  # world units a keyframed pose may reach past the walls (a recorded body
+# touching a wall overlaps it by the contact solver's slop)
+
+
+def _check_keyframes(level: LevelSpec) -> list[Problem]:
+    """Keyframed poses must keep the object inside the world (a kinematic body is not stopped
+    by the walls), give or take :data:`KEYFRAME_SLACK`."""
+    problems = []
+    width, height = level.world.size
+    for table, i, obj in _placed(level):
+        frames = getattr(obj, "keyframes", None) or ()
+        shape = getattr(obj, "shape", None)
+        if shape is None and frames:
+            blueprint = level.blueprints.get(getattr(obj, "blueprint", ""))
+            shape = blueprint.shape if blueprint is not None else None
+        if shape is None:
+            continue  # no keyframes, or a missing blueprint (reported by the name checks)
+        for k, frame in enumerate(frames):
+            x0, y0, x1, y1 = shape_extent(shape, frame.position, frame.heading)
+            slack = KEYFRAME_SLACK
+            if x0 < -slack or y0 < -slack or x1 > width + slack or y1 > height + slack:
+                problems.append(
+                    Problem(
+                        (table, i, "keyframes", k, "position"),
+                        f"the object would span x {x0:g} to {x1:g}, y {y0:g} to {y1:g}; keyframes"
+                        f" must keep it inside the world, x 0 to {width:g} and y 0 to {height:g}",
+                    )
+                )
     return problems
 
 

@@ -11,6 +11,7 @@ ports, the world's bounds, the no-tunnelling bound) live in :mod:`vehicles.level
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
@@ -262,7 +263,63 @@ class MovingSpec(BodySpec):
     network: Network = Network()
 
 
-class PropSpec(MovingSpec, Placed):
+ControlMode = Literal["behaviour", "free", "keyframes"]
+MAX_KEYFRAMES = 100_000  # keyframes of one object, at most
+
+
+class KeyframeSpec(Spec):
+    """Where an object is at one moment of the present time (paper 3): a world-frame centre
+    and a heading, degrees, at ``time`` seconds of simulated time."""
+
+    time: NonNegativeNumber
+    position: Vec2
+    heading: Degrees = 0.0
+
+
+class Controlled(Spec):
+    """How a moving object is driven (paper 3: "running under behavioral or keyframe
+    control").
+
+    ``control`` is ``behaviour`` (its network drives its effectors), ``free`` (a free body: its
+    sensors read, its effectors push nothing) or ``keyframes`` (it follows its ``keyframes``,
+    interpolated, as a kinematic body that still collides and is seen by sensors). Without
+    ``control``, ``behaviour = false`` means ``free``. Keyframe times must increase.
+    """
+
+    behaviour: bool = True
+    control: ControlMode | None = None
+    keyframes: Annotated[tuple[KeyframeSpec, ...], Field(max_length=MAX_KEYFRAMES)] | None = None
+
+    @field_validator("keyframes")
+    @classmethod
+    def _times_increase(
+        cls, keyframes: tuple[KeyframeSpec, ...] | None
+    ) -> tuple[KeyframeSpec, ...] | None:
+        frames = keyframes or ()
+        for before, after in pairwise(frames):
+            if after.time <= before.time:
+                raise ValueError(
+                    f"keyframe times must increase ({after.time:g} s after {before.time:g} s)"
+                )
+        return keyframes
+
+    @model_validator(mode="after")
+    def _mode_fits(self) -> Controlled:
+        if self.control == "keyframes" and not self.keyframes:
+            raise ValueError("control = 'keyframes' needs keyframes")
+        if self.control not in (None, "free") and not self.behaviour:
+            raise ValueError(f"behaviour = false contradicts control = {self.control!r}")
+        return self
+
+    @property
+    def control_mode(self) -> ControlMode:
+        """The mode it starts in."""
+        if self.control is not None:
+            return self.control
+        return "behaviour" if self.behaviour else "free"
+
+
+class PropSpec(Controlled, MovingSpec, Placed):
     """A dynamic object without sensors; it may carry effectors and a network driving them.
 
     ``behaviour = false`` starts it off behavioural control (paper 3): a free body that its
@@ -270,7 +327,6 @@ class PropSpec(MovingSpec, Placed):
     """
 
     colour: Colour = "#b0b0ff"
-    behaviour: bool = True
 
 
 class BlueprintSpec(MovingSpec):
@@ -280,7 +336,7 @@ class BlueprintSpec(MovingSpec):
     sensors: Annotated[tuple[SensorSpec, ...], Field(max_length=MAX_SENSORS)] = ()
 
 
-class VehicleSpec(Placed):
+class VehicleSpec(Controlled, Placed):
     """One vehicle from a blueprint.
 
     Which network it runs is named: its blueprint's (the default), or ``fork``, a key of the
@@ -294,7 +350,6 @@ class VehicleSpec(Placed):
     colour: Colour | None = None
     network: Network | None = None
     fork: Name | None = None
-    behaviour: bool = True
 
 
 class ForkSpec(Spec):

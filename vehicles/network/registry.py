@@ -72,6 +72,11 @@ class NodeType:
     one_to_one: ClassVar[bool] = False
     uses_directions: ClassVar[bool] = False
 
+    def __deepcopy__(self, memo: dict[int, Any]) -> NodeType:
+        """A singleton stays one: a copied world's nodes keep the very type the registry holds
+        (networks compiled after the copy compare node types by identity)."""
+        return self
+
     def inputs(self, params: Any) -> tuple[str, ...]:
         return ("in",)
 

@@ -1,6 +1,7 @@
 """The command line: the game (``python main.py``, ``play LEVEL``, ``sandbox``), and headless
 ``run LEVEL [--solution FILE]``, ``check LEVEL...``, ``campaign`` and ``sweep LEVEL``
-(:mod:`vehicles.study.command`).
+(:mod:`vehicles.study.command`); replays (``replay FILE``, ``export FILE OUT``) are in
+:mod:`vehicles.run.replay_cli`.
 
 Exit status: 0 goal met (or no goal, or every file valid, or every campaign level's reference
 solution meets its goal), 1 goal not met, 2 bad input (a solution breaking a rule of the level
@@ -17,13 +18,14 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import NoReturn
 
 from vehicles.atomic import check_writable
 from vehicles.errors import InputError, Problem, printable
 from vehicles.level.io import load_level
 from vehicles.resources import shipped_files
+from vehicles.run.replay_cli import add_replay_commands, run_export, run_keyframes, run_replay
 from vehicles.study.command import add_sweep_arguments
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
@@ -59,6 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="apply the commands of a command file at their steps (see vehicles.commands.files)",
     )
+    run.add_argument(
+        "--record", metavar="OUT", help="write a replay of the run (see vehicles.replay.format)"
+    )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.add_argument(
         "--solution",
@@ -80,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands.add_parser("sandbox", help="open an empty world to build in")
     sweep = commands.add_parser("sweep", help="run a level over varied parameters and seeds")
     add_sweep_arguments(sweep, _positive_int, _non_negative_int)
+    add_replay_commands(commands, _positive_int)
     return parser
 
 
@@ -116,6 +122,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             from vehicles.study.command import sweep
 
             return sweep(args)
+        if args.command == "replay":
+            return run_replay(args)
+        if args.command == "export":
+            return run_export(args)
+        if args.command == "keyframes":
+            return run_keyframes(args)
         missing = no_display(os.environ, sys.platform)
         if missing:
             print(f"{parser.prog}: {missing}", file=sys.stderr)
@@ -152,6 +164,8 @@ def no_display(environ: Mapping[str, str], platform: str) -> str:
 def _run(args: argparse.Namespace) -> int:
     from vehicles.commands import Session
     from vehicles.commands.files import Script, load_commands
+    from vehicles.replay.format import save_replay
+    from vehicles.replay.recorder import Recorder
     from vehicles.run.runner import run, stderr_if_tty, steps_for
     from vehicles.run.trace import TraceRecorder
 
@@ -173,15 +187,23 @@ def _run(args: argparse.Namespace) -> int:
     recorder = (
         TraceRecorder(world, args.level, args.trace_every) if args.trace is not None else None
     )
+    replay = Recorder(world, source=args.level) if args.record else None
+    hooks = [r.after_step for r in (recorder, replay) if r is not None]
     steps = steps_for(world, args.steps)
     progress = None if args.quiet else stderr_if_tty()
     outcome = run(
         world,
         steps,
-        recorder.after_step if recorder else None,
+        _each(hooks) if hooks else None,
         progress,
         (lambda: script.apply_due(session)) if script else None,
     )
+    if replay is not None:
+        _write(
+            args.record,
+            "replay",
+            lambda: save_replay(replay.replay(outcome.as_dict()), args.record),
+        )
     if recorder is not None:
         recorder.finish(outcome.as_dict())
         try:
@@ -201,6 +223,22 @@ def _run(args: argparse.Namespace) -> int:
     if outcome.goal in ("met", "none"):
         return EXIT_OK
     return EXIT_NOT_MET
+
+
+def _each(hooks: list[Callable[[], None]]) -> Callable[[], None]:
+    def call() -> None:
+        for hook in hooks:
+            hook()
+
+    return call
+
+
+def _write(path: str, what: str, write: Callable[[], None]) -> None:
+    """Write an output file; one that cannot be written is bad input (exit 2)."""
+    try:
+        write()
+    except OSError as exc:
+        raise InputError(path, [Problem((), f"cannot write the {what}: {exc.strerror}")]) from None
 
 
 def _check(paths: Sequence[str]) -> int:

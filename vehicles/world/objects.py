@@ -19,7 +19,9 @@ from typing import Literal
 import pymunk
 
 from vehicles.level.schema import (
+    ControlMode,
     EffectorSpec,
+    KeyframeSpec,
     LevelSpec,
     MovingSpec,
     ObstacleSpec,
@@ -55,8 +57,10 @@ class WorldObject:
         network: the network it was built with.
         network_key: the name of the network it runs: its blueprint's, a fork's, or for a prop
             ``prop:NAME``; vehicles with the same key share one network.
-        behaviour: under behavioural control (paper 3): its network drives its effectors.
-            Off, it is a free body: its sensors still read, its effectors push nothing.
+        control: how it is driven (paper 3): ``behaviour`` (its network drives its
+            effectors), ``free`` (a free body: its sensors still read, its effectors push
+            nothing) or ``keyframes`` (a kinematic body following ``keyframes``).
+        keyframes: poses at times of the present time (:mod:`vehicles.world.keyframes`).
     """
 
     name: str
@@ -79,9 +83,19 @@ class WorldObject:
     sensor_start: int = 0
     effector_start: int = 0
     network_key: str = ""
-    behaviour: bool = True
     body_id: int = 0  # pymunk's Body.id of a moving object, kept (reading it is slow)
     own_restitution: float | None = None  # set when the object overrides the world's response
+    control: ControlMode = "behaviour"
+    keyframes: tuple[KeyframeSpec, ...] = ()
+
+    @property
+    def behaviour(self) -> bool:
+        """Under behavioural control: its network drives its effectors."""
+        return self.control == "behaviour"
+
+    @behaviour.setter
+    def behaviour(self, on: bool) -> None:
+        self.control = "behaviour" if on else "free"
 
 
 def world_restitution(world: WorldSpec) -> float:
@@ -200,7 +214,8 @@ def build_region(region: RegionSpec, space: pymunk.Space) -> WorldObject:
 
 def build_prop(world: WorldSpec, prop: PropSpec, space: pymunk.Space) -> WorldObject:
     obj = _build_mover(world, prop, prop, "prop", space)
-    obj.network, obj.network_key, obj.behaviour = prop.network, prop_key(prop.name), prop.behaviour
+    obj.network, obj.network_key = prop.network, prop_key(prop.name)
+    _set_control(obj, prop)
     return obj
 
 
@@ -214,8 +229,30 @@ def build_vehicle(
     obj.blueprint = vehicle.blueprint
     obj.sensors = tuple(blueprint.sensors)
     obj.network, obj.network_key = network, vehicle_key(vehicle)
-    obj.behaviour = vehicle.behaviour
+    _set_control(obj, vehicle)
     return obj
+
+
+def _set_control(obj: WorldObject, spec: PropSpec | VehicleSpec) -> None:
+    obj.control, obj.keyframes = spec.control_mode, tuple(spec.keyframes or ())
+    set_body_control(obj)
+
+
+def set_body_control(obj: WorldObject) -> None:
+    """Make the object's pymunk body kinematic under keyframe control, else dynamic (with its
+    mass and moment, at rest)."""
+    body = obj.pm_body
+    if body is None:
+        return
+    kinematic = obj.control == "keyframes"
+    if kinematic == (body.body_type == pymunk.Body.KINEMATIC):
+        return
+    if kinematic:
+        body.body_type = pymunk.Body.KINEMATIC
+    else:
+        body.body_type = pymunk.Body.DYNAMIC
+        body.mass, body.moment = obj.mass, obj.moment
+    body.velocity, body.angular_velocity = (0.0, 0.0), 0.0
 
 
 def level_networks(level: LevelSpec) -> dict[str, Network]:

@@ -43,7 +43,15 @@ from vehicles.level.edit import (
     with_object,
     without_object,
 )
-from vehicles.level.schema import EffectorSpec, LevelSpec, SensorSpec, VehicleSpec, WorldSpec
+from vehicles.level.schema import (
+    ControlMode,
+    EffectorSpec,
+    KeyframeSpec,
+    LevelSpec,
+    SensorSpec,
+    VehicleSpec,
+    WorldSpec,
+)
 from vehicles.network.evaluator import Controller, Evaluator
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
@@ -56,6 +64,7 @@ from vehicles.world.collisions import CollisionLog, ContactResponse
 from vehicles.world.dynamics import Dynamics
 from vehicles.world.effectors import EffectorBank
 from vehicles.world.goal import GoalMonitor, GoalStatus
+from vehicles.world.keyframes import drive, pose_at
 from vehicles.world.objects import (
     PROP_KEY_PREFIX,
     WALL_NAMES,
@@ -66,6 +75,7 @@ from vehicles.world.objects import (
     build_region,
     build_vehicle,
     level_networks,
+    set_body_control,
     world_restitution,
 )
 from vehicles.world.readout import PartsReadout, WorldReadout
@@ -144,9 +154,13 @@ class World:
         self.journal: list[tuple[int, dict]] = []
         self.step_count = 0
         self._time_offset = 0.0  # seconds, carried over when the time step changes
+        #: Present time minus simulated time, seconds (set by the player, paper 3).
+        self.present_offset = 0.0
         #: Set to a dict to have each step add its seconds per phase (sense, think, act, move).
         self.profile: dict[str, float] | None = None
         self._build()
+        if self.keyframed:
+            self.set_present(0.0)  # keyframed objects start on their keyframes
 
     def _build(self) -> None:
         """Every array over the objects, from ``objects`` and the bodies in the space."""
@@ -321,6 +335,7 @@ class World:
             push, turn, bodies.angle, bodies.velocity, bodies.angular_velocity
         )
         bodies.set_velocities(velocity, spin)
+        self._drive_keyframed()  # keyframed bodies: the velocity that lands on the keyframe
         clock.lap("act")
         self.collisions.begin_step(self.step_count + 1)
         self.space.step(self.spec.time_step)
@@ -342,6 +357,26 @@ class World:
             if obj is not None and obj.body_index >= 0:
                 touching[obj.body_index] = True
         return touching
+
+    @property
+    def present_time(self) -> float:
+        """The time keyframes are read at (paper 3's present time), seconds."""
+        return self.time + self.present_offset
+
+    @property
+    def keyframed(self) -> list[WorldObject]:
+        """The moving objects under keyframe control."""
+        return [o for o in self.moving if o.control == "keyframes"]
+
+    def _drive_keyframed(self) -> None:
+        """Set each keyframed body's velocity so this step ends on its keyframed pose."""
+        dt = self.spec.time_step
+        then = self.present_time + dt
+        for obj in self.keyframed:
+            body = obj.pm_body
+            assert body is not None
+            velocity, spin = drive(body.position, body.angle, pose_at(obj.keyframes, then), dt)
+            body.velocity, body.angular_velocity = velocity, spin
 
     def _observe(self) -> None:
         self.bodies.read()
@@ -389,13 +424,46 @@ class World:
     def set_behaviour(self, name: str, on: bool) -> None:
         """Put a moving object under behavioural control (its network drives its effectors) or
         take it off (a free body; its sensors still read). From the next step on."""
+        self.set_control(name, "behaviour" if on else "free")
+
+    def set_control(self, name: str, mode: ControlMode) -> None:
+        """Drive a moving object by its network (``behaviour``), not at all (``free``) or by
+        its keyframes (``keyframes``: a kinematic body, which must have keyframes). From the
+        next step on; a body leaving keyframe control starts at rest."""
         obj = self.by_name[name]
-        obj.behaviour = on
+        obj.control = mode
+        set_body_control(obj)
         if obj.controller >= 0:
+            on = mode == "behaviour"
             self.effectors.enabled[obj.effector_start : obj.effector_start + len(obj.effectors)] = (
                 on
             )
-        self.level = with_changed_object(self.level, name, behaviour=on)
+        self.level = with_changed_object(
+            self.level,
+            name,
+            behaviour=mode != "free",
+            control="keyframes" if mode == "keyframes" else None,
+        )
+        self._observe()
+
+    def set_keyframes(self, name: str, keyframes: tuple[KeyframeSpec, ...]) -> None:
+        """Give a moving object keyframes (its poses at present times), in increasing time."""
+        obj = self.by_name[name]
+        obj.keyframes = tuple(keyframes)
+        self.level = with_changed_object(self.level, name, keyframes=obj.keyframes or None)
+
+    def set_present(self, time: float) -> None:
+        """Set the present time (seconds) keyframes are read at; keyframed objects jump to
+        their poses then, at rest."""
+        self.present_offset = time - self.time
+        for obj in self.keyframed:
+            body = obj.pm_body
+            assert body is not None
+            x, y, heading = pose_at(obj.keyframes, time)
+            body.position, body.angle = (x, y), math.radians(heading)
+            body.velocity, body.angular_velocity = (0.0, 0.0), 0.0
+            self.space.reindex_shapes_for_body(body)
+        self._observe()
 
     def network_key_of(self, name: str) -> str:
         """The name of the network a vehicle or prop runs (its blueprint's, a fork's)."""
@@ -666,8 +734,14 @@ class World:
 
     def copy(self) -> World:
         """An independent copy of the whole world (space, signals, node states, generator): the
-        copy and the original, given the same commands, run the same from here on."""
-        return copy.deepcopy(self)
+        copy and the original, given the same commands, run the same from here on, when no
+        two solid shapes touch (a copy made during a contact differs in the last digits of
+        the contact solver's result; see vehicles.replay.playback)."""
+        twin = copy.deepcopy(self)
+        for obj in twin.moving:  # a copied pymunk body has an id of its own
+            if obj.pm_body is not None:
+                obj.body_id = obj.pm_body.id
+        return twin
 
     def state_hash(self) -> str:
         """SHA-256 of the whole state: bodies, colours, network signals and states, generator."""
@@ -683,6 +757,8 @@ class World:
                     digest.update(state.tobytes())
         digest.update(repr(self.rng.bit_generator.state).encode())
         digest.update(str(self.step_count).encode())
+        if self.present_offset:  # the present time, once the player has set it
+            digest.update(repr(self.present_offset).encode())
         return digest.hexdigest()
 
     # -- building ------------------------------------------------------------------------

@@ -15,9 +15,12 @@ MARGIN = 40  # pixels
 
 
 class ErrorScreen(Screen):
-    def __init__(self, app, error: InputError) -> None:
+    def __init__(
+        self, app, error: InputError, heading: str = "This level cannot be opened"
+    ) -> None:
         super().__init__(app)
         self.error = error
+        self.heading = heading
         self.widgets: list = []
 
     def layout(self, size: tuple[int, int]) -> None:
@@ -27,7 +30,7 @@ class ErrorScreen(Screen):
         self.widgets = [
             UILabel(
                 pygame.Rect(MARGIN, MARGIN, w - 2 * MARGIN, 40),
-                f"This level cannot be opened: {self.error.source}",
+                f"{self.heading}: {self.error.source}",
                 m,
             ),
             UITextBox(

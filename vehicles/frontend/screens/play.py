@@ -4,11 +4,13 @@ Input becomes commands (:mod:`vehicles.commands`) before it reaches the world: e
 done through the screen's :class:`~vehicles.commands.Session`, which applies it to the running
 world, keeps it in the one edit history (Ctrl+Z, Ctrl+Shift+Z) and journals it for replays.
 Reset starts the run again with the player's edits; Restore level goes back to the level as
-shipped, after a confirmation.
+shipped, after a confirmation. Every run is recorded (:mod:`vehicles.replay.store`) and kept
+as a replay when the level ends, on F5 and on leaving the screen.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 from pathlib import Path
 
@@ -28,7 +30,9 @@ from vehicles.commands import (
     Session,
     SetBehaviour,
     SetColour,
+    SetControl,
     SetEffector,
+    SetPresent,
     SetSensor,
 )
 from vehicles.errors import InputError
@@ -42,6 +46,7 @@ from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import chosen_option, file_dialog, parse_number
 from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import LevelSpec
+from vehicles.replay.store import Recordings
 from vehicles.world import World
 
 PAN_PIXELS = 40  # per arrow key press
@@ -75,16 +80,27 @@ class PlayScreen(Screen):
         app: the application.
         level: the validated level.
         source: where it came from (for saving next to it).
+        session: a session to go on with (a replay taken over), instead of a new one.
+        earlier: the state hashes its run had before (a replay taken over).
     """
 
-    def __init__(self, app, level: LevelSpec, source: str = "") -> None:
+    def __init__(
+        self,
+        app,
+        level: LevelSpec,
+        source: str = "",
+        session: Session | None = None,
+        earlier: dict[int, str] | None = None,
+    ) -> None:
         super().__init__(app)
         self.start_level = level
         self.source = source
         self.editable = level.editable
         self.save_path = str(data_folder(LEVELS_FOLDER) / DEFAULT_SAVE)
         self.file_dialog = None
-        self.session = Session(level)
+        self.session = session or Session(level)
+        self.recordings = Recordings(source)
+        self.recordings.recorder(self.world, earlier)
         self.camera = Camera()
         self.view = WorldView(self.world, self.camera)
         self._revision = (id(self.world), self.world.revision)
@@ -135,6 +151,10 @@ class PlayScreen(Screen):
         self.inspector.show(self.view.selected)
 
     def close(self) -> None:
+        # Leaving (or quitting) keeps every run's replay; if that fails there is no one left
+        # to tell, the window is going.
+        with contextlib.suppress(OSError):
+            self.recordings.keep_all()
         if hasattr(self, "control"):
             self.control.kill()
             self.inspector.kill()
@@ -202,15 +222,40 @@ class PlayScreen(Screen):
         for _ in range(self.clock.advance(seconds)):
             self.view.before_step()
             self.world.step()
+            self.recordings.recorder(self.world).after_step()
             self.view.after_step()
+        self._keep_at_end()
         self.control.refresh()
         self.control.message.update(seconds)
         self.inspector.update(seconds)
         if self.editor is not None:
             self.editor.update(seconds)
 
+    def keep_replay(self) -> None:
+        """Keep the run's replay now (F5) and say where."""
+        try:
+            path = self.recordings.keep(self.world)
+        except OSError as exc:
+            self.control.say(f"Could not keep the replay: {exc.strerror}", refused=True)
+            return
+        if path is None:
+            self.control.say("Nothing to keep yet: run the world first", refused=True)
+        else:
+            self.control.say(f"Replay kept in {path}")
+
+    def _keep_at_end(self) -> None:
+        """When the level ends (its goal met or failed), keep the run's replay once."""
+        try:
+            path = self.recordings.keep_at_end(self.world)
+        except OSError as exc:
+            self.control.say(f"Could not keep the replay: {exc.strerror}", refused=True)
+            return
+        if path is not None:
+            self.control.say(f"Level over ({self.world.goal_status.state}); replay kept in {path}")
+
     def _follow_world(self) -> None:
         """After Reset, undo or an added or removed object, draw the world as it is now."""
+        self.recordings.recorder(self.world)  # a new run is recorded from its first state
         now = (id(self.world), self.world.revision)
         if now == self._revision:
             return
@@ -336,6 +381,8 @@ class PlayScreen(Screen):
             dx = {pygame.K_LEFT: PAN_PIXELS, pygame.K_RIGHT: -PAN_PIXELS}.get(key, 0)
             dy = {pygame.K_UP: PAN_PIXELS, pygame.K_DOWN: -PAN_PIXELS}.get(key, 0)
             self.camera.pan_pixels(dx, dy)
+        elif key == pygame.K_F5:
+            self.keep_replay()
         elif key == pygame.K_F1 or event.unicode == "?":
             self.toggle_help()
         elif key == pygame.K_n:
@@ -406,6 +453,7 @@ class PlayScreen(Screen):
         whether it was applied (and then the work is autosaved). ``merge``: one history entry
         with the last one (the moves of one drag)."""
         panel = panel or self.control
+        self.recordings.recorder(self.world)
         try:
             self.session.do(command, merge=merge)
         except CommandError as exc:
@@ -520,6 +568,24 @@ class PlayScreen(Screen):
             state = "under behavioural control" if on else "a free body: its network is off"
             self.inspector.say(f"{name} is {state}")
 
+    def toggle_keyframe_control(self) -> None:
+        """The control panel's switch: every object with keyframes follows them, or goes back
+        under behavioural control (paper 3)."""
+        keyed = any(o.control == "keyframes" for o in self.world.moving)
+        mode = "behaviour" if keyed else "keyframes"
+        if self.do(SetControl(mode)):
+            self.control.say(f"The world is under {'behavioural' if keyed else 'keyframe'} control")
+
+    def set_present(self, text: str) -> None:
+        """Set the present time the keyframes are read at, seconds."""
+        try:
+            command = SetPresent(parse_number(text, low=0.0))
+        except ValueError as exc:
+            self.control.say(f"Refused: {exc}", refused=True)
+            return
+        if self.do(command):
+            self.control.say(f"Present time {command.time:g} s")
+
     def part_spec(self, name: str | None, part: str):
         """The sensor or effector spec a ``sensor:NAME`` / ``effector:NAME`` entry names."""
         if name is None or ":" not in part:
@@ -560,7 +626,11 @@ class PlayScreen(Screen):
         if obj.blueprint:
             lines.append(f"blueprint: {obj.blueprint}, network: {obj.network_key}")
         if obj.body_index >= 0:
-            control = "behavioural" if obj.behaviour else "off (a free body)"
+            control = {
+                "behaviour": "behavioural",
+                "free": "off (a free body)",
+                "keyframes": f"keyframes ({len(obj.keyframes)})",
+            }[obj.control]
             lines.append(f"mass: {obj.mass:g}; control: {control}")
         lines.append(f"position: {x:.1f}, {y:.1f}")
         lines.append(f"heading: {heading:.1f} deg")

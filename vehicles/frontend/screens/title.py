@@ -63,8 +63,22 @@ class TitleScreen(Screen):
             m,
             tool_tip_text="An empty world to build in",
         )
+        self.replays = UIButton(
+            pygame.Rect(MARGIN + 340, y, 160, 40),
+            "Replays",
+            m,
+            tool_tip_text="Watch the runs you played (every run is recorded)",
+        )
         self.quit = UIButton(pygame.Rect(w - MARGIN - 120, y, 120, 40), "Quit", m)
-        self.widgets = [self.heading, self.subtitle, self.list, self.play, self.sandbox, self.quit]
+        self.widgets = [
+            self.heading,
+            self.subtitle,
+            self.list,
+            self.play,
+            self.sandbox,
+            self.replays,
+            self.quit,
+        ]
 
     def chosen(self):
         title = self.list.get_single_selection()
@@ -76,6 +90,8 @@ class TitleScreen(Screen):
                 self.app.open_level(self.chosen())
             elif event.ui_element is self.sandbox:
                 self.app.open_level(SANDBOX_LEVEL, sandbox=True)
+            elif event.ui_element is self.replays:
+                self.app.show_replays()
             elif event.ui_element is self.quit:
                 self.app.running = False
         elif event.type == pygame_gui.UI_SELECTION_LIST_DOUBLE_CLICKED_SELECTION:

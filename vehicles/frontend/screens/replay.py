@@ -1,0 +1,388 @@
+"""Watching a replay: run/stop, speed, single step and a scrub bar with the player's edits
+marked; the active object's live values; the network editor read-only; Take over.
+
+The screen holds a :class:`~vehicles.replay.playback.Playback` (the model: re-simulation and
+seeking) and draws its world with the play screen's view. While it plays, the playback builds
+its index of world copies a few milliseconds a frame; the scrub bar shows how far it reaches,
+and a seek goes no further than that (it would have to simulate everything in between).
+"Take over" turns the replay into a normal run from the step shown: a play screen whose
+recording starts with the replay's commands up to there.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pygame
+import pygame_gui
+from pygame_gui.elements import UIPanel
+
+from vehicles.commands import CommandError
+from vehicles.frontend.camera import Camera
+from vehicles.frontend.clock import SimulationClock
+from vehicles.frontend.editor.overlay import NetworkEditor
+from vehicles.frontend.screens.base import Screen
+from vehicles.frontend.screens.help import help_window
+from vehicles.frontend.view import WorldView
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row
+from vehicles.replay.format import Replay
+from vehicles.replay.playback import DivergenceError, Playback
+
+SCRUB_HEIGHT = 18  # pixels
+PANEL_HEIGHT = ROW_HEIGHT + 2 * GAP  # pixels: the row of controls
+BAR_HEIGHT = PANEL_HEIGHT + SCRUB_HEIGHT + 2 * GAP  # pixels: the controls and the scrub bar
+PANEL_WIDTH = 300  # pixels: the active object's values
+INDEX_SECONDS = 0.008  # real seconds a frame spent indexing ahead
+INFO_LINE = 18  # pixels
+INFO_COLOUR = (224, 226, 234)
+SCRUB_BACK = (40, 44, 58)
+SCRUB_INDEXED = (70, 76, 100)
+SCRUB_DONE = (120, 170, 255)
+MARKER = (255, 190, 60)
+READ_ONLY = "a replay is read-only: press Take over to change it from here"
+KEY_ACTIONS = {
+    pygame.K_SPACE: "toggle_run",
+    pygame.K_PERIOD: "single_step",
+    pygame.K_HOME: "fit",
+    pygame.K_n: "toggle_editor",
+    pygame.K_F1: "toggle_help",
+    pygame.K_ESCAPE: "back",
+    pygame.K_PLUS: "faster",
+    pygame.K_EQUALS: "faster",
+    pygame.K_KP_PLUS: "faster",
+    pygame.K_MINUS: "slower",
+    pygame.K_KP_MINUS: "slower",
+}
+
+
+class ReadOnlySession:
+    """What the network editor sees of a replay: the world at the step shown, and a refusal
+    for every change."""
+
+    def __init__(self, playback: Playback) -> None:
+        self.playback = playback
+
+    @property
+    def world(self):
+        return self.playback.world
+
+    def do(self, command, merge: bool = False) -> None:
+        raise CommandError(READ_ONLY)
+
+    def undo(self) -> str | None:
+        raise CommandError(READ_ONLY)
+
+    def redo(self) -> str | None:
+        raise CommandError(READ_ONLY)
+
+
+class ReplayScreen(Screen):
+    """One replay, played back.
+
+    Args:
+        app: the application.
+        replay: the recorded run.
+        source: the replay file.
+    """
+
+    def __init__(self, app, replay: Replay, source: str = "") -> None:
+        super().__init__(app)
+        self.replay = replay
+        self.source = source
+        self.playback = Playback(replay)
+        self.camera = Camera()
+        self.view = WorldView(self.world, self.camera)
+        self._shown = (id(self.world), self.world.revision)
+        self.clock = SimulationClock(replay.level.world.time_step)
+        self.editor: NetworkEditor | None = None
+        self.help = None
+        self.scrubbing = False
+        self.seek_to: int | None = None
+        self.message = ""
+        self._size = (0, 0)
+        self._fitted = False
+        self._font: pygame.font.Font | None = None
+        self.widgets: list = []
+
+    @property
+    def world(self):
+        return self.playback.world
+
+    # -- layout --------------------------------------------------------------------------
+
+    def layout(self, size: tuple[int, int]) -> None:
+        self.close_widgets()
+        w, h = size
+        self._size = size
+        self.camera.viewport = (0, 0, max(w - PANEL_WIDTH, 100), max(h - BAR_HEIGHT, 100))
+        if not self._fitted:
+            self.camera.fit(self.world.spec.size)
+            self._fitted = True
+        m = self.app.manager
+        self.panel = UIPanel(pygame.Rect(0, h - PANEL_HEIGHT, w, PANEL_HEIGHT), manager=m)
+        row = Row(m, self.panel, GAP, GAP)
+        self.run = row.button("Run", 70, "Play or stop the replay (Space)")
+        self.step = row.button("Step", 60, "One motion step (.)")
+        self.slower_button = row.button("-", 30, "Slower (-)")
+        self.speed = row.label("1x", 46)
+        self.faster_button = row.button("+", 30, "Faster (+)")
+        self.time = row.label("", 240)
+        self.take = row.button("Take over", 100, "Play on from here as a normal run")
+        self.network = row.button("Network", 80, "The active vehicle's network, read-only (N)")
+        self.help_button = row.button("?", 30, "Keyboard shortcuts (F1)")
+        self.back_button = row.button("Back", 60, "Back to the title screen (Esc)")
+        self.label = row.label("", max(w - row.x - GAP, 40), object_id="#message")
+        self.label.set_text(self.message)
+        self.widgets = [self.panel]
+        self._build_editor()
+
+    def scrub_rect(self) -> pygame.Rect:
+        w, h = self._size
+        return pygame.Rect(GAP, h - BAR_HEIGHT + GAP, w - 2 * GAP, SCRUB_HEIGHT)
+
+    def close_widgets(self) -> None:
+        for widget in self.widgets:
+            widget.kill()
+        self.widgets = []
+
+    def close(self) -> None:
+        self.close_widgets()
+        self.close_editor()
+        if self.help is not None:
+            self.help.kill()
+
+    # -- the loop ------------------------------------------------------------------------
+
+    def update(self, seconds: float) -> None:
+        if self.seek_to is not None:
+            self._seek(self.seek_to)
+            self.seek_to = None
+        for _ in range(self.clock.advance(seconds)):
+            if self.playback.at_end:
+                self.clock.paused = True
+                self.say("The end of the replay: Take over to play on")
+                break
+            self.view.before_step()
+            self._advance()
+            self._follow_world()  # a recorded command may have added or removed an object
+            self.view.after_step()
+        self._follow_world()
+        self.playback.build_index(INDEX_SECONDS)
+        self.run.set_text("Run" if self.clock.paused else "Stop")
+        speed = self.clock.speed
+        self.speed.set_text(f"{speed:g}x" if speed >= 1 else f"1/{round(1 / speed)}x")
+        end = self.replay.end_step * self.replay.level.world.time_step
+        self.time.set_text(
+            f"t = {self.world.time:.2f} / {end:.2f} s, step {self.playback.step}"
+            f" / {self.playback.end}"
+        )
+
+    def idle(self) -> bool:
+        """Stopped, not scrubbing and the index built: the window may wait for input."""
+        busy = self.scrubbing or self.seek_to is not None or self.clock.step_requested
+        return self.clock.paused and not busy and self.playback.indexed
+
+    def _advance(self) -> None:
+        try:
+            self.playback.advance()
+        except DivergenceError as exc:
+            self.clock.paused = True
+            self.say(f"The replay cannot go on: {exc}")
+
+    def _seek(self, step: int) -> None:
+        step = min(step, max(self.playback.reach, self.playback.step))
+        try:
+            self.playback.seek(step)
+        except DivergenceError as exc:
+            self.say(f"The replay cannot go on: {exc}")
+        self._follow_world(force=True)
+
+    def _follow_world(self, force: bool = False) -> None:
+        """After a seek or an added or removed object, draw the world as it is now."""
+        now = (id(self.world), self.world.revision)
+        if now == self._shown and not force:
+            return
+        self._shown = now
+        options, selected = self.view.options, self.view.selected
+        self.view = WorldView(self.world, self.camera)
+        self.view.options = options
+        self.view.selected = selected if selected in self.world.by_name else None
+        self.clock.time_step = self.world.spec.time_step
+        if self.editor is not None and self.editor.vehicle not in self.world.by_name:
+            self.close_editor()
+
+    def draw(self, surface: pygame.Surface) -> None:
+        surface.fill((18, 20, 28))
+        self.view.draw(surface, self.clock.fraction)
+        if self.editor is not None:
+            self.editor.draw(surface)
+        self._draw_scrub(surface)
+        self._draw_info(surface)
+
+    def _draw_scrub(self, surface: pygame.Surface) -> None:
+        bar = self.scrub_rect()
+        end = max(self.playback.end, 1)
+        w, h = self._size
+        surface.fill((18, 20, 28), pygame.Rect(0, h - BAR_HEIGHT, w, BAR_HEIGHT - PANEL_HEIGHT))
+        pygame.draw.rect(surface, SCRUB_BACK, bar)
+        indexed = bar.copy()
+        indexed.width = round(bar.width * min(self.playback.reach / end, 1.0))
+        pygame.draw.rect(surface, SCRUB_INDEXED, indexed)
+        done = bar.copy()
+        done.width = round(bar.width * self.playback.step / end)
+        pygame.draw.rect(surface, SCRUB_DONE, done)
+        for step in self.replay.marker_steps:
+            x = bar.x + round(bar.width * step / end)
+            pygame.draw.line(surface, MARKER, (x, bar.y - 3), (x, bar.bottom + 2), 2)
+
+    def _draw_info(self, surface: pygame.Surface) -> None:
+        if self._font is None:
+            self._font = pygame.font.Font(None, 20)
+        w, h = self._size
+        x = w - PANEL_WIDTH + GAP
+        lines = [f"Replay: {Path(self.source).name}", f"level: {self.replay.level.name}", ""]
+        name = self.view.selected
+        if name is None:
+            lines.append("Click an object to see its values")
+        else:
+            from vehicles.frontend.screens.play import PlayScreen
+
+            lines += [name, *PlayScreen.describe(self, name)]  # type: ignore[arg-type]
+        area = pygame.Rect(w - PANEL_WIDTH, 0, PANEL_WIDTH, h - BAR_HEIGHT)
+        surface.fill((26, 28, 38), area)
+        for k, text in enumerate(lines[: (h - BAR_HEIGHT) // INFO_LINE]):
+            surface.blit(self._font.render(text, True, INFO_COLOUR), (x, GAP + k * INFO_LINE))
+
+    # -- input ---------------------------------------------------------------------------
+
+    def handle(self, event: pygame.event.Event) -> None:
+        if event.type == pygame_gui.UI_BUTTON_PRESSED:
+            self._button(event.ui_element)
+            return
+        if self.editor is not None and self.editor.handle(event):
+            if self.editor.wants_close:
+                self.close_editor()
+            return
+        if event.type == pygame.KEYDOWN:
+            action = KEY_ACTIONS.get(event.key)
+            if action is not None:
+                getattr(self, action)()
+        elif event.type == pygame.MOUSEBUTTONDOWN and event.button == 1:
+            if self.scrub_rect().inflate(0, GAP).collidepoint(event.pos):
+                self.scrubbing = True
+                self.seek_to = self.step_at(event.pos[0])
+            elif pygame.Rect(self.camera.viewport).collidepoint(event.pos):
+                self.select(self.view.pick(event.pos))
+        elif event.type == pygame.MOUSEMOTION and self.scrubbing:
+            self.seek_to = self.step_at(event.pos[0])
+        elif event.type == pygame.MOUSEBUTTONUP:
+            self.scrubbing = False
+        elif event.type == pygame.MOUSEWHEEL:
+            self.camera.zoom_at(pygame.mouse.get_pos(), event.precise_y or event.y)
+
+    def _button(self, element) -> None:
+        actions = {
+            self.run: self.toggle_run,
+            self.step: self.single_step,
+            self.slower_button: self.slower,
+            self.faster_button: self.faster,
+            self.take: self.take_over,
+            self.network: self.toggle_editor,
+            self.help_button: self.toggle_help,
+            self.back_button: self.back,
+        }
+        action = actions.get(element)
+        if action is not None:
+            action()
+
+    def step_at(self, x: int) -> int:
+        """The step a pixel column of the scrub bar stands for."""
+        bar = self.scrub_rect()
+        fraction = min(max((x - bar.x) / max(bar.width, 1), 0.0), 1.0)
+        return round(fraction * self.playback.end)
+
+    # -- actions -------------------------------------------------------------------------
+
+    def say(self, text: str) -> None:
+        self.message = text
+        if self.widgets:
+            self.label.set_text(text)
+
+    def select(self, name: str | None) -> None:
+        self.view.selected = name
+
+    def toggle_run(self) -> None:
+        if self.playback.at_end and self.clock.paused:
+            self.seek_to = 0
+        self.clock.toggle()
+
+    def single_step(self) -> None:
+        self.clock.paused = True
+        self.clock.request_step()
+
+    def faster(self) -> None:
+        self.clock.faster()
+
+    def slower(self) -> None:
+        self.clock.slower()
+
+    def fit(self) -> None:
+        self.camera.fit(self.world.spec.size)
+
+    def back(self) -> None:
+        if self.help is not None:
+            self.toggle_help()
+            return
+        self.app.show_title()
+
+    def toggle_help(self) -> None:
+        if self.help is not None and self.help.alive():
+            self.help.kill()
+            self.help = None
+        else:
+            self.help = help_window(self.app.manager, self._size)
+
+    def toggle_editor(self) -> None:
+        if self.editor is not None:
+            self.close_editor()
+            return
+        obj = self.world.by_name.get(self.view.selected or "")
+        if obj is None or obj.controller < 0:
+            self.say("Click a vehicle first, then press N to see its network")
+            return
+        self._editing = obj.name
+        self._build_editor()
+
+    def _build_editor(self) -> None:
+        name = getattr(self, "_editing", None)
+        self.close_editor()
+        if name is None or name not in self.world.by_name:
+            return
+        self._editing = name
+        x, y, w, h = self.camera.viewport
+        self.editor = NetworkEditor(
+            ReadOnlySession(self.playback),  # type: ignore[arg-type]
+            name,
+            self.app.manager,
+            pygame.Rect(x, y, w, h),
+            lambda: None,
+        )
+        self.say(f"{name}'s network at this step (read-only)")
+
+    def close_editor(self) -> None:
+        if self.editor is not None:
+            self.editor.close()
+            self.editor = None
+            self._editing = None
+
+    def take_over(self) -> None:
+        """Play on from the step shown as a normal run, recorded as a new replay."""
+        from vehicles.frontend.screens.play import PlayScreen
+
+        session = self.playback.take_over()
+        source = self.replay.source
+        screen = PlayScreen(
+            self.app, self.replay.level, source, session=session, earlier=self.replay.hashes
+        )
+        self.app.switch(screen)
+        screen.control.say(f"Taken over at step {session.world.step_count}: a new run")

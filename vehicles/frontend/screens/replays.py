@@ -1,0 +1,75 @@
+"""The replays kept in the user's data folder, newest first, to watch again."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pygame
+import pygame_gui
+from pygame_gui.elements import UIButton, UILabel, UISelectionList
+
+from vehicles.frontend.screens.base import Screen
+from vehicles.replay.store import REPLAY_SUFFIX, replay_folder, saved_replays
+
+MARGIN = 40  # pixels
+
+
+def replay_title(path: Path) -> str:
+    """What the list shows for a replay file: its name and when it was kept."""
+    import datetime
+
+    when = datetime.datetime.fromtimestamp(path.stat().st_mtime).strftime("%Y-%m-%d %H:%M")
+    return f"{path.name.removesuffix(REPLAY_SUFFIX)}  -  {when}"
+
+
+class ReplayListScreen(Screen):
+    def __init__(self, app) -> None:
+        super().__init__(app)
+        self.paths = saved_replays()
+        self.titles = [replay_title(p) for p in self.paths]
+        self.widgets: list = []
+
+    def layout(self, size: tuple[int, int]) -> None:
+        self.close()
+        w, h = size
+        m = self.app.manager
+        heading = UILabel(
+            pygame.Rect(MARGIN, MARGIN, w - 2 * MARGIN, 50),
+            "Replays",
+            m,
+            object_id="#title_heading",
+        )
+        where = f"Every run is kept in {replay_folder()}"
+        if not self.paths:
+            where = f"No replays yet: play a level (F5 keeps one). Folder: {replay_folder()}"
+        note = UILabel(pygame.Rect(MARGIN, MARGIN + 50, w - 2 * MARGIN, 24), where, m)
+        list_height = h - 2 * MARGIN - 150
+        self.list = UISelectionList(
+            pygame.Rect(MARGIN, MARGIN + 90, w - 2 * MARGIN, list_height), self.titles, m
+        )
+        y = MARGIN + 100 + list_height
+        self.watch = UIButton(
+            pygame.Rect(MARGIN, y, 160, 40), "Watch", m, tool_tip_text="Play the chosen replay"
+        )
+        self.back = UIButton(pygame.Rect(w - MARGIN - 120, y, 120, 40), "Back", m)
+        self.widgets = [heading, note, self.list, self.watch, self.back]
+
+    def chosen(self) -> Path | None:
+        title = self.list.get_single_selection()
+        return self.paths[self.titles.index(title)] if title in self.titles else None
+
+    def handle(self, event: pygame.event.Event) -> None:
+        watch = (
+            event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.watch
+        ) or event.type == pygame_gui.UI_SELECTION_LIST_DOUBLE_CLICKED_SELECTION
+        if watch and self.chosen() is not None:
+            self.app.open_replay(self.chosen())
+        elif (event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.back) or (
+            event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE
+        ):
+            self.app.show_title()
+
+    def close(self) -> None:
+        for widget in self.widgets:
+            widget.kill()
+        self.widgets = []

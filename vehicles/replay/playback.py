@@ -1,0 +1,212 @@
+"""Playing a replay back: the recorded run re-simulated, with seeking to any step.
+
+A replay holds no states, only the level, the seed and the commands; the run is simulated
+again, which gives the same states bit for bit. To seek quickly, copies of the world
+(:meth:`World.copy`) are kept every :data:`SNAPSHOT_SECONDS` of simulated time as the run is
+first simulated; a seek starts from the nearest copy at or before the step and runs forward.
+:meth:`Playback.build_index` simulates ahead to make those copies, a little at a time.
+
+"The world at step ``s``" is the state after ``s`` motion steps and after the commands given
+at step ``s`` (what the player saw when they stopped there).
+
+A copy is only kept at a step where no two solid shapes touch: pymunk copies a space with its
+cached contacts, but a copy made during a contact does not go on exactly as the original does
+(the contact solver's result differs in the last digits, seen with pymunk 7.4; two copies agree
+with each other), while one made without contacts does. Overlapping a region (a sensor shape,
+which the solver leaves alone) does not count. During a long contact the copies wait for it to
+end, and a seek there simulates further.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from vehicles.commands.base import CommandError
+from vehicles.commands.session import Session
+from vehicles.replay.format import Replay
+from vehicles.world.world import World
+
+SNAPSHOT_SECONDS = 0.5  # simulated seconds between kept copies of the world
+
+Check = Callable[[World], None]
+
+
+class DivergenceError(Exception):
+    """The re-run cannot follow the recording: a recorded command is refused at its step."""
+
+    def __init__(self, step: int, reason: str) -> None:
+        self.step = step
+        self.reason = reason
+        super().__init__(f"step {step}: {reason}")
+
+
+@dataclass
+class _Snapshot:
+    world: World
+    next_command: int  # index of the first command not applied in ``world``
+
+
+class Cursor:
+    """One re-run of a replay: a session and the index of the next command to apply."""
+
+    def __init__(self, replay: Replay, session: Session, next_command: int = 0) -> None:
+        self.replay = replay
+        self.session = session
+        self.next = next_command
+
+    @property
+    def world(self) -> World:
+        return self.session.world
+
+    def settle(self) -> None:
+        """Apply the commands given at the current step.
+
+        Raises:
+            DivergenceError: one is refused.
+        """
+        commands = self.replay.commands
+        step = self.world.step_count
+        while self.next < len(commands) and commands[self.next][0] <= step:
+            try:
+                self.session.do(commands[self.next][1])
+            except CommandError as exc:
+                raise DivergenceError(step, f"command {self.next} refused: {exc.reason}") from None
+            self.next += 1
+
+    def advance(self, check: Check | None = None) -> None:
+        """One motion step; ``check`` sees the state before the new step's commands."""
+        self.world.step()
+        if check is not None:
+            check(self.world)
+        self.settle()
+
+
+class Playback:
+    """A replay, re-simulated, at one step at a time (``world``), seekable.
+
+    Args:
+        replay: the recorded run.
+        snapshot_seconds: simulated seconds between kept copies of the world.
+
+    Raises:
+        DivergenceError: a command at step 0 is refused.
+    """
+
+    def __init__(self, replay: Replay, snapshot_seconds: float = SNAPSHOT_SECONDS) -> None:
+        self.replay = replay
+        session = Session(replay.level, seed=replay.seed)
+        self.snapshot_every = max(1, round(snapshot_seconds / replay.level.world.time_step))
+        self.cursor = Cursor(replay, session)
+        self.cursor.settle()
+        self.snapshots: dict[int, _Snapshot] = {}
+        self._indexed = False
+        self._keep()
+        self._indexer: Cursor | None = None
+
+    @property
+    def world(self) -> World:
+        """The world at the current step (replaced by a seek)."""
+        return self.cursor.world
+
+    @property
+    def step(self) -> int:
+        return self.world.step_count
+
+    @property
+    def end(self) -> int:
+        return self.replay.end_step
+
+    @property
+    def at_end(self) -> bool:
+        return self.step >= self.end
+
+    def advance(self, steps: int = 1) -> int:
+        """Play ``steps`` steps forward (not past the end); returns how many ran."""
+        ran = 0
+        while ran < steps and not self.at_end:
+            self.cursor.advance()
+            self._keep()
+            ran += 1
+        return ran
+
+    def seek(self, step: int) -> None:
+        """Put the world at ``step`` (clamped to the recording), from the nearest kept copy."""
+        step = max(0, min(step, self.end))
+        here = self.step
+        start = max((s for s in self.snapshots if s <= step), default=0)
+        if not (start <= here <= step):
+            snap = self.snapshots[start]
+            session = Session(self.replay.level, seed=self.replay.seed)
+            session.world = snap.world.copy()
+            self.cursor = Cursor(self.replay, session, snap.next_command)
+        self.advance(step - self.step)
+
+    def build_index(self, seconds: float | None = None) -> bool:
+        """Simulate ahead of the furthest kept copy, keeping copies, for at most ``seconds``
+        of real time (None: to the end). Returns whether the whole run is indexed."""
+        deadline = None if seconds is None else time.perf_counter() + seconds
+        if self.indexed:
+            return True
+        if self._indexer is None:
+            furthest = max(self.snapshots)
+            snap = self.snapshots[furthest]
+            session = Session(self.replay.level, seed=self.replay.seed)
+            session.world = snap.world.copy()
+            self._indexer = Cursor(self.replay, session, snap.next_command)
+        cursor = self._indexer
+        while cursor.world.step_count < self.end:
+            cursor.advance()
+            self._keep(cursor)
+            if deadline is not None and time.perf_counter() > deadline:
+                return False
+        self._indexer = None
+        self._indexed = True
+        return True
+
+    @property
+    def indexed(self) -> bool:
+        """Whether the run has been simulated to the end, keeping copies, once."""
+        return self._indexed or self.end == 0
+
+    @property
+    def indexed_to(self) -> int:
+        """The furthest step with a kept copy."""
+        return max(self.snapshots)
+
+    @property
+    def reach(self) -> int:
+        """The furthest step a seek gets to without simulating more than one interval
+        between copies: the end once the whole run is indexed."""
+        if self.indexed:
+            return self.end
+        return min(self.indexed_to + self.snapshot_every, self.end)
+
+    def take_over(self) -> Session:
+        """A session that goes on from the current step as a normal run: its world is a copy
+        of the world here, with the journal of the commands that led to it."""
+        session = Session(self.replay.level, seed=self.replay.seed)
+        session.world = self.world.copy()
+        return session
+
+    def _keep(self, cursor: Cursor | None = None) -> None:
+        """Keep a copy of the cursor's world if one is due (and it can be copied exactly)."""
+        cursor = cursor or self.cursor
+        world = cursor.world
+        step = world.step_count
+        last = max((s for s in self.snapshots if s <= step), default=None)
+        due = last is None or step - last >= self.snapshot_every
+        if due and step not in self.snapshots and copies_exactly(world):
+            self.snapshots[step] = _Snapshot(world.copy(), cursor.next)
+
+
+def copies_exactly(world: World) -> bool:
+    """Whether a copy of the world goes on exactly as it does: no contact between solid shapes
+    is cached in its space (see the module; overlaps with a region, a sensor shape that the
+    solver leaves alone, do not count). pymunk's own copy reads the same private list."""
+    arbiters = world.space._get_arbiters()
+    if not arbiters:
+        return True
+    shapes = {s._shape: s for s in world.space.shapes}
+    return all(shapes[a.a].sensor or shapes[a.b].sensor for a in arbiters)
