@@ -35,6 +35,8 @@ from vehicles.commands import (
     SetNetwork,
     SetSensor,
 )
+from vehicles.commands.keyframes import SetControl, SetKeyframes, SetPresent
+from vehicles.level.schema import KeyframeSpec
 from vehicles.network.edits import SetParams
 from vehicles.world.world import World
 
@@ -48,6 +50,10 @@ def cases(world: World) -> dict[str, Callable[[], Command]]:
     net = world.network_of("v1")
     slower = net.with_params("love", forward_scale=0.7)
     x, y = FREE_SPOT
+    path = (
+        KeyframeSpec(time=0.0, position=(x - 200, y + 200)),
+        KeyframeSpec(time=5.0, position=(x - 400, y + 200), heading=90.0),
+    )
     return {
         "add obstacle": lambda: AddObject(
             "obstacle", {"name": "new_rock", "position": [x, y], "shape": {"box": [10, 10]}}
@@ -70,6 +76,9 @@ def cases(world: World) -> dict[str, Callable[[], Command]]:
         ),
         "fork": lambda: Fork("v9"),
         "share": lambda: AssignNetwork("seeker", net, ("v10",)),
+        "keyframes": lambda: SetKeyframes("v11", path),
+        "control (object)": lambda: SetControl("free", "v12"),
+        "present time": lambda: SetPresent(1.0),
     }
 
 
