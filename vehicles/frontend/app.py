@@ -3,21 +3,30 @@
 A pygame_gui manager sees every event first (its ``process_events`` returns True when a widget
 used it); the rest go to the current screen. The window is resizable and the screens lay
 themselves out again when it changes size.
+
+A campaign level's par comes from running its reference solution headless; that run happens on
+one background thread when the level opens (it takes up to a few seconds), so the result card
+rarely waits for it.
 """
 
 from __future__ import annotations
 
 import gc
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
 import pygame
 import pygame_gui
 from pygame_gui.elements import UITextEntryLine
 
+from vehicles.campaign.attempt import Score
+from vehicles.campaign.entries import Entry, load_campaign, par
+from vehicles.campaign.progress import ProgressStore
 from vehicles.errors import InputError, Problem
+from vehicles.frontend.puzzle import puzzle_for
 from vehicles.frontend.screens.base import Screen
 from vehicles.level import load_level
-from vehicles.resources import ASSETS_DIR
+from vehicles.resources import ASSETS_DIR, CAMPAIGN_FILE
 
 WINDOW_SIZE = (1280, 720)  # pixels, at start
 MIN_WINDOW = (960, 600)  # pixels
@@ -46,6 +55,10 @@ class App:
         self.manager = pygame_gui.UIManager(size, THEME)
         self.manager.preload_fonts(PRELOADED_FONTS)
         self.running = True
+        self.progress = ProgressStore()
+        self._campaign: list[Entry] | None = None
+        self._pars: dict[str, Future[Score]] = {}  # campaign level's key: its par
+        self._background: ThreadPoolExecutor | None = None  # runs reference solutions
         self.screen: Screen = Screen(self)
         self.show_title()
 
@@ -69,19 +82,31 @@ class App:
 
         self.switch(TitleScreen(self))
 
-    def open_level(self, path: Path | str, sandbox: bool = False) -> bool:
-        """Play a level file, or show what is wrong with it; whether it opened."""
+    def open_level(
+        self, path: Path | str, sandbox: bool = False, campaign_index: int | None = None
+    ) -> bool:
+        """Play a level file, or show what is wrong with it; whether it opened. A level with
+        a goal is played as a puzzle (briefing, result, progress); ``campaign_index`` says it
+        is that level of the campaign (par, Next)."""
         from vehicles.frontend.screens.error import ErrorScreen
         from vehicles.frontend.screens.play import PlayScreen
 
         try:
             level = load_level(path)
+            campaign = self.campaign() if campaign_index is not None else None
         except InputError as exc:
             self.switch(ErrorScreen(self, exc))
             return False
         if sandbox:
             level = level.model_copy(update={"editable": True})
-        screen = PlayScreen(self, level, str(path))
+        puzzle = (
+            None
+            if sandbox
+            else puzzle_for(level, str(path), self.progress, campaign, campaign_index)
+        )
+        if puzzle is not None and campaign is not None and campaign_index is not None:
+            puzzle.par_future = self._par_of(campaign[campaign_index])
+        screen = PlayScreen(self, level, str(path), puzzle=puzzle)
         self.switch(screen)
         screen.offer_autosave()
         return True
@@ -109,6 +134,42 @@ class App:
         from vehicles.frontend.screens.replays import ReplayListScreen
 
         self.switch(ReplayListScreen(self))
+
+    def campaign(self) -> list[Entry]:
+        """The campaign's levels in order (read once).
+
+        Raises:
+            InputError: the campaign file or a level it names is bad.
+        """
+        if self._campaign is None:
+            self._campaign = load_campaign(CAMPAIGN_FILE)
+        return self._campaign
+
+    def _par_of(self, entry: Entry) -> Future[Score]:
+        """A campaign level's par, run once per session in the background."""
+        if entry.key not in self._pars:
+            if self._background is None:
+                self._background = ThreadPoolExecutor(max_workers=1)
+            self._pars[entry.key] = self._background.submit(par, entry)
+        return self._pars[entry.key]
+
+    def stop_background(self) -> None:
+        """Drop the par runs not started yet; the one running finishes on its own."""
+        if self._background is not None:
+            self._background.shutdown(wait=False, cancel_futures=True)
+            self._background = None
+            self._pars = {k: f for k, f in self._pars.items() if f.done()}
+
+    def open_campaign(self, index: int) -> None:
+        """Play the campaign's level ``index`` (0 is the first)."""
+        from vehicles.frontend.screens.error import ErrorScreen
+
+        try:
+            entry = self.campaign()[index]
+        except InputError as exc:
+            self.switch(ErrorScreen(self, exc))
+            return
+        self.open_level(entry.level_path, campaign_index=index)
 
     # -- the loop ------------------------------------------------------------------------
 
@@ -175,6 +236,7 @@ class App:
             self.frame(seconds, events)
             pygame.display.flip()
         self.screen.close()  # a screen keeps what it must (a play screen: its replays)
+        self.stop_background()
         pygame.quit()
         return 0
 

@@ -67,6 +67,11 @@ class ControlPanel:
         self.pulses = row.entry(str(spec.max_pulses), 40)
         self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
         self.menu = row.button("Levels", 64, "Back to level select (Esc)")
+        self.tools: dict[str, object] = {}
+        if screen.editable and screen.puzzle is None:
+            self.tools["puzzle"] = row.button(
+                "Make puzzle", 100, "Set a goal, a time limit and rules; save as a level"
+            )
         # Messages stand over the bottom of the world view, as many lines as they need.
         view_width = max(rect.width - INSPECTOR_WIDTH, 100)
         self.message = Status(m, rect.x + GAP, rect.y - GAP, view_width - 2 * GAP, grow="up")
@@ -91,7 +96,6 @@ class ControlPanel:
             )
             self.present = row.entry(f"{screen.world.present_time:g}", 44)
             self.present.set_tooltip("The present time, s: keyframed objects go where it says")
-        self.tools: dict[str, object] = {}
         if screen.editable:
             self.tools["obstacle"] = row.button("+ Obstacle", 90, "Click in the world to place")
             self.tools["prop"] = row.button("+ Prop", 64, "Click in the world to place")

@@ -13,8 +13,10 @@ import pygame
 
 TRAIL_POINTS = 120  # positions kept per object
 TRAIL_EVERY = 3  # motion steps between kept positions
-TRAIL_FADE = 0.96  # brightness kept by the layer each time a position is kept
-TRAIL_BRIGHTNESS = 0.8  # of a fresh trail segment, relative to the object's colour
+TRAIL_FADE = 0.975  # brightness kept by the layer each time a position is kept
+TRAIL_BRIGHTNESS = 0.9  # of a fresh trail segment, relative to its colour
+TRAIL_LIFT = 0.35  # a trail's colour is the object's lifted this far toward white
+TRAIL_PIXELS = 2  # width of a trail
 
 
 class Trails:
@@ -59,6 +61,7 @@ class TrailLayer:
         x, y, w, h = camera.viewport
         key = (camera.viewport, camera.centre, camera.zoom, len(objects))
         colours = np.array([pygame.Color(o.colour)[:3] for o in objects], dtype=np.float64)
+        colours = colours + (255.0 - colours) * TRAIL_LIFT
         if key != self.view_key or self.surface is None:
             self.surface = pygame.Surface((w, h))
             self.view_key = key
@@ -92,4 +95,4 @@ class TrailLayer:
         shades = (colours * brightness).astype(int).tolist()
         line = pygame.draw.line
         for p, q, c in zip(a, b, shades, strict=True):
-            line(self.surface, c, p, q, 1)
+            line(self.surface, c, p, q, TRAIL_PIXELS)

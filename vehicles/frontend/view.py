@@ -5,6 +5,12 @@ leaves each icon whose length and brightness show the current intensity: along t
 axis for the stimulus it feels, and backward from a motor (like a jet) for the push it gives.
 Intensities are 0 to 1: a proximity or quality sensor's reading, a distance sensor's nearness
 ``1 - reading / maximum range``, a motor's ``|value| / limit``.
+
+Readable at any zoom: a vehicle is drawn at least :data:`MIN_VEHICLE_PIXELS` across (when the
+world is fitted small, its body and the places of its sensors and motors are scaled up about
+its centre: a glyph, not its physical size, which ``Labels`` and picking keep); sensors are
+round cyan eyes and motors square orange jets, both outlined dark. Regions are tinted inside
+their outline; obstacles have a light edge.
 """
 
 from __future__ import annotations
@@ -34,6 +40,13 @@ MIN_BRIGHTNESS = 0.25  # of a line at zero intensity
 ICON_MIN_ZOOM = 0.6  # below this zoom, icons are left out (they would be a pixel)
 WEDGE_SEGMENTS = 24  # segments of a drawn range wedge's arcs
 WIDE_HALF_ANGLE = 90.0  # degrees: a range at least this wide each side is drawn as an outline
+MIN_VEHICLE_PIXELS = 26.0  # a vehicle is drawn at least this wide across, pixels
+SENSOR_ICON_PIXELS = 4  # radius of a sensor's eye, pixels
+EFFECTOR_ICON_PIXELS = 8  # side of a motor's square, pixels
+ICON_OUTLINE = (10, 12, 16)
+REGION_TINT_ALPHA = 40  # of a region's colour inside its outline
+REGION_EDGE_PIXELS = 3
+OBSTACLE_EDGE = (205, 210, 225)
 
 
 @dataclass
@@ -114,9 +127,10 @@ class WorldView:
         corners = self.camera.to_screen(np.array([[0, 0], [w, 0], [w, h], [0, h]]))
         pygame.draw.lines(surface, BORDER, True, corners.tolist(), 2)
 
-    def _outline(self, shape, position, heading) -> list | None:
-        """Screen polygon of a polygon shape at a pose (radians); None for a circle."""
-        verts = shape.vertices()
+    def _outline(self, shape, position, heading, scale: float = 1.0) -> list | None:
+        """Screen polygon of a polygon shape at a pose (radians), ``scale`` times its size;
+        None for a circle."""
+        verts = [(x * scale, y * scale) for x, y in shape.vertices()]
         if not verts:
             return None
         c, s = math.cos(heading), math.sin(heading)
@@ -127,24 +141,60 @@ class WorldView:
         colour = pygame.Color(obj.colour)
         region = obj.role == "region"
         polygon = self._outline(obj.shape, obj.position, math.radians(obj.heading))
-        width = 2 if region else 0
+        centre = self.camera.point_to_screen(obj.position)
+        radius = max(obj.shape.circle * self.camera.zoom, 1) if polygon is None else 0
+        if region:
+            self._tint(surface, colour, polygon, centre, radius)
+        edge = colour if region else OBSTACLE_EDGE
+        width = REGION_EDGE_PIXELS if region else 0
         if polygon is None:
-            centre = self.camera.point_to_screen(obj.position)
-            radius = max(obj.shape.circle * self.camera.zoom, 1)
             pygame.draw.circle(surface, colour, centre, radius, width)
+            if not region:
+                pygame.draw.circle(surface, edge, centre, radius, 1)
         else:
             pygame.draw.polygon(surface, colour, polygon, width)
+            if not region:
+                pygame.draw.polygon(surface, edge, polygon, 1)
         if obj.name == self.selected:
             self._highlight(surface, obj.position, obj.shape.bounding_radius())
+
+    def _tint(self, surface, colour: pygame.Color, polygon, centre, radius: float) -> None:
+        """A region's inside, tinted in its colour (drawn on a layer just its size)."""
+        if polygon is None:
+            box = pygame.Rect(0, 0, 2 * radius + 2, 2 * radius + 2)
+            box.center = (round(centre[0]), round(centre[1]))
+        else:
+            xs, ys = [p[0] for p in polygon], [p[1] for p in polygon]
+            box = pygame.Rect(min(xs), min(ys), max(xs) - min(xs) + 2, max(ys) - min(ys) + 2)
+        box = box.clip(pygame.Rect(self.camera.viewport))
+        if box.width <= 0 or box.height <= 0:
+            return
+        tint = pygame.Surface(box.size, pygame.SRCALPHA)
+        shade = (colour.r, colour.g, colour.b, REGION_TINT_ALPHA)
+        if polygon is None:
+            pygame.draw.circle(tint, shade, (centre[0] - box.x, centre[1] - box.y), radius)
+        else:
+            pygame.draw.polygon(tint, shade, [(x - box.x, y - box.y) for x, y in polygon])
+        surface.blit(tint, box.topleft)
 
     def _highlight(self, surface, position, radius) -> None:
         centre = self.camera.point_to_screen(tuple(position))
         pygame.draw.circle(surface, SELECTED_COLOUR, centre, radius * self.camera.zoom + 5, 1)
 
+    def glyph_scale(self) -> np.ndarray:
+        """``(B,)`` how many times its size each moving body is drawn: 1, or more for a
+        vehicle that would be drawn under :data:`MIN_VEHICLE_PIXELS` across."""
+        moving = self.world.moving
+        radius = np.array([o.shape.bounding_radius() for o in moving], dtype=float)
+        vehicle = np.array([o.controller >= 0 for o in moving], dtype=bool)
+        drawn = np.maximum(2.0 * radius * self.camera.zoom, 1e-9)
+        return np.where(vehicle, np.maximum(1.0, MIN_VEHICLE_PIXELS / drawn), 1.0)
+
     def _draw_moving(self, surface: pygame.Surface, position, angle) -> None:
         cam = self.camera
         moving = self.world.moving
-        radius = np.array([o.shape.bounding_radius() for o in moving])
+        scale = self.glyph_scale()
+        radius = np.array([o.shape.bounding_radius() for o in moving]) * scale
         nose = position + np.stack((np.cos(angle), np.sin(angle)), axis=1) * radius[:, None]
         centres = cam.to_screen(position).tolist()
         noses = cam.to_screen(nose).tolist()
@@ -157,11 +207,13 @@ class WorldView:
                 line(surface, BACKGROUND, centre, tip, 2)
             else:
                 i = obj.body_index
-                polygon(surface, colour, self._outline(obj.shape, position[i], angle[i]))
+                shape = self._outline(obj.shape, position[i], angle[i], float(scale[i]))
+                polygon(surface, colour, shape)
         if self.selected in self.world.by_name:
             obj = self.world.by_name[self.selected]
             if obj.body_index >= 0:
-                self._highlight(surface, position[obj.body_index], obj.shape.bounding_radius())
+                i = obj.body_index
+                self._highlight(surface, position[i], obj.shape.bounding_radius() * scale[i])
 
     def _draw_lines(self, surface: pygame.Surface, position, angle) -> None:
         icons = self.camera.zoom >= ICON_MIN_ZOOM
@@ -176,6 +228,8 @@ class WorldView:
     ) -> None:
         """Icons and intensity lines of sensors or effectors on the (interpolated) poses."""
         origin, heading = body_to_world(position, angle, parts.body, parts.local_position)
+        centre = position[parts.body]
+        origin = centre + (origin - centre) * self.glyph_scale()[parts.body][:, None]
         axis = heading + parts.local_angle + np.where(parts.backward, math.pi, 0.0)
         self._rays(surface, origin, axis, parts.intensity, colour, icons, square)
 
@@ -197,11 +251,15 @@ class WorldView:
         if icons:
             icon = colour.tolist()
             if square:
+                side = EFFECTOR_ICON_PIXELS
                 for a in start:
-                    surface.fill(icon, (a[0] - 2, a[1] - 2, 4, 4))
+                    box = (a[0] - side / 2, a[1] - side / 2, side, side)
+                    surface.fill(icon, box)
+                    pygame.draw.rect(surface, ICON_OUTLINE, box, 1)
             else:
                 for a in start:
-                    pygame.draw.circle(surface, icon, a, 2)
+                    pygame.draw.circle(surface, icon, a, SENSOR_ICON_PIXELS)
+                    pygame.draw.circle(surface, ICON_OUTLINE, a, SENSOR_ICON_PIXELS, 1)
 
     def _draw_trails(self, surface: pygame.Surface) -> None:
         self.trail_layer.draw(surface, self.trails, self.camera, self.world.moving)

@@ -66,6 +66,28 @@ class Row:
         return field
 
 
+class Flow(Row):
+    """A :class:`Row` that goes on to a new line when a widget would pass ``width`` pixels;
+    ``lines`` counts the lines used."""
+
+    def __init__(
+        self, manager: pygame_gui.UIManager, container, x: int, y: int, width: int
+    ) -> None:
+        super().__init__(manager, container, x, y)
+        self.left, self.width, self.lines = x, width, 1
+
+    def rect(self, width: int) -> pygame.Rect:
+        if self.x > self.left and self.x + width > self.width:
+            self.x = self.left
+            self.y += ROW_HEIGHT + GAP
+            self.lines += 1
+        return super().rect(width)
+
+    def new_line(self) -> None:
+        if self.x > self.left:
+            self.x = self.left + self.width  # the next widget starts a line
+
+
 def dropdown(
     options: list[str],
     chosen: str,

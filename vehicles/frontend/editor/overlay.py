@@ -30,30 +30,49 @@ from pygame_gui.elements import UIHorizontalSlider, UIPanel, UITextEntryLine
 
 from vehicles.autosave import data_folder, in_folder
 from vehicles.commands import CommandError, EditNetwork, Fork, Session, SetNetwork
+from vehicles.commands.networks import Scope
 from vehicles.errors import InputError
 from vehicles.frontend.editor.diagram import BOX_WIDTH, PORT_RADIUS, Box, diagram
 from vehicles.frontend.editor.transfer_graph import TransferGraph
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, Status, file_dialog, parse_number
+from vehicles.frontend.widgets import (
+    GAP,
+    ROW_HEIGHT,
+    Flow,
+    Row,
+    Status,
+    file_dialog,
+    parse_number,
+)
 from vehicles.network.edits import (
     AddNode,
     Connect,
     Disconnect,
     Edit,
+    EditError,
     MoveIcon,
     Paste,
     RemoveNode,
     SetParams,
     SetWire,
+    Wiring,
     copy_nodes,
 )
 from vehicles.network.files import load_network, save_network
-from vehicles.network.model import split_port
+from vehicles.network.model import Network, Node, split_port
 from vehicles.network.ports import PortMap
 
 if TYPE_CHECKING:
     from vehicles.world.world import World
 
 SHADE = (12, 14, 20, 225)  # the overlay's background over the world
+SHADE_TRANSLUCENT = (12, 14, 20, 110)  # ... when the player wants to see the world through it
+#: How the editor stands over the world: covering it, see-through, or docked beside it.
+VIEW_MODES = ("overlay", "translucent", "docked")
+VIEW_MODE_TEXT = {
+    "overlay": "View: cover",
+    "translucent": "View: see-through",
+    "docked": "View: docked",
+}
 HOVER_TEXT = (255, 240, 160)
 HOVER_BACKGROUND = (20, 20, 28)  # behind a hover label, so it reads over the wires
 HOVER_BORDER = (90, 95, 115)
@@ -70,7 +89,6 @@ MAX_WIRE_WIDTH = 6  # pixels, for a strong signal
 NETWORKS_FOLDER = "networks"  # in the user's data folder: where network files go
 SCOPE_SECONDS = 5.0  # of history in the scope
 SCOPE_SIZE = (260, 110)  # pixels
-TOOLBAR_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP  # pixels
 SELECTION_HEIGHT = 3 * ROW_HEIGHT + 4 * GAP  # pixels: a description row, two rows of fields
 MAX_PARAM_FIELDS = 6  # parameters shown in the selection row
 ARROW_PAN = {  # pixels the diagram scrolls per arrow key press
@@ -90,6 +108,10 @@ class NetworkEditor:
         manager: the UI manager for the editor's widgets.
         rect: the screen rectangle the overlay covers.
         on_edit: called after every applied edit (the play screen autosaves).
+        refusals: the level's rules: why a network would be refused for a vehicle (empty
+            when allowed), asked before every edit is applied; None allows every network.
+        view_mode: one of :data:`VIEW_MODES` (the play screen places a docked editor beside
+            the world); the View button asks for the next (``wants_mode``).
     """
 
     def __init__(
@@ -99,13 +121,17 @@ class NetworkEditor:
         manager: pygame_gui.UIManager,
         rect: pygame.Rect,
         on_edit: Callable[[], None],
+        refusals: Callable[[str, Network], list[str]] | None = None,
+        view_mode: str = "overlay",
     ) -> None:
         self.session = session
         self.vehicle = vehicle
         self.manager = manager
         self.rect = pygame.Rect(rect)
         self.on_edit = on_edit
-        self.scope = "vehicle"
+        self.refusals = refusals
+        # Under a level's rules the player wires the blueprint: every vehicle runs it.
+        self.scope: Scope = "blueprint" if refusals is not None else "vehicle"
         self.zoom = 1.0
         self.pan = (-40.0, -20.0)  # editor units at the top-left of the drawing area
         self.selected: set[str] = set()
@@ -122,6 +148,9 @@ class NetworkEditor:
         self.widgets: list[Any] = []
         self.param_fields: dict[str, tuple[UITextEntryLine, UIHorizontalSlider | None]] = {}
         self.wants_close = False
+        self.view_mode = view_mode
+        self.wants_mode: str | None = None
+        self.toolbar_height = 2 * ROW_HEIGHT + 3 * GAP  # pixels; more when the toolbar wraps
         self.file_dialog = None
         self.graph_panning = False
         self._build_toolbar()
@@ -150,7 +179,28 @@ class NetworkEditor:
         """This vehicle's output slots, node input slots and effector inputs, now."""
         return self.world.network_signals(self.vehicle)
 
+    def refused(self, network: Network) -> str | None:
+        """Why the level's rules refuse ``network`` for this vehicle, or None."""
+        if self.refusals is None:
+            return None
+        reasons = self.refusals(self.vehicle, network)
+        return "; ".join(reasons) if reasons else None
+
     def apply(self, edit: Edit) -> bool:
+        if self.refusals is not None and not isinstance(edit, MoveIcon):
+            obj = self.world.by_name[self.vehicle]
+            wiring = Wiring(
+                tuple(s.name for s in obj.sensors),
+                tuple(e.name for e in obj.effectors),
+                self.world.registry,
+            )
+            try:
+                reason = self.refused(edit.apply(self.network(), wiring))
+            except EditError as exc:
+                reason = exc.reason
+            if reason is not None:
+                self.say(f"Refused: {reason}", refused=True)
+                return False
         try:
             self.session.do(EditNetwork(self.vehicle, edit, self.scope))
         except CommandError as exc:
@@ -167,16 +217,25 @@ class NetworkEditor:
         m = self.manager
         r = self.rect
         self.toolbar = UIPanel(
-            pygame.Rect(r.x, r.y, r.width, TOOLBAR_HEIGHT), starting_height=5, manager=m
+            pygame.Rect(r.x, r.y, r.width, self.toolbar_height), starting_height=5, manager=m
         )
         self.widgets.append(self.toolbar)
-        row = Row(m, self.toolbar, GAP, GAP)
+        row = Flow(m, self.toolbar, GAP, GAP, r.width - 2 * GAP)
         self.palette = {}
         for name, node_type in self.world.registry.items():
-            self.palette[row.button(f"+ {name}", 78, node_type.description)] = name
-        row = Row(m, self.toolbar, GAP, 2 * GAP + ROW_HEIGHT)
+            refusal = self._type_refusal(name)
+            tip = node_type.description + (f" (not allowed here: {refusal})" if refusal else "")
+            self.palette[row.button(f"+ {name}", 78, tip)] = name
+        row.new_line()
+        self.view_button = row.button(
+            VIEW_MODE_TEXT[self.view_mode],
+            130,
+            "Cover the world, see it through the editor, or dock the editor beside it",
+        )
         self.scope_button = row.button(
-            "Edits: this vehicle", 160, "Who an edit touches: this vehicle, or its whole group"
+            "Edits: whole blueprint" if self.scope == "blueprint" else "Edits: this vehicle",
+            160,
+            "Who an edit touches: this vehicle, or its whole group",
         )
         self.fork = row.button("Fork", 50, "Give this vehicle a private copy of its network")
         self.undo_button = row.button("Undo", 56, "Undo (Ctrl+Z)")
@@ -186,6 +245,8 @@ class NetworkEditor:
         self.save_button = row.button("Save", 50, "Save this network as a file")
         self.load_button = row.button("Load", 50, "Load a network file into this vehicle")
         self.close_button = row.button("Close", 56, "Close the editor (N or Esc)")
+        self.toolbar_height = row.lines * (ROW_HEIGHT + GAP) + GAP
+        self.toolbar.set_dimensions((r.width, self.toolbar_height))
         area = self.area()
         self.message = Status(m, area.x + GAP, area.y + GAP, area.width - 2 * GAP)
         self.widgets.append(self.message)
@@ -248,10 +309,10 @@ class NetworkEditor:
             return
         self.apply_button = row.button("Apply", 60, "Apply the values typed")
 
-    def say(self, text: str, refused: bool = False) -> None:
+    def say(self, text: str, refused: bool = False, hold: float | None = None) -> None:
         """Tell the player what happened, across the top of the diagram (wrapped: it may be
-        long, a path for example)."""
-        self.message.say(text, refused)
+        long, a path for example); ``hold``: seconds it stays (see :class:`Status`)."""
+        self.message.say(text, refused, hold)
 
     def update(self, seconds: float) -> None:
         self.message.update(seconds)
@@ -270,9 +331,8 @@ class NetworkEditor:
     def area(self) -> pygame.Rect:
         """Where the diagram is drawn: the overlay between the toolbar and the selection row."""
         r = self.rect
-        return pygame.Rect(
-            r.x, r.y + TOOLBAR_HEIGHT, r.width, r.height - TOOLBAR_HEIGHT - SELECTION_HEIGHT
-        )
+        top = self.toolbar_height
+        return pygame.Rect(r.x, r.y + top, r.width, r.height - top - SELECTION_HEIGHT)
 
     def to_screen(self, x: float, y: float) -> tuple[float, float]:
         a = self.area()
@@ -286,7 +346,7 @@ class NetworkEditor:
 
     def draw(self, surface: pygame.Surface) -> None:
         shade = pygame.Surface(self.rect.size, pygame.SRCALPHA)
-        shade.fill(SHADE)
+        shade.fill(SHADE_TRANSLUCENT if self.view_mode == "translucent" else SHADE)
         surface.blit(shade, self.rect.topleft)
         area = self.area()
         surface.set_clip(area)
@@ -549,7 +609,19 @@ class NetworkEditor:
         if element is self.close_button:
             self.wants_close = True
             return True
+        if element is self.view_button:
+            following = VIEW_MODES[(VIEW_MODES.index(self.view_mode) + 1) % len(VIEW_MODES)]
+            self.wants_mode = following
+            return True
         return False
+
+    def _type_refusal(self, node_type: str) -> str | None:
+        """Why the level's rules refuse a node of this type, or None."""
+        if self.refusals is None:
+            return None
+        probe = Network(nodes=(Node(id="__probe", type=node_type),))  # that node alone
+        reasons = [r for r in self.refusals(self.vehicle, probe) if "node type" in r]
+        return reasons[0] if reasons else None
 
     def undo(self) -> None:
         self._step_history(self.session.undo, "Undone", "undo")
@@ -792,6 +864,10 @@ class NetworkEditor:
 
     def _replace(self, network, scope) -> None:
         """Put a whole network in place (a loaded file), as one undoable edit."""
+        reason = self.refused(network)
+        if reason is not None:
+            self.say(f"Refused: {reason}", refused=True)
+            return
         try:
             self.session.do(SetNetwork(self.vehicle, network, scope))
         except CommandError as exc:

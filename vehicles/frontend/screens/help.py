@@ -23,6 +23,9 @@ SHORTCUTS = (
     ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo a network edit (also Ctrl+Y)"),
     ("Ctrl+C / Ctrl+V", "copy / paste nodes with their inner wires"),
     ("Ctrl+S", "save the world as a level"),
+    ("On a briefing card", "Space starts the run, N opens the network editor"),
+    ("On a result card", "R retries with your network"),
+    ("Editor's View button", "cover the world, see it through, or dock beside it"),
     ("F1 or ?", "this help"),
     ("Esc", "close this help; otherwise back to level select"),
 )

@@ -40,16 +40,22 @@ from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
 from vehicles.frontend.panels import CONTROL_HEIGHT, INSPECTOR_WIDTH, ControlPanel, Inspector
+from vehicles.frontend.play_loop import PlayLoop
+from vehicles.frontend.puzzle import Puzzle
+from vehicles.frontend.puzzle_maker import GOAL_REGION, PuzzleMaker
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import help_window
 from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import chosen_option, file_dialog, parse_number
+from vehicles.level.constraints import check_part_edit
 from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import LevelSpec
 from vehicles.replay.store import Recordings
 from vehicles.world import World
 
 PAN_PIXELS = 40  # per arrow key press
+DOCK_SHARE = 0.6  # of the world view's width, for a docked network editor
+DOCK_MIN_WIDTH = 520  # pixels of a docked network editor at least
 DOUBLE_CLICK_MS = 400  # two clicks on one object within this make a double-click
 NEW_OBSTACLE = {"shape": {"box": [40.0, 40.0]}}
 NEW_PROP = {"shape": {"box": [24.0, 24.0]}, "mass": 1.0}
@@ -82,6 +88,8 @@ class PlayScreen(Screen):
         source: where it came from (for saving next to it).
         session: a session to go on with (a replay taken over), instead of a new one.
         earlier: the state hashes its run had before (a replay taken over).
+        puzzle: the level's goal, rules and progress when it is played as a puzzle (the
+            briefing and result cards, the heads-up display, the editor's rules).
     """
 
     def __init__(
@@ -91,11 +99,13 @@ class PlayScreen(Screen):
         source: str = "",
         session: Session | None = None,
         earlier: dict[int, str] | None = None,
+        puzzle: Puzzle | None = None,
     ) -> None:
         super().__init__(app)
         self.start_level = level
         self.source = source
-        self.editable = level.editable
+        # A puzzle with rules is solved by wiring, not by building: no objects placed.
+        self.editable = level.editable and (puzzle is None or level.constraints is None)
         self.save_path = str(data_folder(LEVELS_FOLDER) / DEFAULT_SAVE)
         self.file_dialog = None
         self.session = session or Session(level)
@@ -118,6 +128,10 @@ class PlayScreen(Screen):
         self.panning = False
         self._fitted = False
         self._size = (0, 0)
+        self.puzzle = puzzle
+        self.maker: PuzzleMaker | None = None  # the sandbox's puzzle maker, when open
+        self.editor_mode = "overlay"  # how the network editor stands over the world
+        self.loop = PlayLoop(self, puzzle) if puzzle is not None else None
 
     @property
     def world(self) -> World:
@@ -131,13 +145,21 @@ class PlayScreen(Screen):
     # -- layout --------------------------------------------------------------------------
 
     def layout(self, size: tuple[int, int]) -> None:
-        w, h = size
         self._size = size
-        self.camera.viewport = (0, 0, max(w - INSPECTOR_WIDTH, 100), max(h - CONTROL_HEIGHT, 100))
+        self.camera.viewport = tuple(self._world_area())
         if not self._fitted:
             self.camera.fit(self.world.spec.size)
             self._fitted = True
         self._build_panels()
+        if self.editor is not None:
+            self.open_editor(self.editor.vehicle)
+        if self.loop is not None:
+            self.loop.layout()
+
+    def _world_area(self) -> pygame.Rect:
+        """Where the world is drawn: left of the active object panel, above the controls."""
+        w, h = self._size
+        return pygame.Rect(0, 0, max(w - INSPECTOR_WIDTH, 100), max(h - CONTROL_HEIGHT, 100))
 
     def _build_panels(self) -> None:
         w, h = self._size
@@ -161,6 +183,19 @@ class PlayScreen(Screen):
         if self.help is not None:
             self.help.kill()
         self.close_editor()
+        if self.loop is not None:
+            self.loop.close()
+        self.close_maker()
+
+    def open_maker(self) -> None:
+        """The sandbox's puzzle maker (its window), opened afresh."""
+        self.close_maker()
+        self.maker = PuzzleMaker(self)
+
+    def close_maker(self) -> None:
+        if self.maker is not None:
+            self.maker.kill()
+            self.maker = None
 
     # -- the network editor and autosaves --------------------------------------------------
 
@@ -171,19 +206,40 @@ class PlayScreen(Screen):
             self.control.say("Make a vehicle active first (click it), then press N", refused=True)
             return
         self.close_editor()
-        x, y, w, h = self.camera.viewport
+        area = self._world_area()
+        rect = area
+        if self.editor_mode == "docked":
+            width = max(DOCK_MIN_WIDTH, round(area.width * DOCK_SHARE))
+            rect = pygame.Rect(area.right - width, area.y, width, area.height)
+            self.camera.viewport = (area.x, area.y, area.width - width, area.height)
+            self.camera.fit(self.world.spec.size)
         self.editor = NetworkEditor(
             self.session,
             obj.name,
             self.app.manager,
-            pygame.Rect(x, y, w, h),
+            rect,
             self.autosave,
+            self._network_refusals if self.rules_apply else None,
+            self.editor_mode,
         )
+
+    @property
+    def rules_apply(self) -> bool:
+        """Whether the level has rules the editors keep (a puzzle's constraints)."""
+        return self.puzzle is not None and self.puzzle.level.constraints is not None
+
+    def _network_refusals(self, vehicle: str, network) -> list[str]:
+        """Why the level's rules refuse ``network`` for ``vehicle`` (empty: allowed)."""
+        assert self.puzzle is not None
+        return self.puzzle.refusals(self.world.by_name[vehicle].blueprint, network)
 
     def close_editor(self) -> None:
         if self.editor is not None:
             self.editor.close()
             self.editor = None
+            if tuple(self.camera.viewport) != tuple(self._world_area()):
+                self.camera.viewport = tuple(self._world_area())  # no longer docked
+                self.camera.fit(self.world.spec.size)
 
     def autosave(self) -> None:
         """Keep the player's work after every edit (atomically, in the user's data folder)."""
@@ -225,11 +281,15 @@ class PlayScreen(Screen):
             self.recordings.recorder(self.world).after_step()
             self.view.after_step()
         self._keep_at_end()
+        if self.loop is not None:
+            self.loop.update()
         self.control.refresh()
         self.control.message.update(seconds)
         self.inspector.update(seconds)
         if self.editor is not None:
             self.editor.update(seconds)
+        if self.maker is not None:
+            self.maker.update(seconds)
 
     def keep_replay(self) -> None:
         """Keep the run's replay now (F5) and say where."""
@@ -279,8 +339,12 @@ class PlayScreen(Screen):
         self._follow_world()
         surface.fill((18, 20, 28))
         self.view.draw(surface, self.clock.fraction)
+        if self.loop is not None:
+            self.loop.draw_world(surface)
         if self.editor is not None:
             self.editor.draw(surface)
+        if self.loop is not None:
+            self.loop.draw_figures(surface)
 
     # -- input ---------------------------------------------------------------------------
 
@@ -311,6 +375,13 @@ class PlayScreen(Screen):
             self.control.save_path.set_text(event.text)
             self.control.say(f"Save and Open use {event.text}")
             return
+        if self.loop is not None and self.loop.handle(event):
+            return
+        if self.maker is not None:
+            if not self.maker.alive():
+                self.maker = None
+            elif self.maker.handle(event):
+                return
         if self.control.handle(event) or self.inspector.handle(event):
             return
         if self.editor is not None:
@@ -324,6 +395,9 @@ class PlayScreen(Screen):
             if self.editor.handle(event):
                 if self.editor.wants_close:
                     self.close_editor()
+                elif self.editor.wants_mode is not None:
+                    self.editor_mode = self.editor.wants_mode
+                    self.open_editor(self.editor.vehicle)
                 return
         if event.type == pygame.KEYDOWN:
             self._key(event)
@@ -608,6 +682,12 @@ class PlayScreen(Screen):
             self.inspector.say(f"Refused: {exc}", refused=True)
             return
         kind, _, _ = part.partition(":")
+        if self.puzzle is not None and self.rules_apply:
+            changed = spec.model_copy(update={field: value})
+            refusals = check_part_edit(self.puzzle.level, obj.blueprint, spec, changed)
+            if refusals:
+                self.inspector.say(f"Refused: {refusals[0].message}", refused=True)
+                return
         command = (SetSensor if kind == "sensor" else SetEffector)(
             obj.blueprint, spec.name, field, value
         )
@@ -656,6 +736,9 @@ class PlayScreen(Screen):
         if which == "restore":
             self.restore_level()
             return
+        if which == "puzzle":
+            self.open_maker()
+            return
         if not self.editable:
             return
         if which in ("obstacle", "prop", "vehicle"):
@@ -688,12 +771,16 @@ class PlayScreen(Screen):
         taken = set(self.world.by_name)
         menu = self.control.blueprint
         base = chosen_option(menu) if kind == "vehicle" and menu is not None else str(kind)
+        if kind == "region":
+            base = "goal"
         number = 1
         while f"{base}{number}" in taken:
             number += 1
         name = f"{base}{number}"
         placed = {"name": name, "position": [where[0], where[1]]}
-        if kind == "obstacle":
+        if kind == "region":
+            command = AddObject("region", {**placed, **GOAL_REGION})
+        elif kind == "obstacle":
             command = AddObject("obstacle", {**placed, **NEW_OBSTACLE})
         elif kind == "prop":
             command = AddObject("prop", {**placed, **NEW_PROP})
@@ -705,6 +792,9 @@ class PlayScreen(Screen):
         if self.do(command):
             self.select(name)
             self.control.say(f"Placed {name} (Ctrl+Z undoes it)")
+            if kind == "region":  # back to the puzzle maker, the new region chosen
+                self.placing = None
+                self.open_maker()
 
     def _delete(self, name: str | None) -> None:
         if name is None:

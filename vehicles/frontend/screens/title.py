@@ -1,4 +1,4 @@
-"""The title screen: the shipped levels to choose from, and the sandbox."""
+"""The title screen: the campaign, the other shipped levels to choose from, and the sandbox."""
 
 from __future__ import annotations
 
@@ -8,11 +8,14 @@ from pygame_gui.elements import UIButton, UILabel, UISelectionList
 
 from vehicles.errors import InputError
 from vehicles.frontend.screens.base import Screen
+from vehicles.frontend.screens.campaign_list import CampaignList
 from vehicles.level import load_level
 from vehicles.resources import LEVELS_DIR, shipped_levels
 
 SANDBOX_LEVEL = LEVELS_DIR / "sandbox.toml"
 MARGIN = 40  # pixels
+CAMPAIGN_SHARE = 0.58  # of the width, for the campaign's list
+CAMPAIGN_HEADING = 26  # pixels
 
 
 def level_title(path) -> str:
@@ -30,6 +33,7 @@ class TitleScreen(Screen):
         self.paths = [p for p in shipped_levels() if p != SANDBOX_LEVEL]
         self.titles = [f"{level_title(p)}  -  {p.name}" for p in self.paths]
         self.widgets: list = []
+        self.campaign: CampaignList | None = None
 
     def layout(self, size: tuple[int, int]) -> None:
         self.close()
@@ -47,8 +51,16 @@ class TitleScreen(Screen):
             m,
         )
         list_height = h - 2 * MARGIN - 150
+        left = self._campaign_section(pygame.Rect(MARGIN, MARGIN + 90, w - 2 * MARGIN, list_height))
         self.list = UISelectionList(
-            pygame.Rect(MARGIN, MARGIN + 90, w - 2 * MARGIN, list_height), self.titles, m
+            pygame.Rect(
+                left,
+                MARGIN + 90 + CAMPAIGN_HEADING,
+                w - MARGIN - left,
+                list_height - CAMPAIGN_HEADING,
+            ),
+            self.titles,
+            m,
         )
         y = MARGIN + 100 + list_height
         self.play = UIButton(
@@ -80,11 +92,34 @@ class TitleScreen(Screen):
             self.quit,
         ]
 
+    # -- the campaign ------------------------------------------------------------------------
+
+    def _campaign_section(self, area: pygame.Rect) -> int:
+        """The campaign's list in the left part of ``area``; returns where the rest begins."""
+        width = round(area.width * CAMPAIGN_SHARE)
+        self.campaign = CampaignList(self.app, pygame.Rect(area.x, area.y, width, area.height))
+        self.campaign.widgets.append(  # killed with the section
+            UILabel(
+                pygame.Rect(
+                    area.x + width + MARGIN // 2, area.y, area.width - width, CAMPAIGN_HEADING
+                ),
+                "Other levels",
+                self.app.manager,
+            )
+        )
+        return area.x + width + MARGIN // 2
+
+    def update(self, seconds: float) -> None:
+        if self.campaign is not None:
+            self.campaign.update(seconds)
+
     def chosen(self):
         title = self.list.get_single_selection()
         return self.paths[self.titles.index(title)] if title in self.titles else None
 
     def handle(self, event: pygame.event.Event) -> None:
+        if self.campaign is not None and self.campaign.handle(event):
+            return
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
             if event.ui_element is self.play and self.chosen() is not None:
                 self.app.open_level(self.chosen())
@@ -101,6 +136,9 @@ class TitleScreen(Screen):
             self.app.running = False
 
     def close(self) -> None:
+        if self.campaign is not None:
+            self.campaign.kill()
+            self.campaign = None
         for widget in self.widgets:
             widget.kill()
         self.widgets = []

@@ -1,0 +1,214 @@
+"""The play loop of a puzzle level: briefing card, heads-up display, result card.
+
+Before the run: the briefing card (title, briefing, goal, rules; Start, Wire the network,
+Levels). While it runs: the goal marked and the figures in the heads-up strip. When the
+world's goal monitor decides (met or failed), the run stops, the attempt is recorded in the
+player's progress and the result card shows the figures against par and earlier attempts:
+Retry (Reset: from t = 0 with the player's network), Watch again (the same run, replayed from
+t = 0 and not recorded again), Next (the next campaign level) and Levels.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import pygame
+import pygame_gui
+
+from vehicles.campaign.attempt import Score
+from vehicles.frontend.cards import (
+    Card,
+    briefing_blocks,
+    histogram,
+    result_blocks,
+)
+from vehicles.frontend.hud import Hud
+from vehicles.frontend.puzzle import Puzzle
+from vehicles.level.constraints import wired_blueprint
+
+if TYPE_CHECKING:
+    from vehicles.frontend.screens.play import PlayScreen
+
+BRIEFING_BUTTONS = (
+    ("wire", "Wire it (N)", "Close this card and open the network editor"),
+    ("start", "Start (Space)", "Close this card and run the world"),
+    ("look", "Look first", "Close this card; the world waits until you press Run"),
+    ("levels", "Levels", "Back to the level list"),
+)
+HINT_BUTTON = ("hint", "Hint", "Show the level's hint on this card")
+WIRING_TIP = (
+    "Drag from the dot on a box's right edge (an output) to the dot on another's left edge"
+    " (an input) to wire them; the + buttons add nodes. Close the editor (N) and Run (Space)."
+)
+TIP_SECONDS = 20.0  # the wiring tip stays this long
+RESULT_BUTTONS = (
+    ("retry", "Retry (R)", "From t = 0 with your network, to change it and run again"),
+    ("watch", "Watch again", "Replay this run from t = 0"),
+    ("next", "Next level", "The next level of the campaign"),
+    ("levels", "Levels", "Back to the level list"),
+)
+
+
+class PlayLoop:
+    """The cards and heads-up display of one puzzle on a play screen.
+
+    Args:
+        screen: the play screen (its session, clock, view and editor).
+        puzzle: the level's goal, rules and progress.
+    """
+
+    def __init__(self, screen: PlayScreen, puzzle: Puzzle) -> None:
+        self.screen = screen
+        self.puzzle = puzzle
+        self.hud = Hud()
+        self.card: Card | None = None
+        # The card shown: "briefing", "result" or None. A level without a briefing (one from
+        # before the campaign) starts as it always did, with no card.
+        self.showing: str | None = "briefing" if puzzle.level.briefing else None
+        self.decided = False  # the current run's result has been taken
+        self.watching = False  # the current run replays a result already recorded
+        self.score: Score | None = None
+        self.hinted = False  # the player asked for the hint
+        self.earlier: list = []  # the attempts before the last recorded one
+
+    # -- cards -----------------------------------------------------------------------------
+
+    def layout(self) -> None:
+        """(Re)build the card shown, in the middle of the world view."""
+        if self.card is not None:
+            self.card.kill()
+            self.card = None
+        if self.showing == "briefing":
+            self.card = self._briefing()
+        elif self.showing == "result" and self.score is not None:
+            self.card = self._result(self.score)
+
+    def _view(self) -> pygame.Rect:
+        """Where cards go: over the world's area, a docked editor included."""
+        return self.screen._world_area()
+
+    def _briefing(self) -> Card:
+        p = self.puzzle
+        hint = p.level.hint if self.hinted else None
+        blocks = briefing_blocks(p.title, p.briefing, p.goal_line(), p.rules_lines(), hint)
+        buttons = BRIEFING_BUTTONS
+        if p.level.hint and not self.hinted:
+            buttons = (*BRIEFING_BUTTONS[:-1], HINT_BUTTON, BRIEFING_BUTTONS[-1])
+        return Card(self.screen.app.manager, self._view(), blocks, buttons)
+
+    def _result(self, score: Score) -> Card:
+        p = self.puzzle
+        par = p.par()
+        blocks = result_blocks(p.title, score, par, p.budget)
+        mine = score.time if score.met else None
+        picture = histogram(self.earlier, mine, par.time if par else None)
+        card = Card(self.screen.app.manager, self._view(), blocks, RESULT_BUTTONS, picture)
+        if p.next_entry() is None or not (score.met or p.progress().solved):
+            card.by_name["next"].disable()
+        return card
+
+    def show(self, which: str | None) -> None:
+        self.showing = which
+        self.layout()
+
+    def close(self) -> None:
+        if self.card is not None:
+            self.card.kill()
+            self.card = None
+
+    # -- the loop --------------------------------------------------------------------------
+
+    def update(self) -> None:
+        """Take the result when the goal is decided; a new run (Reset, undo) starts afresh."""
+        status = self.screen.world.goal_status
+        if status is None or status.state == "running":
+            if self.decided and self.showing == "result":
+                self.show(None)  # a new run (Reset, undo): its result is still to come
+            self.decided = False
+            return
+        if self.decided:
+            return
+        self.decided = True
+        self.screen.clock.paused = True
+        score = self.puzzle.score(self.screen.world)
+        if score is None:
+            return
+        if not self.watching:
+            self.earlier = list(self.puzzle.progress().attempts)
+            self.score = score
+            try:
+                self.puzzle.record(score, self.puzzle.solution(self.screen.world))
+            except OSError as exc:
+                self.screen.control.say(f"Could not keep your result: {exc.strerror}", True)
+        self.watching = False
+        self.show("result")
+
+    def draw_world(self, surface: pygame.Surface) -> None:
+        """Over the world view: the goal region marked."""
+        self.hud.draw_goal(surface, self.screen.world, self.screen.camera, self.puzzle)
+
+    def draw_figures(self, surface: pygame.Surface) -> None:
+        """The figures' strip: over the world view, or over the bottom of a network editor
+        that covers it (the editor's toolbar is at its top)."""
+        s = self.screen
+        editor = s.editor
+        if editor is not None and editor.view_mode != "docked":
+            self.hud.draw_strip(surface, s.world, self.puzzle, editor.area(), top=False)
+        else:
+            self.hud.draw_strip(
+                surface, s.world, self.puzzle, pygame.Rect(s.camera.viewport), top=True
+            )
+
+    def handle(self, event: pygame.event.Event) -> bool:
+        """A card's button, or a shortcut that answers the card shown. Returns whether the
+        event was used."""
+        if self.card is not None and event.type == pygame_gui.UI_BUTTON_PRESSED:
+            name = self.card.pressed(event.ui_element)
+            if name is not None:
+                self.answer(name)
+                return True
+        if self.showing is not None and event.type == pygame.KEYDOWN:
+            shortcut = {pygame.K_SPACE: "start", pygame.K_n: "wire", pygame.K_r: "retry"}
+            name = shortcut.get(event.key)
+            allowed = {"briefing": ("start", "wire"), "result": ("retry",)}[self.showing]
+            if name in allowed:
+                self.answer(name)
+                return True
+        return False
+
+    def answer(self, name: str) -> None:
+        """Do what a card's button says."""
+        s = self.screen
+        if name == "levels":
+            s.back_to_menu()
+            return
+        if name == "hint":
+            self.hinted = True
+            self.show("briefing")
+            return
+        self.show(None)
+        if name == "start":
+            s.clock.paused = False
+        elif name == "wire":
+            s.open_editor(self.wired_vehicle())
+            if s.editor is not None and not s.editor.network().connections:
+                s.editor.say(WIRING_TIP, hold=TIP_SECONDS)
+        elif name == "retry":
+            s.reset()
+        elif name == "watch":
+            s.reset()
+            self.watching = True
+            s.clock.paused = False
+        elif name == "next":
+            following = self.puzzle.next_entry()
+            if following is not None:
+                s.app.open_campaign(following)
+
+    def wired_vehicle(self) -> str | None:
+        """The first vehicle the player wires (the one the editor opens on)."""
+        world = self.screen.world
+        wired = wired_blueprint(world.level)
+        for obj in world.objects:
+            if obj.controller >= 0 and (wired is None or obj.blueprint == wired):
+                return obj.name
+        return None

@@ -1,0 +1,196 @@
+"""A level played as a puzzle in the window: its goal and rules, the score of a run, progress.
+
+The window's side of the campaign, without pygame: what the briefing card, the heads-up line
+and the result card say, and the calls into the headless modules that decide them. The goal
+is decided by the world's goal monitor (:mod:`vehicles.world.goal`, the code the headless
+runner uses), the rules by :func:`vehicles.level.constraints.check_network`, the score by
+:class:`vehicles.campaign.attempt.Score` and progress is kept by
+:class:`vehicles.campaign.progress.ProgressStore`.
+
+A level without a goal is no puzzle (:func:`puzzle_for` gives None) and plays as a sandbox.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import Future
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from vehicles.campaign.attempt import Score
+from vehicles.campaign.entries import Entry, par
+from vehicles.campaign.progress import LevelProgress, Progress, ProgressStore
+from vehicles.level.constraints import check_network, count, parts_used, wired_blueprint
+from vehicles.level.schema import LevelSpec
+from vehicles.network.model import Network
+from vehicles.world.world import World
+
+ALL_NODE_TYPES = "any"  # what the rules line says when every node type is allowed
+
+
+@dataclass
+class Puzzle:
+    """One level with a goal, as the window plays it.
+
+    Args:
+        level: the level as shipped (its goal and constraints).
+        key: where its progress is kept: the campaign entry's key, or the level file's path.
+        store: the progress file (None: nothing is recorded).
+        campaign: the campaign's entries, when the level is one of them (for Next and par).
+        index: its place in ``campaign``.
+        par_future: the par being worked out (the app runs the reference solution in the
+            background when the level opens, so the result card need not wait for it).
+    """
+
+    level: LevelSpec
+    key: str
+    store: ProgressStore | None = None
+    campaign: list[Entry] = field(default_factory=list)
+    index: int | None = None
+    par_future: Future[Score] | None = None
+    _par: Score | None = None
+
+    # -- what the cards say ------------------------------------------------------------------
+
+    @property
+    def title(self) -> str:
+        return self.level.name or Path(self.key).stem
+
+    @property
+    def briefing(self) -> str:
+        return self.level.briefing or self.level.description or "Reach the goal."
+
+    def goal_line(self) -> str:
+        """The goal in a sentence: who must reach where, by when, with how many collisions."""
+        goal = self.level.goal
+        assert goal is not None
+        if goal.vehicles:
+            who = ", ".join(goal.vehicles)
+        elif goal.blueprint:
+            who = f"every {goal.blueprint}"
+        elif len(self.level.vehicles) == 1:
+            who = "your vehicle"
+        else:
+            who = "every vehicle"
+        if goal.require == "any":
+            who = f"one of {who}" if goal.vehicles else who.replace("every", "one")
+        line = f"{who} must reach the {goal.region}"
+        if goal.time_limit is not None:
+            line += f" within {goal.time_limit:g} s"
+        if not goal.allow_collisions:
+            line += ", touching nothing"
+        elif goal.max_collisions is not None:
+            line += f", with at most {count(goal.max_collisions, 'collision')}"
+        return line[0].upper() + line[1:] + "."
+
+    def rules_lines(self) -> list[str]:
+        """The constraints, one line each (empty when the level has none)."""
+        rules = self.level.constraints
+        if rules is None:
+            return []
+        lines = []
+        wired = wired_blueprint(self.level)
+        if wired is not None:
+            lines.append(f"You wire the network of {wired}.")
+        types = ", ".join(rules.node_types) if rules.node_types is not None else ALL_NODE_TYPES
+        lines.append(f"Node types allowed: {types or 'none'}.")
+        if rules.parts is not None:
+            lines.append(f"Parts budget: {rules.parts} (nodes plus connections).")
+        if rules.fixed:
+            lines.append(f"Fixed nodes: {', '.join(rules.fixed)}.")
+        if rules.movable:
+            lines.append(f"You may move: {', '.join(rules.movable)}.")
+        if rules.tunable:
+            lines.append(f"You may retune: {', '.join(rules.tunable)}.")
+        return lines
+
+    @property
+    def time_limit(self) -> float | None:
+        return self.level.goal.time_limit if self.level.goal else None
+
+    @property
+    def budget(self) -> int | None:
+        rules = self.level.constraints
+        return rules.parts if rules is not None else None
+
+    # -- the rules, the run and its score ---------------------------------------------------
+
+    def refusals(self, blueprint: str | None, network: Network) -> list[str]:
+        """Why the level refuses ``network`` as the network of ``blueprint`` (empty: allowed).
+
+        A vehicle without a blueprint (a prop) is not the player's to wire in a puzzle with
+        rules."""
+        if self.level.constraints is None:
+            return []
+        if blueprint is None:
+            return ["this object is not yours to wire in this level"]
+        return [p.message for p in check_network(self.level, blueprint, network)]
+
+    def solution(self, world: World) -> Network:
+        """The player's network: the wired blueprint's network as the world runs it now."""
+        wired = wired_blueprint(world.level)
+        for obj in world.objects:
+            if wired is not None and obj.blueprint == wired and obj.controller >= 0:
+                return world.network_of(obj.name)
+        return Network()
+
+    def parts(self, world: World) -> int:
+        return parts_used(self.solution(world))
+
+    def score(self, world: World) -> Score | None:
+        """The run's score once the goal is decided (None while it is running)."""
+        status = world.goal_status
+        if status is None or status.state == "running":
+            return None
+        return Score.from_status(status, world.time, self.parts(world))
+
+    def record(self, score: Score, solution: Network) -> Progress | None:
+        """Keep an attempt in the progress file; None when there is no store."""
+        if self.store is None:
+            return None
+        return self.store.record(self.key, score, solution)
+
+    def progress(self) -> LevelProgress:
+        if self.store is None:
+            return LevelProgress()
+        return self.store.load()[0].of(self.key)
+
+    def par(self) -> Score | None:
+        """The level's par: its reference solution's score, run once (campaign levels only)."""
+        if self.index is None:
+            return None
+        if self._par is None:
+            if self.par_future is not None:
+                self._par = self.par_future.result()
+            else:
+                self._par = par(self.campaign[self.index])
+        return self._par
+
+    def next_entry(self) -> int | None:
+        """The next campaign level's index, or None at the end (or outside the campaign)."""
+        if self.index is None or self.index + 1 >= len(self.campaign):
+            return None
+        return self.index + 1
+
+
+def puzzle_for(
+    level: LevelSpec,
+    source: str,
+    store: ProgressStore | None,
+    campaign: list[Entry] | None = None,
+    index: int | None = None,
+) -> Puzzle | None:
+    """The puzzle a level is, or None when it has no goal (a sandbox).
+
+    Args:
+        level: the level as loaded.
+        source: its file (the progress key outside the campaign).
+        store: where progress is kept.
+        campaign: the campaign's entries, when the level is ``campaign[index]``.
+        index: its place in the campaign.
+    """
+    if level.goal is None:
+        return None
+    if campaign is not None and index is not None:
+        return Puzzle(level, campaign[index].key, store, campaign, index)
+    key = str(Path(source).resolve()) if source else level.name or "level"
+    return Puzzle(level, key, store)
