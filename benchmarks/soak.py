@@ -69,6 +69,10 @@ def random_network(
     """A network with one node of every registered type, wired at random."""
     outputs = [s["name"] for s in SENSORS]
     inputs = [e["name"] for e in effectors]
+    # Love, hate and avoid learn from their wiring which motor turns the body which way, and a
+    # level that sends their outputs through a node that does not pass a route on is refused
+    # (levels/README.md, "Steering routes"): their outputs go straight to effectors.
+    effector_names = [e["name"] for e in effectors]
     nodes, wires = [], []
     ports: dict[str, tuple[list[str], list[str]]] = {}
     for type_name in sorted(NODE_TYPES):
@@ -84,8 +88,9 @@ def random_network(
             for port in ins:
                 wires.append((outputs[int(rng.integers(len(outputs)))], port))
             for port in outs:
-                wires.append((port, inputs[int(rng.integers(len(inputs)))]))
-        outputs += outs
+                wires.append((port, effector_names[int(rng.integers(len(effector_names)))]))
+        else:
+            outputs += outs
         inputs += [p for p in ins if not node_type.one_to_one]
     for motor in ("left_motor", "right_motor"):
         wires.append((outputs[int(rng.integers(len(outputs)))], motor))
