@@ -39,3 +39,11 @@ def help_window(manager, size: tuple[int, int]) -> UIWindow:
     rows = "".join(f"<b>{key}</b>: {what}<br>" for key, what in SHORTCUTS)
     UITextBox(rows, pygame.Rect(0, 0, w - 32, h - 70), manager, container=window)
     return window
+
+
+def toggle_help(current: UIWindow | None, manager, size: tuple[int, int]) -> UIWindow | None:
+    """Close the help window if it is open, else open it; returns the one open now, if any."""
+    if current is not None and current.alive():
+        current.kill()
+        return None
+    return help_window(manager, size)

@@ -44,7 +44,7 @@ from vehicles.frontend.play_loop import PlayLoop
 from vehicles.frontend.puzzle import Puzzle
 from vehicles.frontend.puzzle_maker import GOAL_REGION, PuzzleMaker
 from vehicles.frontend.screens.base import Screen
-from vehicles.frontend.screens.help import help_window
+from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import chosen_option, file_dialog, parse_number
 from vehicles.level.constraints import check_part_edit
@@ -590,11 +590,7 @@ class PlayScreen(Screen):
         self.app.show_title()
 
     def toggle_help(self) -> None:
-        if self.help is not None and self.help.alive():
-            self.help.kill()
-            self.help = None
-        else:
-            self.help = help_window(self.app.manager, self._size)
+        self.help = toggle_help(self.help, self.app.manager, self._size)
 
     def retime(
         self, time_step: str | None = None, ticks: str | None = None, pulses: str | None = None

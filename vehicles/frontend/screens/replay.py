@@ -22,7 +22,7 @@ from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
 from vehicles.frontend.screens.base import Screen
-from vehicles.frontend.screens.help import help_window
+from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row
 from vehicles.replay.format import Replay
@@ -336,11 +336,7 @@ class ReplayScreen(Screen):
         self.app.show_title()
 
     def toggle_help(self) -> None:
-        if self.help is not None and self.help.alive():
-            self.help.kill()
-            self.help = None
-        else:
-            self.help = help_window(self.app.manager, self._size)
+        self.help = toggle_help(self.help, self.app.manager, self._size)
 
     def toggle_editor(self) -> None:
         if self.editor is not None:
