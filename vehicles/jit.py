@@ -18,7 +18,7 @@ the compiler reorder floating-point sums and break bit-for-bit replays).
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import numba
 
@@ -34,5 +34,4 @@ def kernel(function: F) -> F:
     Returns:
         The compiled dispatcher; it is called exactly like ``function``.
     """
-    compiled: F = numba.njit(cache=True, nogil=True, fastmath=False)(function)
-    return compiled
+    return cast(F, numba.njit(cache=True, nogil=True, fastmath=False)(function))
