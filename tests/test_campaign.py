@@ -92,6 +92,7 @@ def test_the_campaign_command_prints_every_par_it_measured(pars):
         stem = entry.level_path.stem
         line = next(row for row in text.splitlines() if f" {stem} " in row)
         assert f"{pars[entry.key].time:.2f}" in line and "meets the goal" in line
+        assert " ".join(entry.level.description.split()[:3]) in line  # the idea it teaches
     assert f"{len(ENTRIES)} of {len(ENTRIES)} reference solutions meet their goal" in text
 
 
@@ -202,3 +203,30 @@ def test_check_validates_a_campaign_file_like_a_level():
     assert (good.returncode, good.stdout.strip()) == (0, "levels/campaign.toml: ok")
     bad = _main("check", "tests/data/campaign/bad_no_goal.toml")
     assert bad.returncode == 2 and "has no goal with a time limit" in bad.stderr
+
+
+def test_the_springy_level_is_solved_by_its_elastic_wall_alone():
+    """Campaign 12 teaches elastic versus inelastic walls: the reference solution bounces the
+    puck off the pink wall; with that wall made inelastic, like the grey ones, the same
+    network leaves the puck against it, and the goal is not met."""
+    entry = next(e for e in ENTRIES if e.key.endswith("springy.toml"))
+    level = entry.level
+    assert level.world.collision == "inelastic" and level.world.dynamics == "newtonian"
+    springy = [o for o in level.obstacles if o.collision == "elastic"]
+    assert [o.name for o in springy] == ["springy_wall"]
+    assert attempt(level, entry.solution).met
+    dead = level.model_copy(
+        update={
+            "obstacles": tuple(
+                o.model_copy(update={"collision": "inelastic"}) if o in springy else o
+                for o in level.obstacles
+            )
+        }
+    )
+    score = attempt(dead, entry.solution)
+    assert not score.met, score.line()
+    world = World(apply_solution(dead, entry.solution))
+    world.step(steps_for(world, None))
+    (_, y), _ = world.pose("puck")
+    pocket = level.regions[0]
+    assert y < pocket.position[1] - pocket.shape.box[1] / 2  # held below it, by the dead wall

@@ -1,7 +1,8 @@
 """``python main.py campaign``: every campaign level's par, from running its reference solution.
 
 The display is rich's: a progress bar while the reference solutions run (on a terminal), then
-a table of each level with its par and whether its reference solution still meets the goal.
+a table of each level with the idea it teaches (its description), its par and whether its
+reference solution still meets the goal.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from vehicles.campaign.entries import load_campaign, par
 from vehicles.resources import CAMPAIGN_FILE
 
 EXIT_ALL_MET, EXIT_SOME_NOT_MET = 0, 1
-PIPED_WIDTH = 120  # characters per line when the output is not a terminal
+PIPED_WIDTH = 160  # characters per line when the output is not a terminal
 
 
 def report_campaign(path: str | Path | None = None, console: Console | None = None) -> int:
@@ -39,15 +40,22 @@ def report_campaign(path: str | Path | None = None, console: Console | None = No
             bar.update(task, description=entry.key)
             scores.append(par(entry))
             bar.advance(task)
-    table = Table(title="Campaign: par from each level's reference solution")
-    for heading in ("#", "level", "title", "par time (s)", "par parts", "par collisions", "result"):
-        table.add_column(heading)
+    table = Table(
+        title="Campaign: each level's par (time, parts, collisions) from its reference solution"
+    )
+    table.add_column("#", no_wrap=True)
+    table.add_column("level", no_wrap=True)
+    table.add_column("title")
+    table.add_column("idea", ratio=1)  # the one column that wraps
+    for heading in ("time (s)", "parts", "collisions", "result"):
+        table.add_column(heading, no_wrap=True)
     for i, (entry, score) in enumerate(zip(entries, scores, strict=True), start=1):
         verdict = "meets the goal" if score.met else f"NOT MET: {score.reason}"
         table.add_row(
             str(i),
             Path(entry.key).stem,
             entry.level.name,
+            entry.level.description,
             f"{score.time:.2f}",
             str(score.parts),
             str(score.collisions),

@@ -8,6 +8,7 @@ and draws with pygame; it holds no state but its font.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pygame
@@ -25,7 +26,7 @@ OK_COLOUR = (120, 230, 120)
 WARN_COLOUR = (240, 192, 64)
 OVER_COLOUR = (255, 110, 110)
 BAR_BACK = (60, 64, 80)
-BAR_WIDTH = 120  # pixels of the time bar
+BAR_ROOM = 4  # pixels under a line of figures, for the time bar
 WARN_FRACTION = 0.75  # of the time limit after which the time shows as running out
 GOAL_COLOUR = (120, 255, 140)
 GOAL_RING_PIXELS = 3  # width of the goal's outline
@@ -48,12 +49,18 @@ class Hud:
 
     def draw_strip(
         self, surface: pygame.Surface, world: World, puzzle: Puzzle, area: pygame.Rect, top: bool
-    ) -> None:
-        """The goal's figures in a strip centred at the top (or bottom) of ``area`` (pixels)."""
-        strip = self._strip(world, puzzle)
+    ) -> pygame.Rect:
+        """The goal's figures in a strip centred at the top (or bottom) of ``area`` (pixels).
+
+        The figures go on as many lines as ``area``'s width needs, so none is ever cut off.
+
+        Returns:
+            Where the strip was drawn, pixels.
+        """
+        strip = self._strip(world, puzzle, area.width)
         y = area.y + HUD_PAD if top else area.bottom - strip.get_height() - HUD_PAD
         x = max(area.x, area.x + (area.width - strip.get_width()) // 2)
-        surface.blit(strip, (x, y))
+        return surface.blit(strip, (x, y))
 
     def _draw_goal(self, surface, world: World, camera: Camera, puzzle: Puzzle) -> None:
         """A dashed halo and a label around the goal region (its outline is the view's)."""
@@ -89,7 +96,7 @@ class Hud:
         label = self.font.render(GOAL_LABEL, True, GOAL_COLOUR)
         surface.blit(label, (centre[0] - label.get_width() / 2, centre[1] - radius - 20))
 
-    def _strip(self, world: World, puzzle: Puzzle) -> pygame.Surface:
+    def _strip(self, world: World, puzzle: Puzzle, max_width: int) -> pygame.Surface:
         status = world.goal_status
         pieces: list[tuple[str, tuple[int, int, int]]] = []
         limit = puzzle.time_limit
@@ -116,21 +123,41 @@ class Hud:
                 colour = OK_COLOUR if status.state == "met" else OVER_COLOUR
                 pieces.append((verdict, colour))
         texts = [self.font.render(text, True, colour) for text, colour in pieces]
-        gap = 3 * HUD_PAD
-        width = sum(t.get_width() for t in texts) + gap * (len(texts) - 1) + 2 * HUD_PAD
-        height = self.font.get_linesize() + 2 * HUD_PAD + 4
-        strip = pygame.Surface((width, height), pygame.SRCALPHA)
+        lines = fill_lines([t.get_width() for t in texts], max_width - 2 * HUD_PAD, 3 * HUD_PAD)
+        line_height = self.font.get_linesize() + BAR_ROOM
+        widths = [
+            sum(texts[i].get_width() for i in line) + 3 * HUD_PAD * (len(line) - 1)
+            for line in lines
+        ]
+        strip = pygame.Surface(
+            (max(widths) + 2 * HUD_PAD, line_height * len(lines) + 2 * HUD_PAD), pygame.SRCALPHA
+        )
         strip.fill(HUD_BACKGROUND)
-        x = HUD_PAD
-        for text in texts:
-            strip.blit(text, (x, HUD_PAD))
-            x += text.get_width() + gap
-        if limit is not None:
+        for row, line in enumerate(lines):
+            x, y = HUD_PAD, HUD_PAD + row * line_height
+            for i in line:
+                strip.blit(texts[i], (x, y))
+                x += texts[i].get_width() + 3 * HUD_PAD
+        if limit is not None:  # the time bar, under the time (the first figure)
+            bar_y = HUD_PAD + self.font.get_linesize()
             fraction = float(np.clip(shown / limit, 0.0, 1.0))
-            pygame.draw.rect(strip, BAR_BACK, (HUD_PAD, height - 5, texts[0].get_width(), 3))
+            pygame.draw.rect(strip, BAR_BACK, (HUD_PAD, bar_y, texts[0].get_width(), 3))
             done = round(texts[0].get_width() * fraction)
             late = fraction >= WARN_FRACTION
-            pygame.draw.rect(
-                strip, WARN_COLOUR if late else OK_COLOUR, (HUD_PAD, height - 5, done, 3)
-            )
+            pygame.draw.rect(strip, WARN_COLOUR if late else OK_COLOUR, (HUD_PAD, bar_y, done, 3))
         return strip
+
+
+def fill_lines(widths: Sequence[int], room: int, gap: int) -> list[list[int]]:
+    """Indices of pieces of the given widths (pixels) put on lines no wider than ``room``,
+    in order, ``gap`` pixels apart; a piece wider than ``room`` takes a line of its own."""
+    lines: list[list[int]] = []
+    used = 0
+    for i, width in enumerate(widths):
+        if lines and used + gap + width <= room:
+            lines[-1].append(i)
+            used += gap + width
+        else:
+            lines.append([i])
+            used = width
+    return lines

@@ -12,14 +12,39 @@ from typing import TYPE_CHECKING
 
 import pygame
 import pygame_gui
-from pygame_gui.elements import UICheckBox, UIDropDownMenu, UIImage, UIPanel
+from pygame_gui.elements import (
+    UIButton,
+    UICheckBox,
+    UIDropDownMenu,
+    UIImage,
+    UIPanel,
+    UITextEntryLine,
+)
 
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, Status, chosen_option, dropdown
+from vehicles.frontend.widgets import (
+    GAP,
+    ROW_HEIGHT,
+    STATUS_LINE,
+    STATUS_PAD,
+    Flow,
+    Row,
+    Status,
+    chosen_option,
+    dropdown,
+)
 
 if TYPE_CHECKING:
     from vehicles.frontend.screens.play import PlayScreen
 
-CONTROL_HEIGHT = 2 * ROW_HEIGHT + 3 * GAP + 2  # pixels
+CONTROL_LINES = 2  # lines of the control panel at least
+
+
+def control_height(lines: int) -> int:
+    """Pixels of a control panel with ``lines`` lines of widgets."""
+    return lines * ROW_HEIGHT + (lines + 1) * GAP + 2
+
+
+CONTROL_HEIGHT = control_height(CONTROL_LINES)  # pixels, the least the control panel takes
 INSPECTOR_WIDTH = 330  # pixels
 TOGGLES = (
     ("trails", "Trails", "T"),
@@ -29,21 +54,46 @@ TOGGLES = (
     ("labels", "Labels", "L"),
 )
 REFRESH_SECONDS = 0.2  # how often the live values are redrawn
-INFO_LINES = 15  # lines of live values in the active object panel
+INFO_LINES = 15  # lines of live values in the active object panel, when there is room
+MIN_INFO_LINES = 4  # ... and at least
+FIELD_ROWS = 5  # rows of fields under the live values
+MESSAGE_ROOM = 2 * STATUS_LINE + 2 * STATUS_PAD  # pixels under the fields for a message
 INFO_LINE = 20  # pixels per line
 INFO_FONT = str(Path(pygame_gui.__file__).parent / "data" / "NotoSans-Regular.ttf")
 INFO_FONT_SIZE = 14  # points
 INFO_COLOUR = (224, 226, 234)
+TOGGLE_BOX = 18  # pixels of a display toggle's box
+TOGGLE_CHAR = 8  # pixels per character of its text, about
+PATH_WIDTH = 120  # pixels of the level file's name in the control panel
+
+
+def keep_together(row: Flow, *widths: int) -> None:
+    """Start a new line now unless widgets of these widths (pixels) all fit on this one, so
+    a label stays with its field."""
+    needed = sum(widths) + GAP * (len(widths) - 1)
+    if row.x > row.left and row.x + needed > row.width:
+        row.new_line()
 
 
 class ControlPanel:
-    """Run/stop, step, reset, speed, the clocks, the present time and the display toggles."""
+    """Run/stop, step, reset, speed, the clocks, the present time and the display toggles.
+
+    Its widgets flow left to right onto as many lines as the window's width needs, so every
+    button stays in view however narrow the window; the panel grows upward from the bottom of
+    ``rect`` to hold them, and :attr:`rect` is where it ended up.
+
+    Args:
+        screen: the play screen.
+        rect: the strip along the bottom of the window, pixels; its height is the least the
+            panel takes (two lines).
+    """
 
     def __init__(self, screen: PlayScreen, rect: pygame.Rect) -> None:
         self.screen = screen
         m = screen.app.manager
         self.panel = UIPanel(rect, manager=m)
-        row = Row(m, self.panel, GAP, GAP)
+        inner = self.panel.get_container().get_rect()
+        row = Flow(m, self.panel, GAP, GAP, inner.width - GAP)
         self.run = row.button("Run", 70, "Run or stop the world (Space)")
         self.step = row.button("Step", 60, "One motion step (.)")
         self.reset = row.button(
@@ -54,64 +104,80 @@ class ControlPanel:
         )
         self.undo = row.button("Undo", 50, "Undo the last change, Reset included (Ctrl+Z)")
         self.redo = row.button("Redo", 50, "Redo (Ctrl+Shift+Z or Ctrl+Y)")
+        keep_together(row, 30, 46, 30)
         self.slower = row.button("-", 30, "Slower (-)")
         self.speed = row.label("1x", 46)
         self.faster = row.button("+", 30, "Faster (+)")
         self.time = row.label("t = 0.00 s", 110)
-        row.label("step s", 48)
         spec = screen.world.spec
+        keep_together(row, 48, 64)
+        row.label("step s", 48)
         self.time_step = row.entry(f"{spec.time_step:g}", 64)
+        keep_together(row, 40, 40)
         row.label("ticks", 40)
         self.ticks = row.entry(str(spec.ticks_per_step), 40)
+        keep_together(row, 48, 40)
         row.label("pulses", 48)
         self.pulses = row.entry(str(spec.max_pulses), 40)
         self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
         self.menu = row.button("Levels", 64, "Back to level select (Esc)")
-        self.tools: dict[str, object] = {}
+        self.tools: dict[str, UIButton] = {}
         if screen.editable and screen.puzzle is None:
             self.tools["puzzle"] = row.button(
                 "Make puzzle", 100, "Set a goal, a time limit and rules; save as a level"
             )
-        # Messages stand over the bottom of the world view, as many lines as they need.
-        view_width = max(rect.width - INSPECTOR_WIDTH, 100)
-        self.message = Status(m, rect.x + GAP, rect.y - GAP, view_width - 2 * GAP, grow="up")
-        self.blueprint: UIDropDownMenu | None = None
-        row = Row(m, self.panel, GAP, GAP * 2 + ROW_HEIGHT)
+        row.new_line()
         self.toggles: dict[str, UICheckBox] = {}
         for key, text, shortcut in TOGGLES:
+            place = row.rect(TOGGLE_BOX + TOGGLE_CHAR * len(text) + TOGGLE_CHAR)
             box = UICheckBox(
-                row.rect(18),
+                pygame.Rect(place.x, place.y, TOGGLE_BOX, ROW_HEIGHT),
                 text,
                 m,
                 container=self.panel,
                 initial_state=getattr(screen.view.options, key),
                 tool_tip_text=f"{text} ({shortcut})",
             )
-            row.x += 8 * len(text) + 8
             self.toggles[key] = box
-        self.keyframes = self.present = None
+        self.keyframes: UIButton | None = None
+        self.present: UITextEntryLine | None = None
         if any(o.keyframes for o in screen.world.moving):  # paper 3: keyframe control
+            keep_together(row, 80, 44)
             self.keyframes = row.button(
                 "Keyframes", 80, "Switch the world between behavioural and keyframe control"
             )
             self.present = row.entry(f"{screen.world.present_time:g}", 44)
             self.present.set_tooltip("The present time, s: keyframed objects go where it says")
+        menu_place: pygame.Rect | None = None
         if screen.editable:
             self.tools["obstacle"] = row.button("+ Obstacle", 90, "Click in the world to place")
             self.tools["prop"] = row.button("+ Prop", 64, "Click in the world to place")
-            blueprints = sorted(screen.world.level.blueprints) or ["(none)"]
-            # In the window, not the panel: the panel would clip the open menu to its rows.
-            inner = self.panel.get_container().get_rect().topleft
-            window = pygame.Rect((0, 0), screen.app.window.get_size())
-            place = row.rect(110).move(inner)
-            self.blueprint = dropdown(blueprints, blueprints[0], place, m, window)
+            keep_together(row, 110, 80)
+            menu_place = row.rect(110)
             self.tools["vehicle"] = row.button("+ Vehicle", 80, "Click in the world to place")
             self.tools["delete"] = row.button("Delete", 60, "Delete the active object (Del)")
-            path_width = 170 if self.keyframes is None else 90  # room for keyframe control
-            self.save_path = row.entry(screen.save_path, path_width)
+            keep_together(row, PATH_WIDTH, 30, 50, 50)
+            self.save_path = row.entry(screen.save_path, PATH_WIDTH)
             self.tools["choose"] = row.button("...", 30, "Choose the level file (a file dialog)")
             self.tools["save"] = row.button("Save", 50, "Save the world as a level (Ctrl+S)")
             self.tools["open"] = row.button("Open", 50, "Open the level file named")
+        # As many lines as the widgets took, growing up from the bottom of the window.
+        height = max(rect.height, control_height(row.lines))
+        self.rect = pygame.Rect(rect.x, rect.bottom - height, rect.width, height)
+        self.panel.set_dimensions(self.rect.size)
+        self.panel.set_relative_position(self.rect.topleft)
+        # Messages stand over the bottom of the world view, as many lines as they need.
+        view_width = max(self.rect.width - INSPECTOR_WIDTH, 100)
+        self.message = Status(
+            m, self.rect.x + GAP, self.rect.y - GAP, view_width - 2 * GAP, grow="up"
+        )
+        self.blueprint: UIDropDownMenu | None = None
+        if menu_place is not None:
+            # In the window, not the panel: the panel would clip the open menu to its rows.
+            blueprints = sorted(screen.world.level.blueprints) or ["(none)"]
+            window = pygame.Rect((0, 0), screen.app.window.get_size())
+            place = menu_place.move(self.panel.get_container().get_rect().topleft)
+            self.blueprint = dropdown(blueprints, blueprints[0], place, m, window)
 
     def kill(self) -> None:
         self.panel.kill()
@@ -198,7 +264,11 @@ class Inspector:
         width = rect.width - 2 * GAP - 4
         self.title = Row(m, self.panel, GAP, GAP).label("Click an object", width)
         top = GAP * 2 + ROW_HEIGHT
-        self.info_size = (width, INFO_LINES * INFO_LINE)
+        # The live values take what the fields and the message leave of the panel's height.
+        below = GAP + FIELD_ROWS * (ROW_HEIGHT + GAP) + MESSAGE_ROOM
+        room = (rect.height - top - below) // INFO_LINE
+        self.info_lines = max(MIN_INFO_LINES, min(INFO_LINES, room))
+        self.info_size = (width, self.info_lines * INFO_LINE)
         self.info = UIImage(
             pygame.Rect((GAP, top), self.info_size),
             pygame.Surface(self.info_size, pygame.SRCALPHA),
@@ -207,7 +277,7 @@ class Inspector:
         )
         self.font = pygame.font.Font(INFO_FONT, INFO_FONT_SIZE)
         self._lines: list[str] = []
-        y = top + INFO_LINES * INFO_LINE + GAP
+        y = top + self.info_lines * INFO_LINE + GAP
         row = Row(m, self.panel, GAP, y)
         row.label("x", 14)
         self.x = row.entry("", 70)
@@ -338,8 +408,9 @@ class Inspector:
     def _set_lines(self, lines: list[str]) -> None:
         """Draw the live values with a plain font: pygame_gui labels cost a millisecond or more
         each to re-render, and these change every refresh."""
-        if len(lines) > INFO_LINES:
-            lines = [*lines[: INFO_LINES - 1], f"... and {len(lines) - INFO_LINES + 1} more"]
+        shown = self.info_lines
+        if len(lines) > shown:
+            lines = [*lines[: shown - 1], f"... and {len(lines) - shown + 1} more"]
         if lines == self._lines:
             return
         self._lines = lines

@@ -147,17 +147,16 @@ class PlayLoop:
         """Over the world view: the goal region marked."""
         self.hud.draw_goal(surface, self.screen.world, self.screen.camera, self.puzzle)
 
-    def draw_figures(self, surface: pygame.Surface) -> None:
+    def draw_figures(self, surface: pygame.Surface) -> pygame.Rect:
         """The figures' strip: over the world view, or over the bottom of a network editor
-        that covers it (the editor's toolbar is at its top)."""
+        that covers it (the editor's toolbar is at its top). Returns where it was drawn."""
         s = self.screen
         editor = s.editor
         if editor is not None and editor.view_mode != "docked":
-            self.hud.draw_strip(surface, s.world, self.puzzle, editor.area(), top=False)
-        else:
-            self.hud.draw_strip(
-                surface, s.world, self.puzzle, pygame.Rect(s.camera.viewport), top=True
-            )
+            return self.hud.draw_strip(surface, s.world, self.puzzle, editor.area(), top=False)
+        return self.hud.draw_strip(
+            surface, s.world, self.puzzle, pygame.Rect(s.camera.viewport), top=True
+        )
 
     def handle(self, event: pygame.event.Event) -> bool:
         """A card's button, or a shortcut that answers the card shown. Returns whether the

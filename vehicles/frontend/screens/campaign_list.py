@@ -33,6 +33,7 @@ if TYPE_CHECKING:
 STATE_MARKS: dict[LevelState, str] = {"locked": "locked", "open": "open", "solved": "solved"}
 BRIEFING_HEIGHT = 150  # pixels under the list for the chosen level's briefing
 HEADING_HEIGHT = 26  # pixels
+PLAY_WIDTH = 160  # pixels of the button that plays the level shown
 
 
 def best_line(progress: LevelProgress) -> str:
@@ -67,10 +68,6 @@ class CampaignList:
         self.states: list[LevelState] = []
         self.briefings: list[str] = []
         self.shown: int | None = None  # the level whose briefing shows (Play plays it)
-        self.heading = UILabel(
-            pygame.Rect(rect.x, rect.y, rect.width, HEADING_HEIGHT), "Campaign", m
-        )
-        self.widgets.append(self.heading)
         try:
             entries = app.campaign()
         except InputError as exc:
@@ -86,6 +83,14 @@ class CampaignList:
                     f"{i + 1:2d}. [{STATE_MARKS[state]}] {title}" + (f"  -  {best}" if best else "")
                 )
                 self.briefings.append(entry.level.briefing or entry.level.description)
+        solved = self.states.count("solved")
+        heading = f"Campaign: {count(len(self.states), 'puzzle')} in order, {solved} solved"
+        self.heading = UILabel(
+            pygame.Rect(rect.x, rect.y, rect.width, HEADING_HEIGHT),
+            heading if self.states else "Campaign",
+            m,
+        )
+        self.widgets.append(self.heading)
         top = rect.y + HEADING_HEIGHT
         list_height = rect.height - HEADING_HEIGHT - BRIEFING_HEIGHT - ROW_HEIGHT - 2 * GAP
         self.list = UISelectionList(
@@ -98,12 +103,14 @@ class CampaignList:
             self.briefing_rect, pygame.Surface(self.briefing_rect.size, pygame.SRCALPHA), m
         )
         self.play = UIButton(
-            pygame.Rect(rect.x, self.briefing_rect.bottom + GAP, 200, ROW_HEIGHT),
-            "Play campaign level",
+            pygame.Rect(rect.x, self.briefing_rect.bottom + GAP, PLAY_WIDTH, ROW_HEIGHT),
+            "Play this level",
             m,
-            tool_tip_text="Play the chosen campaign level (or double-click it)",
+            tool_tip_text="Play the campaign level whose briefing shows (or double-click it)",
         )
-        self.message = Status(m, rect.x + 210, self.briefing_rect.bottom + GAP, rect.width - 210)
+        self.message = Status(
+            m, rect.x + PLAY_WIDTH + GAP, self.briefing_rect.bottom + GAP, rect.width - PLAY_WIDTH
+        )
         self.widgets += [self.list, self.briefing, self.play, self.message]
         self.show_briefing(self._first_open())
         if note:
@@ -115,6 +122,22 @@ class CampaignList:
             if state == "open":
                 return i
         return 0 if self.states else None
+
+    def next_level(self) -> int | None:
+        """Where the campaign goes on: its first open level (the first level before any is
+        solved, the first again once all are); None when there is no campaign."""
+        return self._first_open()
+
+    def next_label(self) -> str:
+        """The title screen's main button: what pressing it plays."""
+        index = self.next_level()
+        if index is None:
+            return "Campaign unavailable"
+        if "open" not in self.states:
+            return "Campaign solved: play level 1 again"
+        if not self.states.count("solved"):
+            return "Start the campaign"
+        return f"Continue the campaign: level {index + 1}"
 
     def chosen(self) -> int | None:
         """The level picked in the list, else the one suggested (its briefing shows)."""

@@ -46,7 +46,7 @@ from vehicles.frontend.puzzle_maker import GOAL_REGION, PuzzleMaker
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
-from vehicles.frontend.widgets import chosen_option, file_dialog, parse_number
+from vehicles.frontend.widgets import GAP, chosen_option, file_dialog, parse_number
 from vehicles.level.constraints import check_part_edit
 from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import LevelSpec
@@ -55,7 +55,8 @@ from vehicles.world import World
 
 PAN_PIXELS = 40  # per arrow key press
 DOCK_SHARE = 0.6  # of the world view's width, for a docked network editor
-DOCK_MIN_WIDTH = 520  # pixels of a docked network editor at least
+DOCK_MIN_WIDTH = 520  # pixels of a docked network editor at least, when there is room
+DOCK_WORLD_MIN = 300  # pixels of the world view beside a docked editor at least, the same
 DOUBLE_CLICK_MS = 400  # two clicks on one object within this make a double-click
 NEW_OBSTACLE = {"shape": {"box": [40.0, 40.0]}}
 NEW_PROP = {"shape": {"box": [24.0, 24.0]}, "mass": 1.0}
@@ -77,6 +78,15 @@ TOGGLE_KEYS = {
     pygame.K_g: "ranges",
     pygame.K_l: "labels",
 }
+
+
+def dock_width(area_width: int) -> int:
+    """Pixels of a docked network editor beside the world view in an area ``area_width``
+    wide: :data:`DOCK_SHARE` of it and at least :data:`DOCK_MIN_WIDTH`, but never so much
+    that the world view keeps less than :data:`DOCK_WORLD_MIN` (the editor gives way first).
+    """
+    wanted = max(DOCK_MIN_WIDTH, round(area_width * DOCK_SHARE))
+    return max(min(wanted, area_width - DOCK_WORLD_MIN), round(area_width * (1 - DOCK_SHARE)))
 
 
 class PlayScreen(Screen):
@@ -146,11 +156,11 @@ class PlayScreen(Screen):
 
     def layout(self, size: tuple[int, int]) -> None:
         self._size = size
+        self._build_panels()  # first: the control panel's height depends on the width
         self.camera.viewport = tuple(self._world_area())
         if not self._fitted:
             self.camera.fit(self.world.spec.size)
             self._fitted = True
-        self._build_panels()
         if self.editor is not None:
             self.open_editor(self.editor.vehicle)
         if self.loop is not None:
@@ -158,8 +168,15 @@ class PlayScreen(Screen):
 
     def _world_area(self) -> pygame.Rect:
         """Where the world is drawn: left of the active object panel, above the controls."""
-        w, h = self._size
-        return pygame.Rect(0, 0, max(w - INSPECTOR_WIDTH, 100), max(h - CONTROL_HEIGHT, 100))
+        return pygame.Rect(
+            0, 0, max(self._size[0] - INSPECTOR_WIDTH, 100), max(self._control_top(), 100)
+        )
+
+    def _control_top(self) -> int:
+        """The top of the control panel (pixels), which takes as many lines as it needs."""
+        if hasattr(self, "control"):
+            return int(self.control.rect.top)
+        return self._size[1] - CONTROL_HEIGHT
 
     def _build_panels(self) -> None:
         w, h = self._size
@@ -167,9 +184,8 @@ class PlayScreen(Screen):
             self.control.kill()
             self.inspector.kill()
         self.control = ControlPanel(self, pygame.Rect(0, h - CONTROL_HEIGHT, w, CONTROL_HEIGHT))
-        self.inspector = Inspector(
-            self, pygame.Rect(w - INSPECTOR_WIDTH, 0, INSPECTOR_WIDTH, h - CONTROL_HEIGHT)
-        )
+        top = self._control_top()
+        self.inspector = Inspector(self, pygame.Rect(w - INSPECTOR_WIDTH, 0, INSPECTOR_WIDTH, top))
         self.inspector.show(self.view.selected)
 
     def close(self) -> None:
@@ -209,10 +225,11 @@ class PlayScreen(Screen):
         area = self._world_area()
         rect = area
         if self.editor_mode == "docked":
-            width = max(DOCK_MIN_WIDTH, round(area.width * DOCK_SHARE))
+            width = dock_width(area.width)
             rect = pygame.Rect(area.right - width, area.y, width, area.height)
             self.camera.viewport = (area.x, area.y, area.width - width, area.height)
             self.camera.fit(self.world.spec.size)
+            self._fit_messages()
         self.editor = NetworkEditor(
             self.session,
             obj.name,
@@ -240,6 +257,11 @@ class PlayScreen(Screen):
             if tuple(self.camera.viewport) != tuple(self._world_area()):
                 self.camera.viewport = tuple(self._world_area())  # no longer docked
                 self.camera.fit(self.world.spec.size)
+                self._fit_messages()
+
+    def _fit_messages(self) -> None:
+        """Messages over the world view wrap to its width (narrower beside a docked editor)."""
+        self.control.message.width = max(int(self.camera.viewport[2]) - 2 * GAP, 100)
 
     def autosave(self) -> None:
         """Keep the player's work after every edit (atomically, in the user's data folder)."""

@@ -1,6 +1,16 @@
-"""The title screen: the campaign, the other shipped levels to choose from, and the sandbox."""
+"""The title screen: the campaign first, then the other shipped levels and the sandbox.
+
+A new player meets one obvious way in: the big button continues the campaign at its first
+open level (the first level, the first time). The campaign's list beside it shows every level
+locked, open or solved with the chosen one's briefing; the other shipped levels (the paper's
+and Braitenberg's demonstrations, free to play) have their own list and button; the sandbox,
+an empty world to build in, and the replays of earlier runs have theirs.
+"""
 
 from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pygame
 import pygame_gui
@@ -9,16 +19,27 @@ from pygame_gui.elements import UIButton, UILabel, UISelectionList
 from vehicles.errors import InputError
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.campaign_list import CampaignList
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT
 from vehicles.level import load_level
 from vehicles.resources import LEVELS_DIR, shipped_levels
+
+if TYPE_CHECKING:
+    from vehicles.frontend.app import App
 
 SANDBOX_LEVEL = LEVELS_DIR / "sandbox.toml"
 MARGIN = 40  # pixels
 CAMPAIGN_SHARE = 0.58  # of the width, for the campaign's list
-CAMPAIGN_HEADING = 26  # pixels
+SECTION_HEADING = 26  # pixels
+HEADER_HEIGHT = 90  # pixels of the title and the line under it
+BUTTON_HEIGHT = 40  # pixels of the bottom row's buttons
+CONTINUE_WIDTH = 300  # pixels
+SANDBOX_WIDTH = 200  # pixels
+REPLAYS_WIDTH = 120  # pixels
+QUIT_WIDTH = 120  # pixels
+OTHER_PLAY_WIDTH = 200  # pixels
 
 
-def level_title(path) -> str:
+def level_title(path: Path) -> str:
     """What the list shows for a level: its name, or its file name if it cannot be read."""
     try:
         level = load_level(path)
@@ -28,11 +49,11 @@ def level_title(path) -> str:
 
 
 class TitleScreen(Screen):
-    def __init__(self, app) -> None:
+    def __init__(self, app: App) -> None:
         super().__init__(app)
         self.paths = [p for p in shipped_levels() if p != SANDBOX_LEVEL]
         self.titles = [f"{level_title(p)}  -  {p.name}" for p in self.paths]
-        self.widgets: list = []
+        self.widgets: list[pygame_gui.core.UIElement] = []
         self.campaign: CampaignList | None = None
 
     def layout(self, size: tuple[int, int]) -> None:
@@ -50,88 +71,107 @@ class TitleScreen(Screen):
             "Give machines sensors and motors, wire them with nodes, and watch behaviour emerge.",
             m,
         )
-        list_height = h - 2 * MARGIN - 150
-        left = self._campaign_section(pygame.Rect(MARGIN, MARGIN + 90, w - 2 * MARGIN, list_height))
-        self.list = UISelectionList(
-            pygame.Rect(
-                left,
-                MARGIN + 90 + CAMPAIGN_HEADING,
-                w - MARGIN - left,
-                list_height - CAMPAIGN_HEADING,
-            ),
-            self.titles,
+        y = h - MARGIN - BUTTON_HEIGHT  # the bottom row
+        sections = pygame.Rect(
+            MARGIN, MARGIN + HEADER_HEIGHT, w - 2 * MARGIN, y - GAP - MARGIN - HEADER_HEIGHT
+        )
+        left = self._campaign_section(sections)
+        self.list_heading = UILabel(
+            pygame.Rect(left, sections.y, sections.right - left, SECTION_HEADING),
+            "Other levels: demonstrations, free to play",
             m,
         )
-        y = MARGIN + 100 + list_height
+        list_rect = pygame.Rect(
+            left,
+            sections.y + SECTION_HEADING,
+            sections.right - left,
+            sections.height - SECTION_HEADING - ROW_HEIGHT - GAP,
+        )
+        self.list = UISelectionList(list_rect, self.titles, m)
         self.play = UIButton(
-            pygame.Rect(MARGIN, y, 160, 40),
-            "Play",
+            pygame.Rect(left, list_rect.bottom + GAP, OTHER_PLAY_WIDTH, ROW_HEIGHT),
+            "Play chosen level",
             m,
-            tool_tip_text="Open the chosen level (or double-click it)",
+            tool_tip_text="Open the level chosen in the list of other levels (or double-click it)",
+        )
+        assert self.campaign is not None
+        self.continue_campaign = UIButton(
+            pygame.Rect(MARGIN, y, CONTINUE_WIDTH, BUTTON_HEIGHT),
+            self.campaign.next_label(),
+            m,
+            tool_tip_text="Play the first campaign level you have not solved yet",
+            object_id="#primary",
         )
         self.sandbox = UIButton(
-            pygame.Rect(MARGIN + 170, y, 160, 40),
-            "Sandbox",
+            pygame.Rect(MARGIN + CONTINUE_WIDTH + 2 * GAP, y, SANDBOX_WIDTH, BUTTON_HEIGHT),
+            "Sandbox: build your own",
             m,
-            tool_tip_text="An empty world to build in",
+            tool_tip_text="An empty world to build in, and to make puzzles in",
         )
         self.replays = UIButton(
-            pygame.Rect(MARGIN + 340, y, 160, 40),
+            pygame.Rect(
+                MARGIN + CONTINUE_WIDTH + SANDBOX_WIDTH + 4 * GAP, y, REPLAYS_WIDTH, BUTTON_HEIGHT
+            ),
             "Replays",
             m,
             tool_tip_text="Watch the runs you played (every run is recorded)",
         )
-        self.quit = UIButton(pygame.Rect(w - MARGIN - 120, y, 120, 40), "Quit", m)
+        self.quit = UIButton(
+            pygame.Rect(w - MARGIN - QUIT_WIDTH, y, QUIT_WIDTH, BUTTON_HEIGHT), "Quit", m
+        )
         self.widgets = [
             self.heading,
             self.subtitle,
+            self.list_heading,
             self.list,
             self.play,
+            self.continue_campaign,
             self.sandbox,
             self.replays,
             self.quit,
         ]
 
-    # -- the campaign ------------------------------------------------------------------------
-
     def _campaign_section(self, area: pygame.Rect) -> int:
         """The campaign's list in the left part of ``area``; returns where the rest begins."""
         width = round(area.width * CAMPAIGN_SHARE)
         self.campaign = CampaignList(self.app, pygame.Rect(area.x, area.y, width, area.height))
-        self.campaign.widgets.append(  # killed with the section
-            UILabel(
-                pygame.Rect(
-                    area.x + width + MARGIN // 2, area.y, area.width - width, CAMPAIGN_HEADING
-                ),
-                "Other levels",
-                self.app.manager,
-            )
-        )
         return area.x + width + MARGIN // 2
 
     def update(self, seconds: float) -> None:
         if self.campaign is not None:
             self.campaign.update(seconds)
 
-    def chosen(self):
+    def chosen(self) -> Path | None:
+        """The level chosen in the list of other levels, if any."""
         title = self.list.get_single_selection()
         return self.paths[self.titles.index(title)] if title in self.titles else None
+
+    def play_chosen(self) -> None:
+        path = self.chosen()
+        if path is not None:
+            self.app.open_level(path)
+        elif self.campaign is not None:
+            self.campaign.message.say("Choose one of the other levels first", refused=True)
 
     def handle(self, event: pygame.event.Event) -> None:
         if self.campaign is not None and self.campaign.handle(event):
             return
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
-            if event.ui_element is self.play and self.chosen() is not None:
-                self.app.open_level(self.chosen())
+            if event.ui_element is self.continue_campaign and self.campaign is not None:
+                self.campaign.play_chosen(self.campaign.next_level())
+            elif event.ui_element is self.play:
+                self.play_chosen()
             elif event.ui_element is self.sandbox:
                 self.app.open_level(SANDBOX_LEVEL, sandbox=True)
             elif event.ui_element is self.replays:
                 self.app.show_replays()
             elif event.ui_element is self.quit:
                 self.app.running = False
-        elif event.type == pygame_gui.UI_SELECTION_LIST_DOUBLE_CLICKED_SELECTION:
-            if self.chosen() is not None:
-                self.app.open_level(self.chosen())
+        elif (
+            event.type == pygame_gui.UI_SELECTION_LIST_DOUBLE_CLICKED_SELECTION
+            and event.ui_element is self.list
+        ):
+            self.play_chosen()
         elif event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE:
             self.app.running = False
 
