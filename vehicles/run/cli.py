@@ -25,7 +25,13 @@ from vehicles.atomic import check_writable
 from vehicles.errors import InputError, Problem, printable
 from vehicles.level.io import load_level
 from vehicles.resources import shipped_files
-from vehicles.run.replay_cli import add_replay_commands, run_export, run_keyframes, run_replay
+from vehicles.run.replay_cli import (
+    add_replay_commands,
+    add_trace_every,
+    run_export,
+    run_keyframes,
+    run_replay,
+)
 from vehicles.study.command import add_sweep_arguments
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
@@ -49,13 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--seed", type=_non_negative_int, help="override the level's seed")
     run.add_argument("--trace", metavar="FILE", help="write a JSON trace of the run")
-    run.add_argument(
-        "--trace-every",
-        type=_positive_int,
-        default=1,
-        metavar="K",
-        help="record every K-th step in the trace (default 1)",
-    )
+    add_trace_every(run, _positive_int)
     run.add_argument(
         "--commands",
         metavar="FILE",

@@ -18,6 +18,22 @@ EXIT_OK, EXIT_DIVERGED, EXIT_BAD_INPUT = 0, 1, 2
 CAMERAS_HELP = "fit (the whole world) or follow:NAME (centred on a vehicle)"
 
 
+def add_trace_every(parser: argparse.ArgumentParser, number: Callable) -> None:
+    """Add ``--trace-every K`` (record every K-th step in the trace) to ``parser``.
+
+    Args:
+        parser: the ``run`` or ``replay`` subcommand's parser.
+        number: the parser's type for a whole number above 0.
+    """
+    parser.add_argument(
+        "--trace-every",
+        type=number,
+        default=1,
+        metavar="K",
+        help="record every K-th step in the trace (default 1)",
+    )
+
+
 def add_replay_commands(commands: argparse._SubParsersAction, number: Callable) -> None:
     """Add ``replay`` and ``export`` to the command line's subcommands.
 
@@ -33,13 +49,7 @@ def add_replay_commands(commands: argparse._SubParsersAction, number: Callable) 
         help="re-run it headless; exit 0 when every state hash matches, 1 when it diverges",
     )
     replay.add_argument("--trace", metavar="OUT", help="write the run's JSON trace (headless)")
-    replay.add_argument(
-        "--trace-every",
-        type=number,
-        default=1,
-        metavar="K",
-        help="record every K-th step in the trace (default 1)",
-    )
+    add_trace_every(replay, number)
     replay.add_argument("--quiet", action="store_true", help="no progress bar")
     export = commands.add_parser("export", help="render a replay to a GIF, MP4 or WebM file")
     export.add_argument("file", help="a replay file")
