@@ -24,7 +24,6 @@ def test_the_documented_limits_are_the_enforced_ones():
     from vehicles.network import model, signals
     from vehicles.network.nodes.transfer import MAX_POINTS
     from vehicles.reading import MAX_DEPTH, MAX_FILE_BYTES, MAX_STRING, MAX_VALUES
-    from vehicles.sensing.bank import PAIRS_PER_PASS
 
     text = (LEVELS / "README.md").read_text()
     limits = text[text.index("## Limits") :]
@@ -42,7 +41,6 @@ def test_the_documented_limits_are_the_enforced_ones():
         f"| vertices of a polygon | {schema.MAX_POLYGON_VERTICES} |",
         f"| {schema.MAX_PULSES_LIMIT} / {schema.MAX_TICKS_PER_STEP} |",
         f"±{signals.SIGNAL_LIMIT:,.0f}",
-        f"at most {PAIRS_PER_PASS:,} candidate",
     ]
     missing = [e for e in expected if e not in limits]
     assert missing == []

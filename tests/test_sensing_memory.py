@@ -1,44 +1,67 @@
-"""Sensing memory is bounded: sensors are read in passes of at most PAIRS_PER_PASS candidate
-pairs, and the readings are the same however many passes it takes."""
+"""Sensing memory is bounded: a crowd in which every sensor sees every object reads in memory
+that grows with the sensors and the objects, never with the (sensor, object) pairs."""
 
+import os
+import subprocess
+import sys
+
+import pytest
+
+from tests.conftest import ROOT
+
+VEHICLES = 1500
+SENSORS = 2  # per vehicle, each with a range covering the whole world
+PAIR_BYTES = 16  # even the leanest per-pair list (two int64 indices) would take this much
+LIMIT_BYTES = 32 * 2**20
+
+SCRIPT = f"""
 import numpy as np
+from vehicles.level.schema import QualityFilter, SensorSpec, ShapeSpec
+from vehicles.sensing.bank import SensorBank
+from vehicles.sensing.shapes import ShapeEntry, ShapeTable
 
-from tests.conftest import make_world, vehicle
-from vehicles.sensing import bank
-
-EYES = [
-    {"name": "eye", "kind": "quality", "range": [0, 2000], "filter": {"colour": "#e8c040"}},
-    {"name": "near", "kind": "proximity", "range": [0, 2000], "mode": "average"},
-    {"name": "far", "kind": "distance", "range": [0, 300], "angle": 40},
-]
-
-
-def crowd():
+def bank(count):
     rng = np.random.default_rng(3)
-    blueprint = {"shape": {"circle": 8}, "colour": "#e8c040", "sensors": EYES}
-    return make_world(
-        obstacles=[{"name": "rock", "shape": {"box": [40, 60]}, "position": [500, 500]}],
-        blueprints={"b": blueprint},
-        vehicles=[
-            vehicle(f"v{i}", "b", rng.uniform(50, 950, 2), float(rng.uniform(-180, 180)))
-            for i in range(40)
-        ],
+    position = rng.uniform(50, 950, (count, 2))
+    entries = [
+        ShapeEntry(f"v{{b}}", ShapeSpec(circle=4.0), b, True, "#e8c040", {{}}, tuple(position[b]))
+        for b in range(count)
+    ]
+    eye = SensorSpec(
+        name="eye", kind="quality", range=(0.0, 2000.0), mode="average",
+        filter=QualityFilter(colour="#e8c040"),
     )
+    near = SensorSpec(name="near", kind="proximity", range=(0.0, 2000.0), mode="average")
+    sensors = [(b, s) for b in range(count) for s in (eye, near)]
+    return SensorBank(sensors, ShapeTable(entries), (1000.0, 1000.0)), position
+
+small, where = bank(3)
+small.read(where, np.zeros(3))  # compiles (or loads) the kernel
+big, where = bank({VEHICLES})
+angle = np.zeros({VEHICLES})
+def status(key):
+    with open("/proc/self/status") as f:
+        line = next(line for line in f if line.startswith(key))
+    return int(line.split()[1]) * 1024
+
+with open("/proc/self/clear_refs", "w") as f:
+    f.write("5")  # the peak resident size starts again from the present one
+before = status("VmRSS:")
+big.read(where, angle)
+peak = status("VmHWM:")
+seen = int(np.count_nonzero(big.values))
+print(peak - before, seen)
+"""
 
 
-def test_readings_do_not_depend_on_how_many_pairs_a_pass_may_hold(monkeypatch):
-    whole = crowd()
-    whole.step(5)
-    # every sensor sees every vehicle here: 40 x 3 sensors x ~45 shapes in one pass by default
-    monkeypatch.setattr(bank, "PAIRS_PER_PASS", 7)
-    passes = crowd()
-    calls = []
-    reduce_parts = passes.sensors._reduce_parts
-    monkeypatch.setattr(
-        passes.sensors, "_reduce_parts", lambda *a: (calls.append(1), reduce_parts(*a))
+@pytest.mark.skipif(not os.path.exists("/proc/self/clear_refs"), reason="needs Linux /proc")
+def test_a_crowd_where_every_sensor_sees_everything_needs_no_memory_per_pair():
+    out = subprocess.run(
+        [sys.executable, "-c", SCRIPT], cwd=ROOT, capture_output=True, text=True, check=False
     )
-    passes.step(5)
-    assert len(calls) > 5 * 100  # it really read in many small passes
-    np.testing.assert_array_equal(passes.sensors.values, whole.sensors.values)
-    np.testing.assert_array_equal(passes.sensors.directions, whole.sensors.directions)
-    assert passes.state_hash() == whole.state_hash()
+    assert out.returncode == 0, out.stderr
+    grown, seen = (int(v) for v in out.stdout.split())
+    assert seen == VEHICLES * SENSORS  # every sensor saw the others
+    pairs = VEHICLES * SENSORS * (VEHICLES - 1)
+    assert pairs * PAIR_BYTES > 2 * LIMIT_BYTES  # a per-pair list would break the limit
+    assert grown < LIMIT_BYTES

@@ -1,7 +1,8 @@
 """Sensors (paper 2.1), read for every vehicle at once.
 
 This docstring is the one statement of the sensing laws (``levels/README.md`` repeats them for
-level authors); :mod:`vehicles.sensing.sector` and :mod:`vehicles.sensing.bank` implement them.
+level authors); :mod:`vehicles.sensing.bank` keeps the sensors and
+:mod:`vehicles.sensing.kernels` computes them, in one compiled kernel for every sensor at once.
 
 What a sensor sees: its *sector* is every point whose distance from the sensor lies within its
 linear range (``range = [minimum, maximum]``, world units) and whose bearing from its axis is at
@@ -39,5 +40,15 @@ With ``mode = "average"`` the reading is the mean over every object seen instead
 scaled distance, or the mean stimulus), and the direction is the mean of the objects' unit
 directions weighted by their stimulus: the reading of each for proximity and quality sensors,
 its proximity ``1 / max(d, 1)`` for distance sensors (a nearer object pulls harder). When
-nothing is in range the direction is the zero vector.
+nothing is in range the direction is the zero vector. Sums run over the objects in the world's
+order, so a reading is the same to the last bit however the search found them.
+
+How the neighbours are found (:mod:`vehicles.sensing.kernels` says it in full): each read, the
+centres of the shapes a channel can sense are sorted into a uniform grid of square cells (one
+grid of fixed shapes, one of moving shapes), about as wide as the shortest sensor range; each
+sensor visits only the cells its range reaches and computes the exact geometry above for the
+shapes there whose bounding circles come within range. A read then costs time in proportion to
+the sensors plus the (sensor, nearby shape) pairs: linear in the vehicles at fixed density,
+growing as their square at fixed world size (each sensor really has more neighbours); memory is
+a few numbers per sensor and per shape, never per pair.
 """

@@ -72,6 +72,8 @@ class ShapeTable:
         self.moving = self.body >= 0
         self.vertices = np.zeros_like(self.local_vertices)
         self._place(np.arange(n))
+        #: Counts changes to which shapes there are and to their qualities (not their poses).
+        self.revision = 0
 
     def splice(
         self, keep: np.ndarray, body_map: np.ndarray, added: Sequence[ShapeEntry] = ()
@@ -102,6 +104,7 @@ class ShapeTable:
         self.moving = self.body >= 0
         self.vertices = np.zeros_like(self.local_vertices)
         self._place(np.arange(len(self.names)))
+        self.revision += 1
 
     def update(self, body_position: np.ndarray, body_angle: np.ndarray) -> None:
         """Move the shapes of moving bodies to the bodies' poses (world frame, radians)."""
@@ -141,6 +144,7 @@ class ShapeTable:
 
     def set_colour(self, body: int, rgb: np.ndarray) -> None:
         self.rgb[self.body == body] = rgb
+        self.revision += 1
 
 
 def _widened(vertices: np.ndarray, k: int) -> np.ndarray:

@@ -1,12 +1,17 @@
-"""The nearest point of each shape inside a sensor's sector, for many (sensor, shape) pairs.
+"""A brute-force sensor read, one sensor at a time, to check the compiled kernel against.
 
-A sensor's *sector* is the set of points whose distance from the sensor lies within its linear
-range ``[minimum, maximum]`` and whose bearing from its axis is at most its half-angle. What a
-sensor reads of an object comes from the nearest point of the object that lies inside the
-sector; an object wholly outside the sector is not seen.
+Not part of the game: :mod:`vehicles.sensing.kernels` reads every sensor; this module reads
+the sensors asked for by testing each against every shape of the world with plain numpy, with
+no neighbour search at all, so it shares nothing with the kernel but the laws
+(:mod:`vehicles.sensing`) and the shape table. It is slow (every sensor times every shape) and
+only ever used by tests and benchmarks (``tests/test_sensing_kernels.py``,
+``python -m benchmarks.sensing``).
 
-How it is found, for a convex shape ``K`` (circle, convex polygon, or the half plane beyond a
-border wall) and a cone ``C`` (the sector without its range limits), both closed:
+The nearest point of a shape inside a sensor's sector, for many (sensor, shape) pairs at once:
+a sensor's *sector* is the set of points whose distance from the sensor lies within its linear
+range ``[minimum, maximum]`` and whose bearing from its axis is at most its half-angle. How it
+is found, for a convex shape ``K`` (circle, convex polygon, or the half plane beyond a border
+wall) and a cone ``C`` (the sector without its range limits), both closed:
 
 - the nearest point of ``K`` within ``C`` is either the nearest point of ``K`` overall, when its
   bearing lies in the cone (or the sensor is inside ``K``: distance 0, seen whatever the
@@ -20,14 +25,16 @@ border wall) and a cone ``C`` (the sector without its range limits), both closed
   cone, and the points where the edge rays leave ``K`` (infinite for a wall's half plane).
 
 So the object is seen when ``near <= maximum`` and ``far >= minimum``, at the distance
-``max(near, minimum)``, in the direction of the point found. Written by hand for the same reason
-as :mod:`vehicles.sensing.geometry`: batched over every pair at once.
+``max(near, minimum)``, in the direction of the point found.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
+from vehicles.sensing.bank import DISTANCE, PROXIMITY, PROXIMITY_UNIT, SensorBank
 from vehicles.sensing.geometry import nearest_on_circles, nearest_on_polygons, nearest_on_walls
 from vehicles.sensing.shapes import CIRCLE, POLYGON, WALL, ShapeTable
 
@@ -228,3 +235,90 @@ def _far_in_cone(points, shape, axis, cos_half, shapes: ShapeTable) -> np.ndarra
         )
     far[kind == WALL] = np.inf
     return far
+
+
+def reference_read(
+    bank: SensorBank,
+    body_position: np.ndarray,
+    body_angle: np.ndarray,
+    rows: Sequence[int] | np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Readings of the sensors ``rows`` of ``bank`` (default all): ``(values, directions)``,
+    directions body frame, read at the bodies' poses against every shape of ``bank.shapes``.
+
+    Args:
+        bank: the sensors (only its per-sensor arrays, shape table and world size are used).
+        body_position: ``(B, 2)`` world-frame centres of the moving bodies.
+        body_angle: ``(B,)`` headings, radians.
+        rows: which sensors.
+    """
+    rows = np.arange(bank.count) if rows is None else np.asarray(rows, dtype=np.intp)
+    values = np.empty(len(rows))
+    directions = np.zeros((len(rows), 2))
+    for out, i in enumerate(rows):
+        values[out], directions[out] = _read_one(bank, int(i), body_position, body_angle)
+    return values, directions
+
+
+def _read_one(
+    bank: SensorBank, i: int, body_position: np.ndarray, body_angle: np.ndarray
+) -> tuple[float, np.ndarray]:
+    shapes, world_size = bank.shapes, bank.world_size
+    body = bank.body[i]
+    angle = body_angle[body]
+    c, s = np.cos(angle), np.sin(angle)
+    lx, ly = bank.local_position[i]
+    position = body_position[body] + np.array([c * lx - s * ly, s * lx + c * ly])
+    axis = angle + bank.orientation[i]
+    rmin, rmax = bank.range_min[i], bank.range_max[i]
+    match = shapes.match(bank.channel_keys[bank.channel[i]])
+    width, height = world_size
+    edge = np.array([0.0, width, 0.0, height])[np.maximum(shapes.wall, 0)]
+    along = np.where(shapes.wall < 2, position[0], position[1])
+    near_wall = (shapes.kind != WALL) | (np.abs(along - edge) <= rmax)
+    shape = np.flatnonzero((match > 0) & (shapes.body != body) & near_wall)
+    empty = (float(bank.empty_value[i]), np.zeros(2))
+    if not len(shape):
+        return empty
+    count = len(shape)
+    near, far, unit = sector_nearest(
+        np.repeat(position[None, :], count, axis=0),
+        shape,
+        np.full(count, axis),
+        np.full(count, bank.half_angle[i]),
+        np.full(count, rmin),
+        shapes,
+        world_size,
+    )
+    sensed = (near <= rmax) & (far >= rmin)
+    if not sensed.any():
+        return empty
+    shape, unit, distance = shape[sensed], unit[sensed], np.maximum(near[sensed], rmin)
+    along = unit[:, 0] * np.cos(axis) + unit[:, 1] * np.sin(axis)
+    across = -unit[:, 0] * np.sin(axis) + unit[:, 1] * np.cos(axis)
+    bearing = np.abs(np.arctan2(across, along))
+    t = (distance - rmin) / (rmax - rmin)
+    scale = bank.scale_min[i] + (bank.scale_max[i] - bank.scale_min[i]) * t
+    off_axis = 1.0 - bank.falloff[i] * np.minimum(bearing / bank.half_angle[i], 1.0)
+    inverse = 1.0 / np.maximum(distance, PROXIMITY_UNIT)
+    kind = bank.kind[i]
+    if kind == DISTANCE:
+        reading, weight = scale * distance, inverse
+    else:
+        other = inverse if kind == PROXIMITY else match[shape]
+        reading = scale * off_axis * other
+        weight = np.abs(reading)
+    heading = axis - bank.orientation[i]
+    ch, sh = np.cos(heading), np.sin(heading)
+    body_unit = np.stack(
+        (unit[:, 0] * ch + unit[:, 1] * sh, -unit[:, 0] * sh + unit[:, 1] * ch), axis=1
+    )
+    if not bank.average[i]:  # the smallest distance, ties to the lowest shape row
+        k = int(np.flatnonzero(distance == distance.min())[0])
+        return float(reading[k]), body_unit[k]
+    # the mean in shape-row order (shape is ascending), each sum from first to last
+    zero = np.zeros(len(shape), dtype=np.intp)
+    total = float(np.bincount(zero, weights=reading)[0])
+    summed = np.array([np.bincount(zero, weights=weight * body_unit[:, k])[0] for k in range(2)])
+    norm = np.hypot(summed[0], summed[1])
+    return total / len(shape), (summed / norm if norm > 0 else np.zeros(2))

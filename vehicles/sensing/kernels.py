@@ -1,0 +1,579 @@
+"""The sensor read as one compiled kernel over flat arrays, for every sensor at once.
+
+The laws are those of :mod:`vehicles.sensing`; this module is how they are computed fast.
+Written by hand (compiled through :func:`vehicles.jit.kernel`) because no library answers
+"nearest point of a shape inside a sensor's sector" for tens of thousands of sensors per step:
+pymunk answers one point at a time through Python objects, and numpy spends most of its time
+on the small temporary arrays such a batched query needs.
+
+Neighbour search (a uniform grid, or *cell list*): sensors are split into *channels* (all
+distance and proximity sensors share one; quality sensors share one per distinct filter), and
+each channel looks only at the shapes it can sense at all (solid ones, or those whose match is
+above zero). Each read, for each channel, the kernel sorts the centres of those shapes into two
+grids, one of fixed shapes and one of moving shapes, by counting sort (two passes over the
+shapes, no comparison sort). A grid spans the box around its shapes' centres; its square cells
+are as wide as the channel's smallest sensor range plus the grid's largest shape radius, but
+never narrower than the mean spacing of the shapes (the square root of the box's area per
+shape), so a grid has at most about three cells per shape, and at least one. A sensor of range
+``r`` then visits only the cells that the disc of radius ``r + R`` around it reaches (``R`` the
+largest bounding radius in the grid), row by row, and computes the exact sector geometry only
+for shapes whose own bounding circle comes within ``r``. The four border walls are tested
+directly: a sensor is paired with a wall when the wall is within its range.
+
+What it costs, with ``S`` sensors, ``M`` shapes in a channel and ``k`` shapes a sensor's disc
+reaches: building the grids is ``O(M)`` time and memory each read; a sensor costs ``O(k)``
+candidate tests plus the cells it visits, at most about ``k`` plus its disc's perimeter in cells
+(cells are at least as wide as the mean spacing of the shapes), so a read is ``O(M + S k)``.
+
+- Fixed world size, more vehicles: ``k`` grows with the density, so the read grows as
+  ``S x M``: twice the vehicles, about four times the pairs (as every sensor really has twice
+  the neighbours).
+- Fixed density (the world grows with the vehicles): ``k`` stays the same, so the read grows
+  linearly, ``O(S + M)``.
+- A crowd in which every sensor's range covers every shape is ``O(S x M)`` in time, like brute
+  force, but still ``O(S + M)`` in memory: nothing is ever held per sensor-shape pair.
+- A shape much larger than the others (a long obstacle) widens the reach of every sensor over
+  its grid (fixed shapes and moving shapes have separate grids, so a big obstacle does not make
+  sensors visit more vehicles).
+
+Memory: the grids, the per-shape match table and one buffer for a sensor in average mode are
+``O(M)``; the readings are ``O(S)``. There is no per-pair storage, so however crowded a world,
+sensing needs a few numbers per sensor and per shape, and the level limits
+(:mod:`vehicles.level.schema`) bound those.
+
+Order of sums: the nearest mode is a minimum (ties to the lowest shape row), independent of the
+order shapes are visited; the average mode sums its objects in shape-row order (the order of the
+world's objects), so a reading never depends on the grid.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from vehicles.jit import kernel
+from vehicles.sensing.shapes import CIRCLE, POLYGON, WALL
+
+DISTANCE, PROXIMITY, QUALITY = 0, 1, 2
+PROXIMITY_UNIT = 1.0  # world units: nearer than this, a proximity reads as at this distance
+BEARING_SLACK = 1e-12  # cosine slack, so a point exactly on the cone's edge counts as inside
+#: Relative slack of the search radius (times the coordinates' size), so rounding never drops a
+#: shape the exact test would see; it only adds candidates that the exact test then refuses.
+SEARCH_SLACK = 1e-9
+WALL_NORMALS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])  # outward, by wall
+
+# Columns of the per-sensor float table (see SensorBank):
+LOCAL_X, LOCAL_Y, ORIENTATION, RANGE_MIN, RANGE_MAX, HALF_ANGLE, COS_HALF = range(7)
+SCALE_MIN, SCALE_MAX, FALLOFF, EMPTY_VALUE = range(7, 11)
+SENSOR_FLOATS = 11
+# Columns of the per-sensor integer table:
+BODY, KIND, AVERAGE = range(3)
+SENSOR_INTS = 3
+# Columns of the per-shape integer table:
+SHAPE_KIND, SHAPE_BODY, SHAPE_WALL = range(3)
+SHAPE_INTS = 3
+
+
+#: The small functions the kernel is made of are inlined into it (numba's IR inlining): they
+#: have no dispatcher or cache of their own, and a call costs nothing (a compiled call passing
+#: arrays costs about 100 ns in reference counting, more than the geometry it does).
+inline = numba.njit(inline="always")
+
+
+# -- nearest points, ray spans and cones for one (point, shape) pair -------------------------
+
+
+@inline
+def _nearest_on_wall(px, py, side, width, height):
+    """Distance from a point to border wall ``side`` (0 left, 1 right, 2 bottom, 3 top; 0
+    beyond it) and the nearest point on it, world frame."""
+    if side == 0:
+        return max(px, 0.0), 0.0, py
+    if side == 1:
+        return max(width - px, 0.0), width, py
+    if side == 2:
+        return max(py, 0.0), px, 0.0
+    return max(height - py, 0.0), px, height
+
+
+@inline
+def _nearest_on_shape(px, py, j, kind, centre, radius, vertices, wall, width, height):
+    """Distance from a point to shape row ``j`` (0 inside) and the nearest point, world frame.
+
+    The same arithmetic, in the same order, as :mod:`vehicles.sensing.geometry`.
+    """
+    if kind == CIRCLE:
+        cx, cy = centre[j, 0], centre[j, 1]
+        ox, oy = px - cx, py - cy
+        length = math.hypot(ox, oy)
+        distance = max(length - radius[j], 0.0)
+        if distance <= 0.0:
+            return distance, px, py
+        safe = length if length > 0 else 1.0
+        k = radius[j] / safe
+        return distance, cx + ox * k, cy + oy * k
+    if kind == POLYGON:
+        count = vertices.shape[1]
+        best = np.inf
+        qx, qy = px, py
+        inside = True
+        for k in range(count):
+            ax, ay = vertices[j, k, 0], vertices[j, k, 1]
+            n = k + 1 if k + 1 < count else 0
+            ex, ey = vertices[j, n, 0] - ax, vertices[j, n, 1] - ay
+            rx, ry = px - ax, py - ay
+            length2 = ex * ex + ey * ey
+            t = (rx * ex + ry * ey) / (length2 if length2 > 0 else 1.0)
+            if t < 0.0:
+                t = 0.0
+            elif t > 1.0:
+                t = 1.0
+            fx, fy = ax + ex * t, ay + ey * t
+            gx, gy = px - fx, py - fy
+            dist2 = gx * gx + gy * gy
+            if k == 0 or dist2 < best:
+                best, qx, qy = dist2, fx, fy
+            if not (ex * ry - ey * rx >= 0 or length2 <= 0):
+                inside = False
+        if inside:
+            return 0.0, px, py
+        return math.sqrt(best), qx, qy
+    return _nearest_on_wall(px, py, wall[j], width, height)
+
+
+@inline
+def _ray_span(px, py, ux, uy, j, kind, centre, radius, vertices, wall, width, height):
+    """Where a ray (origin, unit direction) enters and leaves shape row ``j``.
+
+    Returns ``(enter, leave)``: ``enter`` is 0 when the origin is inside and ``inf`` when the
+    ray misses; ``leave`` is ``inf`` for a wall's half plane and ``-inf`` on a miss.
+    """
+    if kind == CIRCLE:
+        mx, my = px - centre[j, 0], py - centre[j, 1]
+        b = mx * ux + my * uy
+        c = (mx * mx + my * my) - radius[j] * radius[j]
+        disc = b * b - c
+        root = math.sqrt(max(disc, 0.0))
+        first, last = -b - root, -b + root
+        if disc >= 0 and last >= 0:
+            return max(first, 0.0), last
+        return np.inf, -np.inf
+    if kind == POLYGON:
+        count = vertices.shape[1]
+        first, last = 0.0, np.inf
+        parallel_out = False
+        for k in range(count):
+            ax, ay = vertices[j, k, 0], vertices[j, k, 1]
+            n = k + 1 if k + 1 < count else 0
+            ex, ey = vertices[j, n, 0] - ax, vertices[j, n, 1] - ay
+            if ex * ex + ey * ey <= 0:
+                continue
+            start = ex * (py - ay) - ey * (px - ax)  # >= 0: inside this edge's half plane
+            rate = ex * uy - ey * ux
+            if rate > 0:
+                first = max(first, -start / rate)
+            elif rate < 0:
+                last = min(last, -start / rate)
+            elif start < 0:
+                parallel_out = True
+        if first <= last and not parallel_out:
+            return first, last
+        return np.inf, -np.inf
+    side = wall[j]
+    gap = _nearest_on_wall(px, py, side, width, height)[0]
+    rate = ux * WALL_NORMALS[side, 0] + uy * WALL_NORMALS[side, 1]
+    if gap <= 0:
+        return 0.0, np.inf
+    if rate > 0:
+        return gap / rate, np.inf
+    return np.inf, -np.inf
+
+
+@inline
+def _in_cone(ox, oy, ca, sa, cos_half):
+    """Whether a world-frame offset lies within the cone of axis ``(cos, sin)``."""
+    length = math.hypot(ox, oy)
+    return ox * ca + oy * sa >= (cos_half - BEARING_SLACK) * length
+
+
+@inline
+def _far_in_cone(px, py, j, kind, centre, radius, vertices, ca, sa, cos_half):
+    """The farthest polygon vertex or circle point lying in the cone (``-inf`` if none);
+    walls reach without end."""
+    if kind == POLYGON:
+        far = -np.inf
+        for k in range(vertices.shape[1]):
+            ox, oy = vertices[j, k, 0] - px, vertices[j, k, 1] - py
+            if _in_cone(ox, oy, ca, sa, cos_half):
+                far = max(far, math.hypot(ox, oy))
+        return far
+    if kind == CIRCLE:
+        ox, oy = centre[j, 0] - px, centre[j, 1] - py
+        length = math.hypot(ox, oy)
+        safe = length if length > 0 else 1.0
+        k = (length + radius[j]) / safe
+        if _in_cone(ox * k, oy * k, ca, sa, cos_half):
+            return length + radius[j]
+        return -np.inf
+    return np.inf
+
+
+@inline
+def _sector_nearest(
+    px, py, j, kind, centre, radius, vertices, wall, rays, half_angle, cos_half, range_min, size
+):
+    """``near``, ``far`` and the unit direction (world frame) toward the nearest point of
+    shape row ``j`` inside a sensor's sector (see :mod:`vehicles.sensing`).
+
+    Args:
+        px: the sensor's position, world frame (with ``py``).
+        j: the shape row, of shape kind ``kind``.
+        centre: the shape table's centres, bounding radii, world-frame vertices and wall
+            numbers (with ``radius``, ``vertices``, ``wall``).
+        rays: ``(3, 2)`` cosines and sines of the axis, of the axis plus the half-angle and of
+            the axis minus it, rows 0 to 2.
+        half_angle: radians; cos_half: its cosine; range_min: world units.
+        size: the world's width and height (for the walls), world units.
+    """
+    width, height = size
+    ca, sa = rays[0, 0], rays[0, 1]
+    distance, qx, qy = _nearest_on_shape(
+        px, py, j, kind, centre, radius, vertices, wall, width, height
+    )
+    touching = distance <= 0.0
+    if touching:
+        tx, ty = centre[j, 0] - px, centre[j, 1] - py
+    else:
+        tx, ty = qx - px, qy - py
+    norm = math.hypot(tx, ty)
+    ux, uy = (tx / norm, ty / norm) if norm > 0 else (0.0, 0.0)
+    inside = touching or _in_cone(ux, uy, ca, sa, cos_half)
+    near = distance if inside else np.inf
+    reach = distance if inside else -np.inf  # how far the shape reaches in the cone, so far
+    if half_angle < np.pi and (not inside or distance < range_min):
+        # the nearest point overall is off the cone (try where its edge rays enter the
+        # shape), or the shape starts below the minimum range (how far do the rays reach?)
+        for side in range(1, 3):
+            rx, ry = rays[side, 0], rays[side, 1]
+            enter, leave = _ray_span(
+                px, py, rx, ry, j, kind, centre, radius, vertices, wall, width, height
+            )
+            if not inside and enter < near:
+                near, ux, uy = enter, rx, ry
+            reach = max(reach, leave)
+    far = np.inf
+    if near < range_min and math.isfinite(near):  # does it reach past the minimum range?
+        far = max(reach, _far_in_cone(px, py, j, kind, centre, radius, vertices, ca, sa, cos_half))
+    return near, far, ux, uy
+
+
+# -- the grid ------------------------------------------------------------------------------
+
+
+@kernel
+def build_grid(
+    rows: np.ndarray, centre: np.ndarray, radius: np.ndarray, reach: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Sort shape rows into square cells by their centres (counting sort; rows stay in order
+    within a cell).
+
+    Args:
+        rows: ``(m,)`` shape rows, ascending, with finite centres; ``m`` may be 0.
+        centre: ``(N, 2)`` shape centres, world frame.
+        radius: ``(N,)`` bounding radii, world units.
+        reach: the smallest sensor range that will search the grid, world units (> 0).
+
+    Returns:
+        ``(box, size, cell_start, items)``: ``box`` = ``(x0, y0, x1, y1, cell width, largest
+        radius)``; ``size`` = ``(columns, rows)``; the rows in cell ``c`` are
+        ``items[cell_start[c]:cell_start[c + 1]]``, cells numbered row by row.
+    """
+    m = len(rows)
+    box = np.zeros(6)
+    size = np.ones(2, dtype=np.int64)
+    if m == 0:
+        return box, size, np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    x0, y0 = np.inf, np.inf
+    x1, y1 = -np.inf, -np.inf
+    largest = 0.0
+    for j in rows:
+        x, y = centre[j, 0], centre[j, 1]
+        x0, x1 = min(x0, x), max(x1, x)
+        y0, y1 = min(y0, y), max(y1, y)
+        largest = max(largest, radius[j])
+    width, height = x1 - x0, y1 - y0
+    cell = max(reach + largest, math.sqrt(width * height / m), width / m, height / m)
+    columns = int(width / cell) + 1
+    lines = int(height / cell) + 1
+    box[0], box[1], box[2], box[3], box[4], box[5] = x0, y0, x1, y1, cell, largest
+    size[0], size[1] = columns, lines
+    where = np.empty(m, dtype=np.int64)
+    cell_start = np.zeros(columns * lines + 1, dtype=np.int64)
+    for k in range(m):
+        j = rows[k]
+        cx = min(int((centre[j, 0] - x0) / cell), columns - 1)
+        cy = min(int((centre[j, 1] - y0) / cell), lines - 1)
+        where[k] = cy * columns + cx
+        cell_start[where[k] + 1] += 1
+    for c in range(columns * lines):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:-1].copy()
+    items = np.empty(m, dtype=np.int64)
+    for k in range(m):
+        items[fill[where[k]]] = rows[k]
+        fill[where[k]] += 1
+    return box, size, cell_start, items
+
+
+@inline
+def _cell_index(value, origin, cell, count):
+    """The cell (0 to count - 1) a coordinate falls in, clamped."""
+    f = (value - origin) / cell
+    if not f >= 0.0:
+        return 0
+    if f >= count:
+        return count - 1
+    return min(int(f), count - 1)
+
+
+# -- one sensor ----------------------------------------------------------------------------
+
+
+@inline
+def _pair_reading(i, j, px, py, params, kind, shape_kind, shapes, rays, match, size):
+    """Whether sensor ``i`` (at ``px, py``) senses shape row ``j`` and, if so, the distance,
+    the reading, its weight in the average and the unit direction (world frame)."""
+    rmin, rmax = params[i, RANGE_MIN], params[i, RANGE_MAX]
+    half = params[i, HALF_ANGLE]
+    centre, radius, vertices, wall = shapes
+    near, far, ux, uy = _sector_nearest(
+        px, py, j, shape_kind, centre, radius, vertices, wall, rays, half, params[i, COS_HALF],
+        rmin, size,
+    )  # fmt: skip
+    if not (near <= rmax and far >= rmin and match > 0):
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+    distance = max(near, rmin)
+    t = (distance - rmin) / (rmax - rmin)
+    smin = params[i, SCALE_MIN]
+    scale = smin + (params[i, SCALE_MAX] - smin) * t
+    falloff = params[i, FALLOFF]
+    off_axis = 1.0  # 1 - falloff * (bearing / half, at most 1) is exactly 1 without falloff
+    if falloff != 0.0:
+        ca, sa = rays[0, 0], rays[0, 1]
+        along = ux * ca + uy * sa
+        across = -ux * sa + uy * ca
+        bearing = abs(math.atan2(across, along))
+        off_axis = 1.0 - falloff * min(bearing / half, 1.0)
+    inverse = 1.0 / max(distance, PROXIMITY_UNIT)
+    if kind == DISTANCE:
+        reading = scale * distance
+        weight = inverse
+    elif kind == PROXIMITY:
+        reading = scale * off_axis * inverse
+        weight = abs(reading)
+    else:
+        reading = scale * off_axis * match
+        weight = abs(reading)
+    return True, distance, reading, weight, ux, uy
+
+
+@kernel
+def _heap_sort(keys, n):
+    """Sort ``keys[:n]`` in place, ascending (a small sort that compiles quickly)."""
+    for start in range(n // 2 - 1, -1, -1):
+        _sift_down(keys, start, n)
+    for end in range(n - 1, 0, -1):
+        keys[0], keys[end] = keys[end], keys[0]
+        _sift_down(keys, 0, end)
+
+
+@kernel
+def _sift_down(keys, root, end):
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and keys[child + 1] > keys[child]:
+            child += 1
+        if keys[root] >= keys[child]:
+            return
+        keys[root], keys[child] = keys[child], keys[root]
+        root = child
+
+
+@inline
+def _gather(found, count, px, py, rmax, body, slack, grid, centre, radius, shape_body):
+    """Add to ``found[count:]`` the shapes of one grid whose bounding circles come within
+    ``rmax`` of the point, skipping the sensor's own body; returns the new count."""
+    box, size, cell_start, items = grid
+    if len(items) == 0:
+        return count
+    x0, y0, x1, y1, cell, largest = box[0], box[1], box[2], box[3], box[4], box[5]
+    columns, lines = size[0], size[1]
+    search = rmax + largest + slack + SEARCH_SLACK * cell
+    if px + search < x0 or px - search > x1 or py + search < y0 or py - search > y1:
+        return count
+    row_lo = _cell_index(py - search, y0, cell, lines)
+    row_hi = _cell_index(py + search, y0, cell, lines)
+    for row in range(row_lo, row_hi + 1):
+        gap = max(0.0, y0 + row * cell - py, py - (y0 + (row + 1) * cell))
+        if gap > search:
+            continue
+        half_x = math.sqrt(search * search - gap * gap)  # the disc's half-width in this row
+        first = row * columns + _cell_index(px - half_x, x0, cell, columns)
+        last = row * columns + _cell_index(px + half_x, x0, cell, columns)
+        for q in range(cell_start[first], cell_start[last + 1]):  # cells are numbered by row
+            j = items[q]
+            dx, dy = centre[j, 0] - px, centre[j, 1] - py
+            bound = rmax + radius[j] + slack
+            if dx * dx + dy * dy <= bound * bound and shape_body[j] != body:
+                found[count] = j
+                count += 1
+    return count
+
+
+@kernel
+def read_sensors(
+    params: np.ndarray,
+    ints: np.ndarray,
+    order: np.ndarray,
+    channel_start: np.ndarray,
+    body_position: np.ndarray,
+    body_angle: np.ndarray,
+    centre: np.ndarray,
+    radius: np.ndarray,
+    vertices: np.ndarray,
+    shape_ints: np.ndarray,
+    match: np.ndarray,
+    width: float,
+    height: float,
+    values: np.ndarray,
+    directions: np.ndarray,
+    world_position: np.ndarray,
+    world_axis: np.ndarray,
+) -> None:
+    """Read every sensor (see the module docstring); fills the last four arrays.
+
+    Args:
+        params: ``(S, SENSOR_FLOATS)`` per-sensor floats (body frame, radians, world units).
+        ints: ``(S, SENSOR_INTS)`` per-sensor body, kind and average flag.
+        order: ``(S,)`` sensor rows grouped by channel; channel ``c`` is
+            ``order[channel_start[c]:channel_start[c + 1]]``.
+        channel_start: ``(C + 1,)``.
+        body_position: ``(B, 2)`` body centres, world frame.
+        body_angle: ``(B,)`` body headings, radians.
+        centre: ``(N, 2)`` shape centres, world frame.
+        radius: ``(N,)`` bounding radii, world units.
+        vertices: ``(N, K, 2)`` polygon vertices, world frame, counter-clockwise.
+        shape_ints: ``(N, SHAPE_INTS)`` shape kind, body (-1 fixed) and wall number.
+        match: ``(C, N)`` each shape's match with each channel, 0 to 1.
+        width: the world's width, world units.
+        height: the world's height, world units.
+        values: ``(S,)`` out: the readings.
+        directions: ``(S, 2)`` out: unit directions toward the stimulus, body frame.
+        world_position: ``(S, 2)`` out: the sensors' positions, world frame.
+        world_axis: ``(S,)`` out: the sensors' axes, radians, world frame.
+    """
+    for i in range(params.shape[0]):
+        b = ints[i, BODY]
+        angle = body_angle[b]
+        c, s = math.cos(angle), math.sin(angle)
+        lx, ly = params[i, LOCAL_X], params[i, LOCAL_Y]
+        world_position[i, 0] = body_position[b, 0] + (c * lx - s * ly)
+        world_position[i, 1] = body_position[b, 1] + (s * lx + c * ly)
+        world_axis[i] = angle + params[i, ORIENTATION]
+        values[i] = params[i, EMPTY_VALUE]
+        directions[i, 0] = directions[i, 1] = 0.0
+    count = centre.shape[0]
+    shape_body = np.ascontiguousarray(shape_ints[:, SHAPE_BODY])
+    wall = np.ascontiguousarray(shape_ints[:, SHAPE_WALL])
+    shapes = (centre, radius, vertices, wall)
+    rows = np.empty((3, count), dtype=np.int64)  # a channel's fixed, moving and wall rows
+    found = np.empty(count, dtype=np.int64)  # one sensor's candidates
+    held_row = np.empty(count, dtype=np.int64)  # an average-mode sensor's objects
+    held = np.empty((count, 3))  # their readings and weighted directions, body frame
+    rays = np.empty((3, 2))
+    for ch in range(len(channel_start) - 1):
+        first, last = channel_start[ch], channel_start[ch + 1]
+        if first == last:
+            continue
+        reach = np.inf  # the shortest range in the channel
+        for k in range(first, last):
+            reach = min(reach, params[order[k], RANGE_MAX])
+        held_by = np.zeros(3, dtype=np.int64)
+        for j in range(count):
+            if not match[ch, j] > 0:
+                continue
+            if shape_ints[j, SHAPE_KIND] == WALL:
+                group = 2
+            elif math.isfinite(centre[j, 0]) and math.isfinite(centre[j, 1]):
+                group = 1 if shape_body[j] >= 0 else 0
+            else:
+                continue  # a shape nowhere is never seen
+            rows[group, held_by[group]] = j
+            held_by[group] += 1
+        fixed = build_grid(rows[0, : held_by[0]], centre, radius, reach)
+        moving = build_grid(rows[1, : held_by[1]], centre, radius, reach)
+        for k in range(first, last):
+            i = order[k]
+            px, py = world_position[i, 0], world_position[i, 1]
+            if not (math.isfinite(px) and math.isfinite(py)):
+                continue
+            rmax, body = params[i, RANGE_MAX], ints[i, BODY]
+            slack = SEARCH_SLACK * (abs(px) + abs(py) + rmax)
+            n = _gather(found, 0, px, py, rmax, body, slack, fixed, centre, radius, shape_body)
+            n = _gather(found, n, px, py, rmax, body, slack, moving, centre, radius, shape_body)
+            for q in range(held_by[2]):
+                j = rows[2, q]
+                edge = (0.0, width, 0.0, height)[wall[j]]
+                if abs(px - edge if wall[j] < 2 else py - edge) <= rmax:
+                    found[n] = j
+                    n += 1
+            if n == 0:
+                continue
+            axis = world_axis[i]
+            half = params[i, HALF_ANGLE]
+            rays[0, 0], rays[0, 1] = math.cos(axis), math.sin(axis)
+            if half < np.pi:
+                rays[1, 0], rays[1, 1] = math.cos(axis + half), math.sin(axis + half)
+                rays[2, 0], rays[2, 1] = math.cos(axis - half), math.sin(axis - half)
+            heading = axis - params[i, ORIENTATION]  # body-frame directions: turn by -heading
+            ch_, sh_ = math.cos(heading), math.sin(heading)
+            kind, average = ints[i, KIND], ints[i, AVERAGE] != 0
+            best, best_row = np.inf, -1
+            n_held = 0
+            for q in range(n):
+                j = found[q]
+                seen, distance, reading, weight, ux, uy = _pair_reading(
+                    i, j, px, py, params, kind, shape_ints[j, SHAPE_KIND], shapes, rays,
+                    match[ch, j], (width, height),
+                )  # fmt: skip
+                if not seen:
+                    continue
+                if average:
+                    held_row[n_held] = j
+                    held[n_held, 0] = reading
+                    held[n_held, 1] = weight * (ux * ch_ + uy * sh_)
+                    held[n_held, 2] = weight * (-ux * sh_ + uy * ch_)
+                    n_held += 1
+                elif distance < best or (distance == best and j < best_row):
+                    best, best_row = distance, j
+                    values[i] = reading
+                    directions[i, 0] = ux * ch_ + uy * sh_
+                    directions[i, 1] = -ux * sh_ + uy * ch_
+            if n_held:  # the mean, summed in shape-row order
+                for q in range(n_held):  # the row and the place in held, in one key
+                    held_row[q] = held_row[q] * count + q
+                _heap_sort(held_row, n_held)
+                total = dx = dy = 0.0
+                for r in range(n_held):
+                    q = held_row[r] % count
+                    total += held[q, 0]
+                    dx += held[q, 1]
+                    dy += held[q, 2]
+                values[i] = total / n_held
+                norm = math.hypot(dx, dy)
+                if norm > 0:
+                    directions[i, 0], directions[i, 1] = dx / norm, dy / norm
