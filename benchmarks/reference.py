@@ -4,8 +4,12 @@ Kept here only to check and time :mod:`vehicles.network.evaluator` against: it f
 paper's timing literally (synchronous pulses until nothing changes, or the pulse limit) and
 writes each node type the slow, obvious way. It applies the same finite-state rule
 (:mod:`vehicles.network.signals`): sensor values, node inputs, node outputs and effector inputs
-are clamped to ``SIGNAL_LIMIT``. It knows the node types the benchmark uses:
-transfer, love, hate, avoid and arbitrate.
+are clamped to ``SIGNAL_LIMIT``. It knows every node type: transfer, love, hate, avoid,
+arbitrate, and, or, not, random and history. A random node draws, at the start of each tick, one
+number per vehicle from the generator given to :meth:`ReferenceEvaluator.tick`, random nodes in
+network order (as the evaluator does). It stops pulsing each vehicle when that vehicle settles;
+the evaluator stops a group when all its vehicles have, which gives the same outputs to within
+``SETTLED``.
 """
 
 from __future__ import annotations
@@ -13,6 +17,8 @@ from __future__ import annotations
 import bisect
 import math
 from collections.abc import Mapping, Sequence
+
+import numpy as np
 
 from vehicles.network.model import Network, split_port
 from vehicles.network.nodes.steering import BEHIND
@@ -78,6 +84,12 @@ class ReferenceEvaluator:
             for name, p in zip(self.effectors, effector_push, strict=True)
         }
         self.turn_memory = [{n[0]: 0.0 for n in self.nodes} for _ in range(vehicles)]
+        #: Per vehicle: ticks left in each random node's pulse, each history node's gain.
+        self.state = [
+            {n[0]: (n[2].initial if n[1] == "history" else 0.0) for n in self.nodes}
+            for _ in range(vehicles)
+        ]
+        self.random_nodes = [n[0] for n in self.nodes if n[1] == "random"]
         self.outputs = [dict() for _ in range(vehicles)]
         self.output_push = self._output_push()
 
@@ -135,26 +147,46 @@ class ReferenceEvaluator:
         }
 
     def tick(
-        self, values: Sequence[Sequence[float]], directions: Sequence[Sequence[Sequence[float]]]
+        self,
+        values: Sequence[Sequence[float]],
+        directions: Sequence[Sequence[Sequence[float]]],
+        rng: np.random.Generator | None = None,
     ) -> list[list[float]]:
-        """One network tick for every vehicle; returns each vehicle's summed effector inputs."""
+        """One network tick for every vehicle; returns each vehicle's summed effector inputs.
+
+        Args:
+            values: per vehicle, its sensor values.
+            directions: per vehicle, its sensors' directions.
+            rng: the generator random nodes draw from (needed only when there are some).
+        """
+        draws = {}
+        for name in self.random_nodes:
+            assert rng is not None, "a network with random nodes needs a generator"
+            draws[name] = rng.random(len(values))
         result = []
         for v, (vehicle_values, vehicle_dirs) in enumerate(zip(values, directions, strict=True)):
-            result.append(self._tick_vehicle(v, vehicle_values, vehicle_dirs))
+            drawn = {name: float(d[v]) for name, d in draws.items()}
+            result.append(self._tick_vehicle(v, vehicle_values, vehicle_dirs, drawn))
         return result
 
-    def _tick_vehicle(self, v: int, values, dirs) -> list[float]:
+    def _tick_vehicle(self, v: int, values, dirs, drawn) -> list[float]:
         out = self.outputs[v]
         for name, value, d in zip(self.sensors, values, dirs, strict=True):
             out[(name, "")] = (bounded_value(float(value)), (float(d[0]), float(d[1])))
         memory = self.turn_memory[v]
+        state = self.state[v]
+        for node in self.nodes:  # the start of the tick: a quiet random node may start a pulse
+            if node[1] == "random" and state[node[0]] <= 0 and drawn[node[0]] < node[2].probability:
+                state[node[0]] = float(node[2].hold)
         scratch = dict(memory)
+        last_inputs = {}
         for _ in range(self.max_pulses):
             new = dict(out)
             changed = 0.0
             for node in self.nodes:
                 inputs = self._gather(out, node[0], node[3])
-                results = self._node(node, inputs, memory, scratch)
+                last_inputs[node[0]] = inputs
+                results = self._node(node, inputs, memory, scratch, state)
                 for port, (raw, d) in zip(node[4], results, strict=True):
                     value = (bounded_value(raw), d)
                     old = out.get((node[0], port), (0.0, (0.0, 0.0)))[0]
@@ -165,6 +197,18 @@ class ReferenceEvaluator:
             if changed <= SETTLED:
                 break
         memory.update(scratch)
+        for node in self.nodes:  # the end of the tick
+            node_id, kind, params = node[0], node[1], node[2]
+            if kind == "random":
+                state[node_id] = max(state[node_id] - 1.0, 0.0)
+            elif kind == "history" and node_id in last_inputs:
+                signal = abs(last_inputs[node_id][0][0])
+                sign = 1.0 if params.mode == "habit" else -1.0
+                gain = state[node_id] + sign * params.rate * signal
+                if signal == 0:
+                    gain += params.recovery * (params.initial - gain)
+                low, high = params.bounds
+                state[node_id] = min(max(gain, low), high)
         sums = {name: 0.0 for name in self.effectors}
         for sn, sp, tn, _, scale, offset in self.wires:
             if tn in sums:
@@ -189,13 +233,22 @@ class ReferenceEvaluator:
             )
         return gathered
 
-    def _node(self, node, inputs, memory, scratch):
+    def _node(self, node, inputs, memory, scratch, state=None):
         node_id, kind, params, _, outputs, _ = node
+        if kind in ("and", "or", "not"):
+            true = [x != 0 for x, _ in inputs]
+            holds = {"and": all(true), "or": any(true), "not": not any(true)}[kind]
+            return [(params.value if holds else 0.0, (0.0, 0.0))]
+        if kind == "random":
+            return [(params.magnitude if state[node_id] > 0 else 0.0, (0.0, 0.0))]
+        if kind == "history":
+            x, d = inputs[0]
+            return [(state[node_id] * x, d)]
         if kind == "transfer":
             xs = [p[0] for p in params.points]
             ys = [p[1] for p in params.points]
             x, d = inputs[0]
-            if x <= xs[0]:
+            if x < xs[0]:
                 y = ys[0]
             elif x >= xs[-1]:
                 y = ys[-1]

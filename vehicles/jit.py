@@ -12,17 +12,28 @@ set). Nothing here sets global state.
 
 Kernels see only validated worlds (see ``vehicles.reading``), so they do no input checking of
 their own; they must stay deterministic: no parallel reductions, no ``fastmath`` (which would let
-the compiler reorder floating-point sums and break bit-for-bit replays).
+the compiler reorder floating-point sums and break bit-for-bit replays). Arithmetic follows
+numpy's rules (``error_model="numpy"``): a division by zero gives an infinity or NaN, which the
+laws then clamp, exactly as the numpy code they replace did, instead of raising.
+
+A function decorated with :func:`kernel` may call other kernels; numba compiles the callees into
+the caller, so a cached caller does not notice when a callee in *another file* changes (numba's
+cache checks the caller's own file only). Kernels that call into other modules therefore carry a
+fingerprint of those modules' source (see ``vehicles.network.kernels``).
 """
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable
 from typing import Any, TypeVar, cast
 
 import numba
 
 F = TypeVar("F", bound=Callable[..., Any])
+
+#: How every kernel is compiled (see the module docstring).
+OPTIONS: dict[str, Any] = {"nogil": True, "fastmath": False, "error_model": "numpy"}
 
 
 def kernel(function: F) -> F:
@@ -34,4 +45,54 @@ def kernel(function: F) -> F:
     Returns:
         The compiled dispatcher; it is called exactly like ``function``.
     """
-    return cast(F, numba.njit(cache=True, nogil=True, fastmath=False)(function))
+    return cast(F, numba.njit(cache=True, **OPTIONS)(function))
+
+
+def inlined(function: F) -> F:
+    """Like :func:`kernel`, but compiled *into* every kernel that calls it (numba's
+    ``inline="always"``): for node laws and small helpers that an inner loop calls once per
+    vehicle, where a real call (numba passes each array as a dozen scalars) would cost more
+    than the work.
+
+    Args:
+        function: a function of numpy arrays and scalars only.
+    """
+    return cast(F, numba.njit(cache=True, inline="always", **OPTIONS)(function))
+
+
+def uncached(function: F) -> F:
+    """Like :func:`inlined`, without a disk cache: for small functions built at run time
+    (closures) that only other kernels call, which cache them as part of themselves.
+
+    Args:
+        function: a function of numpy arrays and scalars only.
+    """
+    return cast(F, numba.njit(cache=False, inline="always", **OPTIONS)(function))
+
+
+def is_cached(dispatcher: Any) -> bool:
+    """Whether numba's disk cache already holds machine code for ``dispatcher`` as its source
+    is now (any signature), so that calling it loads instead of compiling.
+
+    Reads the cache's index file only (a few milliseconds; numba itself is not set up). Uses
+    numba's cache internals (pinned by the version bounds in pyproject.toml); if they cannot be
+    read, the answer is False, so at worst a start says it is preparing when it need not.
+
+    Args:
+        dispatcher: a function made by :func:`kernel`.
+    """
+    try:
+        from numba.core.serialize import dumps
+
+        cache = dispatcher._cache
+        index = cache._cache_file._load_index()
+        function = dispatcher.py_func
+        cells = function.__closure__
+        variables = dumps(tuple(c.cell_contents for c in cells)) if cells is not None else b""
+        wanted = (
+            hashlib.sha256(function.__code__.co_code).hexdigest(),
+            hashlib.sha256(variables).hexdigest(),
+        )
+        return any(key[2] == wanted for key in index)
+    except Exception:
+        return False

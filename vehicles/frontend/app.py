@@ -60,6 +60,9 @@ class App:
         self._pars: dict[str, Future[Score]] = {}  # campaign level's key: its par
         self._background: ThreadPoolExecutor | None = None  # runs reference solutions
         self.screen: Screen = Screen(self)
+        from vehicles.frontend.preparing import prepare_in_window  # the first run compiles
+
+        self.running = prepare_in_window(self.window, TITLE)
         self.show_title()
 
     # -- screens -------------------------------------------------------------------------

@@ -5,6 +5,12 @@ Connections become two matrices over the slot rows of :mod:`vehicles.network.por
 input slot ``i``, and the offset row sums their offsets. The inputs of every node and effector
 of every vehicle in a group are then one matrix product, ``outputs @ scale + offset``, which is
 exactly the paper's sum of scaled, offset connections (paper 2.3).
+
+For the network kernel (:mod:`vehicles.network.kernels`) the same wiring is kept as flat
+tables: per node input (and per effector) the list of its source slots with their scales, in
+ascending slot order (compressed rows: ``ptr``, ``src``, ``scale``), one row per node in the node
+table (where its ports, state and packed parameters sit, and which law it runs) and every node's
+packed parameters end to end.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from vehicles.errors import InputError
+from vehicles.network import kernels
 from vehicles.network.model import Network
 from vehicles.network.ports import NodeSlots, PortMap
 from vehicles.network.registry import NodeContext, NodeType
@@ -104,6 +111,58 @@ class CompiledNetwork:
             )
         self.uses_directions = any(n.slots.node_type.uses_directions for n in self.nodes)
         self.order, self.depth = _topological(self.nodes)
+        self._tables(scale[:, :n], scale[:, n:])
+
+    def _tables(self, node_scale: np.ndarray, effector_scale: np.ndarray) -> None:
+        """The flat tables the network kernel reads (see the module docstring)."""
+        self.in_ptr, self.in_src, self.in_scale = _rows(node_scale)
+        self.eff_ptr, self.eff_src, self.eff_scale = _rows(effector_scale)
+        table = np.zeros((len(self.nodes), kernels.NODE_COLUMNS), dtype=np.int64)
+        packed = []
+        #: Where each node's state sits in a group's state columns (None: no state).
+        self.state_columns: list[slice | None] = []
+        state_start = params_start = draws = 0
+        for k, node in enumerate(self.nodes):
+            node_type = node.slots.node_type
+            params = np.asarray(node_type.pack(node.prepared), dtype=np.float64).reshape(-1)
+            initial = node_type.initial_state(node.prepared, 1)
+            width = 0 if initial is None else initial.shape[1]
+            table[k, kernels.KIND] = kernels.kind_of(node_type)
+            table[k, kernels.IN0] = node.inputs.start
+            table[k, kernels.NIN] = node.inputs.stop - node.inputs.start
+            table[k, kernels.OUT0] = node.outputs.start
+            table[k, kernels.NOUT] = node.outputs.stop - node.outputs.start
+            table[k, kernels.ST0], table[k, kernels.NST] = state_start, width
+            table[k, kernels.PAR0], table[k, kernels.NPAR] = params_start, len(params)
+            table[k, kernels.DRAW] = draws if node_type.draws else -1
+            draws += int(node_type.draws)
+            self.state_columns.append(
+                None if initial is None else slice(state_start, state_start + width)
+            )
+            state_start += width
+            params_start += len(params)
+            packed.append(params)
+        self.node_table = table
+        self.params = np.concatenate(packed) if packed else np.zeros(0)
+        self.state_width = state_start
+        self.draw_count = draws
+        order = self.order if self.order is not None else range(len(self.nodes))
+        self.order_rows = np.asarray(list(order), dtype=np.int64)
+
+
+def _rows(scale: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A ``(sources, inputs)`` matrix as compressed rows per input: ``ptr`` (inputs + 1),
+    ``src`` and ``scale`` of its non-zero entries, sources ascending."""
+    columns = scale.T
+    ptr = np.zeros(columns.shape[0] + 1, dtype=np.int64)
+    src: list[int] = []
+    values: list[float] = []
+    for i, column in enumerate(columns):
+        found = np.flatnonzero(column)
+        src.extend(int(s) for s in found)
+        values.extend(float(column[s]) for s in found)
+        ptr[i + 1] = len(src)
+    return ptr, np.asarray(src, dtype=np.int64), np.asarray(values, dtype=np.float64)
 
 
 def _topological(nodes: list[CompiledNode]) -> tuple[list[int] | None, int]:

@@ -1,9 +1,10 @@
-"""The one shared network evaluator (paper 3), vectorised with numpy across vehicles.
+"""The one shared network evaluator (paper 3): one compiled kernel call per group and tick.
 
 Vehicles that share a network (the same ``network_key``: their blueprint's name, or the name of
 a fork; see :class:`Controller`) and a motor layout form a *group* and are evaluated together:
-every signal is an array with the vehicle on axis 0, so the cost of a tick grows with the number
-of groups and nodes, not with the number of vehicles times nodes.
+every signal is an array with the vehicle on axis 0, and a tick of the group is one call of the
+network kernel (:func:`vehicles.network.kernels.tick`), which runs every node law of every
+vehicle in compiled code; Python's cost per tick grows with the number of groups only.
 
 Timing, as in the paper: each network tick the sensors are set once, then the nodes are pulsed
 until their outputs stop changing (no output moves by more than :data:`SETTLED`) or
@@ -18,22 +19,25 @@ Every sensor value, node input, node output and effector input is clamped to
 :mod:`vehicles.network.signals`), so feedback never makes a signal infinite or NaN.
 
 Groups are kept in the order of their first vehicle, and nodes in network order, so every run
-draws from the world's generator in the same order and repeats bit for bit.
+draws from the world's generator in the same order and repeats bit for bit: before each group's
+tick, each random node of it draws one number per vehicle (numpy's generator, outside the
+kernel), in node order.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from vehicles.network import kernels
 from vehicles.network.compiled import CompiledNetwork
 from vehicles.network.model import Network
 from vehicles.network.registry import NodeType
-from vehicles.network.signals import bounded
 
-SETTLED = 1e-9  # largest change of any node output that still counts as settled
+SETTLED = kernels.SETTLED  # largest change of any node output that still counts as settled
+NO_DRAWS = np.zeros((0, 0))  # the draws of a group without random nodes
 
 
 @dataclass
@@ -87,7 +91,7 @@ GROUP_ROWS = (
     "directions",
     "inputs",
     "effector_inputs",
-    "no_directions",
+    "state",
 )
 
 
@@ -103,10 +107,17 @@ class Group:
     directions: np.ndarray  # (V, output slots, 2), body frame
     inputs: np.ndarray  # (V, node input slots), the last pulse's node inputs
     effector_inputs: np.ndarray  # (V, E), summed effector inputs of the last tick
-    no_directions: np.ndarray  # (V, node input slots, 2) zeros, when no node reads directions
+    state: np.ndarray  # (V, state columns): every node's state side by side
     key: tuple[str, str, bytes] = ("", "", b"")  # what its vehicles share (see _group_key)
-    states: list[np.ndarray | None] = field(default_factory=list)
     pulses: int = 0  # pulses run in the last tick
+
+    @property
+    def states(self) -> list[np.ndarray | None]:
+        """Each node's state ``(V, k)`` (None for a stateless node), as views of ``state``."""
+        return [
+            None if columns is None else self.state[:, columns]
+            for columns in self.compiled.state_columns
+        ]
 
 
 class Evaluator:
@@ -155,10 +166,6 @@ class Evaluator:
         row = _new_group(group.compiled, [index], self.controllers, [])
         for name in GROUP_ROWS:
             setattr(group, name, np.concatenate((getattr(group, name), getattr(row, name))))
-        group.states = [
-            None if a is None else np.concatenate((a, b))  # type: ignore[arg-type]
-            for a, b in zip(group.states, row.states, strict=True)
-        ]
         group.members.append(index)
 
     def remove(self, index: int, sensors: tuple[int, int], effectors: tuple[int, int]) -> None:
@@ -174,7 +181,6 @@ class Evaluator:
                 keep = np.arange(len(group.members)) != row
                 for name in GROUP_ROWS:
                     setattr(group, name, getattr(group, name)[keep])
-                group.states = [None if a is None else a[keep] for a in group.states]
                 group.members.pop(row)
             if not group.members:
                 continue
@@ -242,90 +248,41 @@ class Evaluator:
             effector_inputs: ``(total effectors,)``, filled with each effector's summed input.
             rng: the world's generator, for stochastic nodes.
         """
-        # Extreme but valid parameters may overflow inside a node; the result is clamped
-        # (vehicles.network.signals), so numpy's warnings about it would only be noise.
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            for group in self.groups:
-                self._tick_group(group, sensor_values, sensor_directions, rng)
-                effector_inputs[group.effector_index] = group.effector_inputs
-
-    def _tick_group(
-        self,
-        group: Group,
-        sensor_values: np.ndarray,
-        sensor_directions: np.ndarray,
-        rng: np.random.Generator,
-    ) -> None:
-        net = group.compiled
-        s = net.sensor_count
-        outputs = group.outputs
-        directions = group.directions
-        outputs[:, :s] = bounded(sensor_values[group.sensor_index])
-        directions[:, :s] = sensor_directions[group.sensor_index]
-        for node, state in zip(net.nodes, group.states, strict=True):
-            if state is not None:
-                node.slots.node_type.begin_tick(node.prepared, state, rng)
-        inputs = group.inputs
-        pulses = 0
-        if net.nodes and net.order is not None and self.max_pulses >= net.depth:
-            self._settle_in_order(group)
-            outputs, directions, inputs = group.outputs, group.directions, group.inputs
-            pulses = min(net.depth + 1, self.max_pulses)
-        elif net.nodes:
-            for pulses in range(1, self.max_pulses + 1):  # noqa: B007
-                inputs = bounded(outputs @ net.node_scale + net.node_offset)
-                if net.uses_directions:
-                    input_dirs = _input_directions(outputs, directions, net.node_weight)
-                else:
-                    input_dirs = group.no_directions
-                new_outputs = outputs.copy()
-                new_dirs = directions.copy() if net.uses_directions else directions
-                for node, state in zip(net.nodes, group.states, strict=True):
-                    values, dirs = node.slots.node_type.pulse(
-                        node.prepared, inputs[:, node.inputs], input_dirs[:, node.inputs], state
-                    )
-                    new_outputs[:, node.outputs] = values
-                    if net.uses_directions:
-                        new_dirs[:, node.outputs] = dirs
-                new_outputs[:, s:] = bounded(new_outputs[:, s:])
-                change = np.max(np.abs(new_outputs[:, s:] - outputs[:, s:]), initial=0.0)
-                outputs, directions = new_outputs, new_dirs
-                if change <= SETTLED:
-                    break
-        for node, state in zip(net.nodes, group.states, strict=True):
-            if state is not None:
-                node.slots.node_type.end_tick(
-                    node.prepared, inputs[:, node.inputs], outputs[:, node.outputs], state
-                )
-        group.outputs = outputs
-        group.directions = directions
-        group.inputs = inputs
-        group.pulses = pulses
-        group.effector_inputs = bounded(outputs @ net.effector_scale + net.effector_offset)
-
-    @staticmethod
-    def _settle_in_order(group: Group) -> None:
-        """Every node once, feeders first: for a network without cycles whose pulse limit is at
-        least its longest chain, this is exactly where pulsing until settled ends up (each
-        pulse is a function of the tick's sensor readings and node states alone, so the
-        synchronous pulses reach the same fixed point), at one node evaluation per node."""
-        net = group.compiled
-        outputs, directions, inputs = group.outputs, group.directions, group.inputs
-        assert net.order is not None  # only called for networks without cycles
-        for k in net.order:
-            node = net.nodes[k]
-            node_type = node.slots.node_type
-            source = outputs[:, node.sources]
-            values = bounded(source @ node.in_scale + node.in_offset)
-            if node_type.uses_directions:
-                dirs = _input_directions(source, directions[:, node.sources], node.in_weight)
-            else:
-                dirs = group.no_directions[:, node.inputs]
-            out, out_dirs = node_type.pulse(node.prepared, values, dirs, group.states[k])
-            outputs[:, node.outputs] = bounded(out)
-            if net.uses_directions:
-                directions[:, node.outputs] = out_dirs
-            inputs[:, node.inputs] = values
+        for group in self.groups:
+            net = group.compiled
+            count = len(group.members)
+            draws = rng.random((net.draw_count, count)) if net.draw_count else NO_DRAWS
+            in_order = net.order is not None and self.max_pulses >= net.depth
+            pulses = kernels.tick(
+                net.node_table,
+                net.order_rows,
+                net.in_ptr,
+                net.in_src,
+                net.in_scale,
+                net.node_offset,
+                net.eff_ptr,
+                net.eff_src,
+                net.eff_scale,
+                net.effector_offset,
+                net.params,
+                in_order,
+                self.max_pulses,
+                net.uses_directions,
+                sensor_values,
+                sensor_directions,
+                group.sensor_index,
+                group.outputs,
+                group.directions,
+                group.inputs,
+                group.state,
+                draws,
+                group.effector_index,
+                effector_inputs,
+                group.effector_inputs,
+            )
+            if in_order:
+                pulses = min(net.depth + 1, self.max_pulses) if net.nodes else 0
+            group.pulses = pulses
 
     # -- grouping ------------------------------------------------------------------------
 
@@ -374,20 +331,6 @@ def _group_key(c: Controller) -> tuple[str, str, bytes]:
     return c.group_key()
 
 
-def _input_directions(
-    outputs: np.ndarray, directions: np.ndarray, weight: np.ndarray
-) -> np.ndarray:
-    """Directions arriving at each input: the sum of the sources' directions weighted by the
-    magnitude each contributes, normalised (zero where nothing with a direction arrives)."""
-    magnitude = np.abs(outputs)
-    x = (magnitude * directions[:, :, 0]) @ weight  # (V, inputs)
-    y = (magnitude * directions[:, :, 1]) @ weight
-    norm = np.sqrt(x * x + y * y)
-    safe = np.where(norm > 0, norm, 1.0)
-    scale = np.where(norm > 0, 1.0 / safe, 0.0)
-    return np.stack((x * scale, y * scale), axis=2)
-
-
 def _new_group(
     compiled: CompiledNetwork,
     members: list[int],
@@ -408,9 +351,11 @@ def _new_group(
         directions=np.zeros((v, compiled.output_count, 2)),
         inputs=np.zeros((v, compiled.node_input_count)),
         effector_inputs=np.zeros((v, compiled.effector_count)),
-        no_directions=np.zeros((v, compiled.node_input_count, 2)),
-        states=[node.slots.node_type.initial_state(node.prepared, v) for node in compiled.nodes],
+        state=np.zeros((v, compiled.state_width)),
     )
+    for node, columns in zip(compiled.nodes, compiled.state_columns, strict=True):
+        if columns is not None:
+            group.state[:, columns] = node.slots.node_type.initial_state(node.prepared, v)
     _carry_over(group, members, old)
     return group
 

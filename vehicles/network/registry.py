@@ -5,10 +5,23 @@ Each node type declares, on the class:
 - ``name`` (the ``type`` written in files) and a one-line ``description``;
 - ``Params``, a pydantic model of its typed, bounded parameters;
 - its ports, which may depend on the parameters (``inputs``/``outputs``);
-- ``pulse``: the outputs from the inputs, for a whole group of vehicles at once. Arrays have the
-  vehicle on axis 0: ``values`` is ``(V, n_inputs)``; ``directions`` is ``(V, n_inputs, 2)``,
-  unit vectors in the body frame (zero when a signal carries no direction) that ride along with
-  the scalars from the sensors (paper 2.1).
+- ``kernel``: its law, a compiled function (:func:`vehicles.jit.inlined`) for the vehicles of
+  a group at once: ``kernel(params, values, directions, state, draws, out, out_directions,
+  phase)``. ``params`` is what ``pack`` made of the prepared parameters (a flat float array);
+  the other arrays have the vehicle on axis 0: ``values`` ``(V, n)`` are the node's input
+  signals and ``directions`` ``(V, n, 2)`` the unit vectors that ride along with them (body
+  frame, zero when a signal carries no direction, paper 2.1); ``state`` is the node's state
+  ``(V, k)``; ``draws`` ``(V,)`` uniform numbers in [0, 1) from the world's generator (for a type
+  with ``draws``); it writes ``out`` ``(V, n_outputs)`` and ``out_directions``. The arrays may be
+  wider than the node's ports (they are scratch rows shared by the nodes of a network), so a law
+  takes its port counts from ``params``. ``phase`` says what to do, as a sum of :data:`BEGIN`
+  (advance the state at the start of a tick), :data:`PULSE` (the outputs from the inputs) and
+  :data:`END` (update the state from the tick's settled inputs): a tick asks for BEGIN once,
+  PULSE until the outputs settle and END once, so pulsing never advances the state twice. The
+  network kernel (:mod:`vehicles.network.kernels`) runs every node of a group in one call,
+  dispatching on the type at compile time; ``pulse``, ``begin_tick`` and ``end_tick`` below run
+  the same law from Python (the tests' view of one node).
+- ``pack``: the prepared parameters as the flat float array the kernel reads.
 
 A type may also declare:
 
@@ -28,9 +41,9 @@ A type may also declare:
   does, the evaluator skips carrying them.
 
 A stateful type (history, random, and the steering nodes' turning memory) also gives
-``initial_state`` (an array with the vehicle on axis 0, part of the world's state) and
-``begin_tick``/``end_tick``, called once per network tick around the pulses, so that pulsing
-until the outputs settle never advances the state twice.
+``initial_state`` (an array with the vehicle on axis 0, part of the world's state); a type that
+draws random numbers sets ``draws`` (one draw per vehicle per tick, in the evaluator's fixed
+order, from the world's seeded generator, so runs repeat).
 
 The registry is an immutable mapping built once from the node modules; nothing registers at run
 time, so two worlds never disagree about what a type means.
@@ -38,7 +51,7 @@ time, so two worlds never disagree about what a type means.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any, ClassVar
@@ -48,6 +61,10 @@ from pydantic import BaseModel, ValidationError
 
 from vehicles.errors import Problem
 from vehicles.schema_types import PATTERN_HINTS, Spec
+
+BEGIN = 1  # kernel phase: advance the state at the start of a tick
+PULSE = 2  # kernel phase: the outputs from the inputs
+END = 4  # kernel phase: update the state from the tick's settled inputs
 
 
 @dataclass(frozen=True)
@@ -71,6 +88,9 @@ class NodeType:
     Params: ClassVar[type[BaseModel]] = Spec
     one_to_one: ClassVar[bool] = False
     uses_directions: ClassVar[bool] = False
+    draws: ClassVar[bool] = False
+    #: The compiled law (see the module docstring); set by every concrete type.
+    kernel: ClassVar[Callable[..., None]]
 
     def __deepcopy__(self, memo: dict[int, Any]) -> NodeType:
         """A singleton stays one: a copied world's nodes keep the very type the registry holds
@@ -107,22 +127,49 @@ class NodeType:
         constants); once per compile, not per pulse. The default hands the parameters on."""
         return params
 
-    def pulse(
-        self, prepared: Any, values: np.ndarray, directions: np.ndarray, state: np.ndarray | None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Outputs ``(V, n_outputs)`` and their directions ``(V, n_outputs, 2)``."""
-        raise NotImplementedError
+    def output_count(self, prepared: Any) -> int:
+        """How many outputs a node of these prepared parameters has."""
+        return 1
+
+    def pack(self, prepared: Any) -> np.ndarray:
+        """The prepared parameters as the flat float64 array ``kernel`` reads."""
+        return np.zeros(0)
 
     def initial_state(self, prepared: Any, count: int) -> np.ndarray | None:
         return None
 
+    def pulse(
+        self, prepared: Any, values: np.ndarray, directions: np.ndarray, state: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Outputs ``(V, n_outputs)`` and their directions ``(V, n_outputs, 2)`` of ``V``
+        vehicles from their inputs ``(V, n_inputs)`` and directions ``(V, n_inputs, 2)``,
+        through ``kernel`` (a state, when given, is read, and a steering node notes its turn)."""
+        return self._run(prepared, values, directions, state, None, PULSE)
+
     def begin_tick(self, prepared: Any, state: np.ndarray, rng: np.random.Generator) -> None:
-        """Advance per-tick state before the pulses (for example a random draw)."""
+        """Advance per-tick state before the pulses (a random node draws here)."""
+        draws = rng.random(len(state)) if self.draws else None
+        count = len(state)
+        self._run(prepared, np.zeros((count, 0)), np.zeros((count, 0, 2)), state, draws, BEGIN)
 
     def end_tick(
         self, prepared: Any, values: np.ndarray, outputs: np.ndarray, state: np.ndarray
     ) -> None:
-        """Update per-tick state from the settled inputs and outputs."""
+        """Update per-tick state from the settled inputs."""
+        self._run(prepared, values, np.zeros((*values.shape, 2)), state, None, END)
+
+    def _run(
+        self,
+        prepared: Any,
+        values: np.ndarray,
+        directions: np.ndarray,
+        state: np.ndarray | None,
+        draws: np.ndarray | None,
+        phase: int,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        from vehicles.network.kernels import run_node  # the kernels import the registry
+
+        return run_node(self, prepared, values, directions, state, draws, phase)
 
 
 class NodeParamsError(Exception):

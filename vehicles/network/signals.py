@@ -14,31 +14,19 @@ to ``[-SIGNAL_LIMIT, SIGNAL_LIMIT]``, and a NaN (which only a node's own arithme
 but finite values could make) becomes 0. File numbers are at most ``1e9`` in size
 (:mod:`vehicles.reading`) and a network has at most 2,048 wires, so a sum of clamped signals
 times scales is always finite before it is clamped again. Signals of ordinary networks are far
-inside the bound, which therefore never changes their behaviour.
+inside the bound, which therefore never changes their behaviour. The network kernel applies the
+rule (:func:`vehicles.network.kernels.bound`); :func:`bounded_value` is the same for plain
+Python code.
 """
 
 from __future__ import annotations
 
-import numpy as np
-
 SIGNAL_LIMIT = 1e6  # the largest size of any node input, node output or effector input
 
 
-def bounded(values: np.ndarray) -> np.ndarray:
-    """``values`` clamped to ``[-SIGNAL_LIMIT, SIGNAL_LIMIT]``, NaN made 0 (a new array).
-
-    Two ufuncs and a sum (which is NaN exactly when some value is): this runs every pulse, and
-    ``np.clip`` and ``np.nan_to_num`` cost several times more in call overhead.
-    """
-    out = np.minimum(np.maximum(values, -SIGNAL_LIMIT), SIGNAL_LIMIT)
-    total = out.sum()
-    if total != total:
-        out[np.isnan(out)] = 0.0
-    return out
-
-
 def bounded_value(value: float) -> float:
-    """One value, clamped as :func:`bounded` does (for plain-float code such as references)."""
+    """One value by the rule (for plain-float code such as the reference loop; the network
+    kernel applies the same rule, :func:`vehicles.network.kernels.bound`)."""
     if value != value:  # NaN
         return 0.0
     return min(SIGNAL_LIMIT, max(-SIGNAL_LIMIT, value))

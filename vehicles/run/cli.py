@@ -166,6 +166,7 @@ def _run(args: argparse.Namespace) -> int:
     from vehicles.commands.files import Script, load_commands
     from vehicles.replay.format import save_replay
     from vehicles.replay.recorder import Recorder
+    from vehicles.run.progressbar import prepare_on_terminal
     from vehicles.run.runner import run, stderr_if_tty, steps_for
     from vehicles.run.trace import TraceRecorder
 
@@ -177,6 +178,7 @@ def _run(args: argparse.Namespace) -> int:
                 args.trace or "--trace", [Problem((), f"cannot write the trace: {exc.strerror}")]
             ) from None
     level = load_level(args.level)
+    prepare_on_terminal(None if args.quiet else stderr_if_tty())  # the first run ever
     if args.solution is not None:
         from vehicles.campaign.attempt import apply_solution, load_solution
 

@@ -81,3 +81,29 @@ def progress_bar(
 def stderr_if_tty() -> TextIO | None:
     """Standard error if it is a terminal (where a bar belongs), else None."""
     return sys.stderr if sys.stderr.isatty() else None
+
+
+def prepare_on_terminal(stream: TextIO | None) -> None:
+    """The first run ever: compile the simulation's kernels with a bar saying so on ``stream``
+    (a terminal; None: say nothing, the first step compiles them silently). A no-op, costing a
+    look at numba's cache index files, once they are cached (see :mod:`vehicles.prepare`)."""
+    if stream is None:
+        return
+    from vehicles.prepare import needs_preparing, prepare
+
+    if not needs_preparing():
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+    console = Console(file=stream, force_terminal=True)
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn())
+    with Progress(*columns, console=console, transient=True) as bar:
+        task = bar.add_task("preparing (first run, compiling once)", total=1)
+
+        def report(done: int, total: int, what: str) -> None:
+            label = f"preparing (first run, compiling once): {what}" if what else "prepared"
+            bar.update(task, completed=done, total=total, description=label)
+
+        prepare(report)
+    print("prepared: the compiled kernels are cached for later runs", file=stream)

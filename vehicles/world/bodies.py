@@ -3,7 +3,10 @@
 Reading positions one ``Body`` at a time costs about a microsecond and a half per body in
 Python; the batch functions copy every body's state in one C call. Bodies come in the space's
 own iteration order (dynamic bodies first, in the order they were added, then the static body);
-:class:`BodyIO` maps that order to the world's body indices once, by body id.
+:class:`BodyIO` maps that order to the world's body indices once, by body id. The records are
+unpacked into the world's arrays by a compiled kernel, and velocities go out through one record
+array and buffer kept for the space's lifetime, so a step costs two calls into pymunk and one
+kernel each way.
 """
 
 from __future__ import annotations
@@ -14,6 +17,8 @@ import numpy as np
 import pymunk
 import pymunk.batch as batch
 
+from vehicles.jit import kernel
+
 _STATE = (
     batch.BodyFields.BODY_ID
     | batch.BodyFields.POSITION
@@ -22,6 +27,29 @@ _STATE = (
     | batch.BodyFields.ANGULAR_VELOCITY
 )
 _MOTION = batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY
+
+
+@kernel
+def _unpack(data, stride, rows, p, a, v, w, position, angle, velocity, angular_velocity):
+    """Each body's fields from its record ``rows[b]`` of the flat float ``data``."""
+    for b in range(rows.shape[0]):
+        at = rows[b] * stride
+        position[b, 0] = data[at + p]
+        position[b, 1] = data[at + p + 1]
+        angle[b] = data[at + a]
+        velocity[b, 0] = data[at + v]
+        velocity[b, 1] = data[at + v + 1]
+        angular_velocity[b] = data[at + w]
+
+
+@kernel
+def _pack(records, stride, rows, v, w, velocity, angular_velocity):
+    """Each body's velocity and angular velocity into its record ``rows[b]``."""
+    for b in range(rows.shape[0]):
+        at = rows[b] * stride
+        records[at + v] = velocity[b, 0]
+        records[at + v + 1] = velocity[b, 1]
+        records[at + w] = angular_velocity[b]
 
 
 class BodyIO:
@@ -52,38 +80,69 @@ class BodyIO:
         self.angle = np.zeros(self.count)
         self.velocity = np.zeros((self.count, 2))
         self.angular_velocity = np.zeros(self.count)
+        layout = self._layout
+        self._fields = (
+            layout.float_stride,
+            layout[batch.BodyFields.POSITION][0],
+            layout[batch.BodyFields.ANGLE][0],
+            layout[batch.BodyFields.VELOCITY][0],
+            layout[batch.BodyFields.ANGULAR_VELOCITY][0],
+        )
+        motion = self._motion_layout
+        self._motion_fields = (
+            motion.float_stride,
+            motion[batch.BodyFields.VELOCITY][0],
+            motion[batch.BodyFields.ANGULAR_VELOCITY][0],
+        )
+        # the static body's record stays at rest
+        self._records = np.zeros(self._total * motion.float_stride)
+        self._motion_buffer = self._new_motion_buffer()
+
+    def _new_motion_buffer(self) -> batch.Buffer:
+        buffer = batch.Buffer()
+        buffer.set_float_buf(self._records)
+        return buffer
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        del state["_buffer"]  # a cffi buffer: made anew by a copy
+        del state["_buffer"]  # cffi buffers: made anew by a copy
+        del state["_motion_buffer"]
         return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self._buffer = batch.Buffer()
+        self._motion_buffer = self._new_motion_buffer()
 
     def read(self) -> None:
-        """Copy every moving body's position, angle (radians), velocity and angular velocity."""
+        """Copy every moving body's position, angle (radians), velocity and angular velocity
+        (into new arrays: a readout taken before keeps its values)."""
         self._buffer.clear()
         batch.get_space_bodies(self.space, _STATE, self._buffer)
         data = np.frombuffer(self._buffer.float_buf(), dtype=np.float64)
-        data = data.reshape(-1, self._layout.float_stride)[self._rows]
-        layout = self._layout
-        p = layout[batch.BodyFields.POSITION][0]
-        v = layout[batch.BodyFields.VELOCITY][0]
-        self.position = data[:, p : p + 2].copy()
-        self.angle = data[:, layout[batch.BodyFields.ANGLE][0]].copy()
-        self.velocity = data[:, v : v + 2].copy()
-        self.angular_velocity = data[:, layout[batch.BodyFields.ANGULAR_VELOCITY][0]].copy()
+        stride, p, a, v, w = self._fields
+        count = self.count
+        self.position = np.empty((count, 2))
+        self.angle = np.empty(count)
+        self.velocity = np.empty((count, 2))
+        self.angular_velocity = np.empty(count)
+        _unpack(
+            data,
+            stride,
+            self._rows,
+            p,
+            a,
+            v,
+            w,
+            self.position,
+            self.angle,
+            self.velocity,
+            self.angular_velocity,
+        )
 
     def set_velocities(self, velocity: np.ndarray, angular_velocity: np.ndarray) -> None:
         """Set every moving body's velocity (world frame, units/s) and angular velocity
         (radians/s) for the next step; the static body's record stays at rest."""
-        layout = self._motion_layout
-        records = np.zeros((self._total, layout.float_stride))
-        v = layout[batch.BodyFields.VELOCITY][0]
-        records[self._rows, v : v + 2] = velocity
-        records[self._rows, layout[batch.BodyFields.ANGULAR_VELOCITY][0]] = angular_velocity
-        buffer = batch.Buffer()
-        buffer.set_float_buf(records.tobytes())
-        batch.set_space_bodies(self.space, _MOTION, buffer)
+        stride, v, w = self._motion_fields
+        _pack(self._records, stride, self._rows, v, w, velocity, angular_velocity)
+        batch.set_space_bodies(self.space, _MOTION, self._motion_buffer)

@@ -19,6 +19,9 @@ steps of an unbroken contact, is added to ``F / m`` while the body touches somet
 forgotten once it touches nothing, so a body driving into a wall is held at it (or, with an
 elastic contact, thrown back) instead of sinking into it. Speeds are held to the
 level's ``max_speed`` (world units per second) and ``max_angular_speed`` (degrees per second).
+
+Both laws run as compiled kernels over every body at once (:func:`velocities`,
+:func:`contact_memory`), keeping numpy's order of operations, so runs repeat bit for bit.
 """
 
 from __future__ import annotations
@@ -27,9 +30,85 @@ import math
 
 import numpy as np
 
+from vehicles.jit import inlined, kernel
 from vehicles.level.schema import WorldSpec
 
 SPACE_DAMPING = 1.0  # pymunk keeps v * damping**dt: 1 keeps the velocity the step was given
+
+
+@inlined
+def _held(vx: float, vy: float, spin: float, max_speed: float, max_spin: float):
+    """A velocity held to ``max_speed`` and a spin to ``max_spin`` (``np.clip``'s rule)."""
+    speed = math.hypot(vx, vy)
+    if speed > max_speed:
+        scale = max_speed / speed
+        vx *= scale
+        vy *= scale
+    spin = spin if (spin > -max_spin or spin != spin) else -max_spin
+    spin = spin if (spin < max_spin or spin != spin) else max_spin
+    return vx, vy, spin
+
+
+@kernel
+def velocities(
+    first_order,
+    dt,
+    mass,
+    moment,
+    max_speed,
+    max_spin,
+    linear_keep,
+    angular_keep,
+    body_force,
+    body_torque,
+    angle,
+    velocity,
+    angular_velocity,
+    contact_velocity,
+    contact_spin,
+    set_velocity,
+    set_spin,
+):
+    """The velocity and spin each body moves by this step, into ``set_velocity`` and
+    ``set_spin`` (see the module docstring and :meth:`Dynamics.velocities`)."""
+    for b in range(mass.shape[0]):
+        c = math.cos(angle[b])
+        s = math.sin(angle[b])
+        fx = c * body_force[b, 0] - s * body_force[b, 1]
+        fy = s * body_force[b, 0] + c * body_force[b, 1]
+        if first_order:
+            # the motors' velocity is held to the maximum before the contacts act on it
+            vx, vy, w = _held(
+                fx / mass[b], fy / mass[b], body_torque[b] / moment[b], max_speed, max_spin
+            )
+            vx = vx + contact_velocity[b, 0]
+            vy = vy + contact_velocity[b, 1]
+            w = w + contact_spin[b]
+        else:
+            vx = velocity[b, 0] * linear_keep + fx * dt / mass[b]
+            vy = velocity[b, 1] * linear_keep + fy * dt / mass[b]
+            w = angular_velocity[b] * angular_keep + body_torque[b] * dt / moment[b]
+        vx, vy, w = _held(vx, vy, w, max_speed, max_spin)
+        set_velocity[b, 0] = vx
+        set_velocity[b, 1] = vy
+        set_spin[b] = w
+
+
+@kernel
+def contact_memory(
+    velocity, spin, touching, set_velocity, set_spin, contact_velocity, contact_spin
+):
+    """Add what the contact solver changed in the last step to each touching body's memory,
+    and forget it for bodies touching nothing (in place)."""
+    for b in range(touching.shape[0]):
+        if touching[b]:
+            contact_velocity[b, 0] = contact_velocity[b, 0] + velocity[b, 0] - set_velocity[b, 0]
+            contact_velocity[b, 1] = contact_velocity[b, 1] + velocity[b, 1] - set_velocity[b, 1]
+            contact_spin[b] = contact_spin[b] + spin[b] - set_spin[b]
+        else:
+            contact_velocity[b, 0] = 0.0
+            contact_velocity[b, 1] = 0.0
+            contact_spin[b] = 0.0
 
 
 class Dynamics:
@@ -45,10 +124,10 @@ class Dynamics:
 
     def __init__(self, world: WorldSpec, mass: np.ndarray, moment: np.ndarray) -> None:
         self.first_order = world.dynamics == "first_order"
-        self.dt = world.time_step
+        self.dt = float(world.time_step)
         self.mass = mass
         self.moment = moment
-        self.max_speed = world.max_speed
+        self.max_speed = float(world.max_speed)
         self.max_spin = math.radians(world.max_angular_speed)
         self.linear_keep = math.exp(-world.linear_damping * self.dt)
         self.angular_keep = math.exp(-world.angular_damping * self.dt)
@@ -86,36 +165,29 @@ class Dynamics:
             velocity: ``(B, 2)`` velocities left by the last step, world frame, units/s.
             angular_velocity: ``(B,)`` angular velocities left by the last step, radians/s.
         """
-        c, s = np.cos(angle), np.sin(angle)
-        world_force = np.stack(
-            (
-                c * body_force[:, 0] - s * body_force[:, 1],
-                s * body_force[:, 0] + c * body_force[:, 1],
-            ),
-            axis=1,
+        count = len(self.mass)
+        set_velocity, set_spin = np.empty((count, 2)), np.empty(count)
+        velocities(
+            self.first_order,
+            self.dt,
+            self.mass,
+            self.moment,
+            self.max_speed,
+            self.max_spin,
+            self.linear_keep,
+            self.angular_keep,
+            body_force,
+            body_torque,
+            angle,
+            velocity,
+            angular_velocity,
+            self.contact_velocity,
+            self.contact_spin,
+            set_velocity,
+            set_spin,
         )
-        dt = self.dt
-        if self.first_order:
-            # the motors' velocity is held to the maximum before the contacts act on it
-            target_v, target_w = self._held(
-                world_force / self.mass[:, None], body_torque / self.moment
-            )
-            target_v = target_v + self.contact_velocity
-            target_w = target_w + self.contact_spin
-        else:
-            target_v = velocity * self.linear_keep + world_force * dt / self.mass[:, None]
-            target_w = angular_velocity * self.angular_keep + body_torque * dt / self.moment
-        target_v, target_w = self._held(target_v, target_w)
-        self._set_velocity, self._set_spin = target_v, target_w
-        return target_v, target_w
-
-    def _held(self, velocity: np.ndarray, spin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Velocities held to ``max_speed`` and spins to ``max_angular_speed``."""
-        velocity = velocity.copy()
-        speed = np.hypot(velocity[:, 0], velocity[:, 1])
-        too_fast = speed > self.max_speed
-        velocity[too_fast] *= (self.max_speed / speed[too_fast])[:, None]
-        return velocity, np.clip(spin, -self.max_spin, self.max_spin)
+        self._set_velocity, self._set_spin = set_velocity, set_spin
+        return set_velocity, set_spin
 
     def after_step(
         self, velocity: np.ndarray, angular_velocity: np.ndarray, touching: np.ndarray
@@ -125,14 +197,16 @@ class Dynamics:
         Args:
             velocity: ``(B, 2)`` velocities after the pymunk step, world frame.
             angular_velocity: ``(B,)`` angular velocities after it, radians/s.
-            touching: ``(B,)`` how many solid contacts each body is in after the step.
+            touching: ``(B,)`` whether each body touches something solid after the step.
         """
-        held = touching > 0
-        self.contact_velocity = np.where(
-            held[:, None], self.contact_velocity + velocity - self._set_velocity, 0.0
-        )
-        self.contact_spin = np.where(
-            held, self.contact_spin + angular_velocity - self._set_spin, 0.0
+        contact_memory(
+            velocity,
+            angular_velocity,
+            np.asarray(touching, dtype=bool),
+            self._set_velocity,
+            self._set_spin,
+            self.contact_velocity,
+            self.contact_spin,
         )
 
     def placed(self, body: int) -> None:

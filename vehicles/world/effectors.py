@@ -5,6 +5,10 @@ connections; it pushes (pulls when negative) along its body-frame direction at i
 point, so it adds ``value * direction`` to the body's force and ``p x (value * direction)`` to
 its torque. A colour effector's value is ``clamp(gain * input, 0, 1)``; the body's colour is
 its first colour blended toward its second by that value.
+
+Values, forces and torques of every effector come from one compiled kernel, :func:`act`
+(:mod:`vehicles.jit`), that follows numpy's order of operations and its ``clip`` exactly (a
+body's force is summed over its motors in effector order, from zero, as ``np.bincount`` did).
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from vehicles.jit import inlined, kernel
 from vehicles.level.schema import EffectorSpec
 from vehicles.schema_types import colour_rgb
 
@@ -29,6 +34,33 @@ EFFECTOR_ROWS = (
     "values",
     "enabled",
 )
+
+
+@inlined
+def clip(x: float, low: float, high: float) -> float:
+    """``np.clip`` of one value: NaN stays NaN, and ``low`` wins a tie of signed zeros."""
+    x = x if (x > low or x != x) else low
+    return x if (x < high or x != x) else high
+
+
+@kernel
+def act(enabled, motor, gain, limit, inputs, direction, position, body, values, force, torque):
+    """Every effector's value from its summed input, and each body's summed motor force
+    ``(B, 2)`` and torque ``(B,)``, body frame (see the module docstring)."""
+    for b in range(force.shape[0]):
+        force[b, 0] = 0.0
+        force[b, 1] = 0.0
+        torque[b] = 0.0
+    for i in range(values.shape[0]):
+        raw = gain[i] * inputs[i] if enabled[i] else 0.0
+        value = clip(raw, -limit[i], limit[i]) if motor[i] else clip(raw, 0.0, 1.0)
+        values[i] = value
+        pushed = value if motor[i] else 0.0
+        fx = direction[i, 0] * pushed
+        fy = direction[i, 1] * pushed
+        force[body[i], 0] += fx
+        force[body[i], 1] += fy
+        torque[body[i]] += position[i, 0] * fy - position[i, 1] * fx
 
 
 class EffectorBank:
@@ -85,25 +117,31 @@ class EffectorBank:
         for name in ("motor", "local_position", "local_direction", "gain", "limit", "colours"):
             getattr(self, name)[rows] = getattr(extra, name)[0]
 
-    def set_values(self) -> None:
-        """Values from the summed ``inputs`` (see the module docstring); 0 where disabled."""
-        raw = np.where(self.enabled, self.gain * self.inputs, 0.0)
-        self.values = np.where(
-            self.motor, np.clip(raw, -self.limit, self.limit), np.clip(raw, 0.0, 1.0)
+    def act(self) -> tuple[np.ndarray, np.ndarray]:
+        """Values from the summed ``inputs`` (see the module docstring; 0 where disabled), and
+        each body's summed motor force ``(B, 2)`` and torque ``(B,)``, body frame."""
+        self.values = np.empty(self.count)  # a new array: a readout keeps the last one
+        force = np.empty((self.body_count, 2))
+        torque = np.empty(self.body_count)
+        act(
+            self.enabled,
+            self.motor,
+            self.gain,
+            self.limit,
+            self.inputs,
+            self.local_direction,
+            self.local_position,
+            self.body,
+            self.values,
+            force,
+            torque,
         )
-
-    def body_push(self) -> tuple[np.ndarray, np.ndarray]:
-        """Each body's summed motor force ``(B, 2)`` and torque ``(B,)``, body frame."""
-        value = np.where(self.motor, self.values, 0.0)
-        force = self.local_direction * value[:, None]
-        torque = self.local_position[:, 0] * force[:, 1] - self.local_position[:, 1] * force[:, 0]
-        fx = np.bincount(self.body, weights=force[:, 0], minlength=self.body_count)
-        fy = np.bincount(self.body, weights=force[:, 1], minlength=self.body_count)
-        tz = np.bincount(self.body, weights=torque, minlength=self.body_count)
-        return np.stack((fx, fy), axis=1), tz
+        return force, torque
 
     def colour_changes(self) -> list[tuple[int, np.ndarray]]:
         """``(body, rgb)`` for each enabled colour effector, from its current value."""
+        if self.motor.all():
+            return []
         rows = np.flatnonzero(~self.motor & self.enabled)
         t = self.values[rows, None]
         rgb = self.colours[rows, 0] * (1.0 - t) + self.colours[rows, 1] * t

@@ -326,11 +326,10 @@ class World:
                 self.sensors.values, self.sensors.directions, self.effectors.inputs, self.rng
             )
         clock.lap("think")
-        self.effectors.set_values()
+        push, turn = self.effectors.act()
         for body, rgb in self.effectors.colour_changes():
             self.shapes.set_colour(body, rgb)
             self.moving[body].colour = rgb_colour(tuple(rgb))
-        push, turn = self.effectors.body_push()
         velocity, spin = self.dynamics.velocities(
             push, turn, bodies.angle, bodies.velocity, bodies.angular_velocity
         )

@@ -19,7 +19,8 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
 
-from vehicles.network.registry import NodeContext, NodeType
+from vehicles.jit import inlined
+from vehicles.network.registry import PULSE, NodeContext, NodeType
 from vehicles.schema_types import Name, Spec
 
 MAX_GROUPS = 8  # input groups of one arbitrate node
@@ -79,12 +80,50 @@ class Ranking:
     identity: bool  # the priority is the order of the groups
 
 
+@inlined
+def arbitrate(p, values, directions, state, draws, out, out_directions, phase):
+    """Arbitrate for every vehicle (row). ``p``: ``[groups, ports, pass_through, order...]``,
+    the order being group indices, highest priority first."""
+    if not phase & PULSE:
+        return
+    groups, ports, pass_through = int(p[0]), int(p[1]), p[2]
+    for v in range(values.shape[0]):
+        winner = 0  # rank of the first active group by priority
+        active = False
+        for rank in range(groups):
+            g = int(p[3 + rank])
+            for i in range(ports):
+                if values[v, g * ports + i] != 0:
+                    active = True
+            if active:
+                winner = rank
+                break
+        on = 1.0 if active else 0.0
+        chosen = int(p[3 + winner])
+        for i in range(ports):
+            total = 0.0
+            for rank in range(groups):
+                g = int(p[3 + rank])
+                if rank == winner:
+                    weight = 1.0
+                elif rank > winner:
+                    weight = pass_through
+                else:
+                    weight = 0.0
+                term = (weight * on) * values[v, g * ports + i]
+                total = term if rank == 0 else total + term
+            out[v, i] = total
+            out_directions[v, i, 0] = directions[v, chosen * ports + i, 0]
+            out_directions[v, i, 1] = directions[v, chosen * ports + i, 1]
+
+
 class Arbitrate(NodeType):
     name = "arbitrate"
     description = (
         "Lets the highest-priority active group of signals through, holding back the rest."
     )
     Params = ArbitrateParams
+    kernel = staticmethod(arbitrate)
 
     def inputs(self, params: Any) -> tuple[str, ...]:
         return tuple(f"{g}{i}" for g in params.groups for i in range(params.ports))
@@ -95,23 +134,14 @@ class Arbitrate(NodeType):
     def routes(self, params: Any) -> tuple[tuple[str, str], ...]:
         return tuple((f"{g}{i}", f"out{i}") for g in params.groups for i in range(params.ports))
 
+    def output_count(self, prepared: Ranking) -> int:
+        return prepared.ports
+
     def prepare(self, params: ArbitrateParams, context: NodeContext) -> Ranking:
         order = np.array([params.groups.index(g) for g in params.ranked()], dtype=np.intp)
         identity = bool(np.array_equal(order, np.arange(len(order))))
         return Ranking(order, params.ports, params.pass_through, identity)
 
-    def pulse(self, prepared, values, directions, state):
-        v = len(values)
-        grouped = values.reshape(v, -1, prepared.ports)  # (V, G, P), in ``groups`` order
-        if not prepared.identity:
-            grouped = grouped[:, prepared.order, :]  # highest priority first
-        active = np.any(grouped != 0, axis=2)  # (V, G)
-        winner = np.argmax(active, axis=1)  # first active group by priority
-        rank = np.arange(grouped.shape[1])[None, :]
-        weight = (rank == winner[:, None]) + prepared.pass_through * (rank > winner[:, None])
-        weight = weight * active.any(axis=1, keepdims=True)
-        out = (weight[:, :, None] * grouped).sum(axis=1)
-        chosen = prepared.order[winner]  # the winning group, in ``groups`` order
-        rows = np.arange(v)
-        dirs = directions.reshape(v, -1, prepared.ports, 2)[rows, chosen]
-        return out, dirs
+    def pack(self, prepared: Ranking) -> np.ndarray:
+        header = [len(prepared.order), prepared.ports, prepared.pass_through]
+        return np.concatenate((header, prepared.order)).astype(np.float64)

@@ -12,17 +12,17 @@ going up exponentially as ``d`` shrinks (paper 2.3). Both parts of every output 
 output i is ``u * (forward_scale * forward sign + revolute_scale * [its motor turns the body
 away])``. The direction to steer away from is that of the inputs, each weighted by its own
 ``u``. Turning follows :mod:`vehicles.network.nodes.steering`; ``forward_scale`` defaults to 0
-(avoid only turns; make it negative to brake).
+(avoid only turns; make it negative to brake). The law is the steering kernel
+(:func:`vehicles.network.nodes.steering.steer`) with the urgency above.
 """
 
 from __future__ import annotations
 
 from typing import Annotated
 
-import numpy as np
 from pydantic import Field
 
-from vehicles.network.nodes.steering import Steering, SteeringNode, SteeringParams
+from vehicles.network.nodes.steering import SteeringNode, SteeringParams
 from vehicles.schema_types import Number
 
 DEFAULT_AVOID_RANGE = 100.0  # world units
@@ -39,15 +39,4 @@ class Avoid(SteeringNode):
     description = "Steers away from near objects, harder and harder as their distance shrinks."
     Params = AvoidParams
     away = True
-
-    def strength(self, prepared: Steering, values: np.ndarray) -> np.ndarray:
-        low, high = prepared.params.range
-        counts = (values >= low) & (values < high)
-        growth = np.expm1(prepared.params.steepness * (1.0 - values / high))
-        return np.where(counts, growth, 0.0)
-
-    def urgency(self, prepared: Steering, values: np.ndarray, strength: np.ndarray) -> np.ndarray:
-        return strength.max(axis=1, initial=0.0)
-
-    def forward_urgency(self, urgency: np.ndarray) -> np.ndarray:
-        return urgency
+    avoids = True

@@ -22,6 +22,10 @@ direction vectors that ride with them (body frame, from the sensors):
    (:class:`~vehicles.network.registry.NodeContext`), so any motor layout works.
 
 With no input counting, every output is 0 and the turning memory is cleared.
+
+The law is one compiled kernel, :func:`steer`, shared by love, hate and avoid: its parameters
+(:class:`SteeringNode.pack`) say which way to go and how the urgency is found. Every expression
+keeps the order of operations of the numpy code it replaced, so runs repeat bit for bit.
 """
 
 from __future__ import annotations
@@ -33,12 +37,16 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field, field_validator
 
-from vehicles.network.registry import NodeContext, NodeType
+from vehicles.jit import inlined
+from vehicles.network.registry import END, PULSE, NodeContext, NodeType
 from vehicles.schema_types import Number, Spec
 
 MAX_STEERING_PORTS = 8  # inputs (and outputs) of one steering node
 NOT_TURNING, TURN_LEFT, TURN_RIGHT = 0.0, 1.0, -1.0
 BEHIND = math.radians(45.0)  # a goal this close to straight behind keeps the turn under way
+# The packed parameters (SteeringNode.pack): a header, then per port the signs of its motor.
+P_PORTS, P_LOW, P_HIGH, P_FORWARD, P_REVOLUTE, P_THRESHOLD, P_AWAY, P_AVOID, P_STEEPNESS = range(9)
+P_SIGNS = 9  # forward signs from here, then turn signs
 
 Ports = Annotated[int, Field(strict=True, ge=1, le=MAX_STEERING_PORTS)]
 Threshold = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=180)]
@@ -70,6 +78,85 @@ class Steering:
     away: bool  # steer away from the stimulus (hate, avoid)
 
 
+@inlined
+def _sign(x: float) -> float:
+    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
+
+
+@inlined
+def relay(error: float, previous: float, threshold: float) -> float:
+    """Turn +1 (left) above +threshold, -1 below -threshold, else as before (hysteresis).
+
+    A turn already under way also goes on while the goal lies nearly behind (within
+    :data:`BEHIND` of 180 degrees), where left and right are equally good and the sign of the
+    error flips with every small wobble: without this, a vehicle facing a wall squarely would
+    dither instead of turning away.
+    """
+    turning = previous != NOT_TURNING
+    keep = previous if turning else _sign(error)
+    behind = turning and abs(error) > math.pi - BEHIND
+    if threshold <= 0:
+        return previous if behind else _sign(error)
+    if error > threshold:
+        turn = TURN_LEFT
+    elif error < -threshold:
+        turn = TURN_RIGHT
+    else:
+        turn = keep
+    return previous if behind else turn
+
+
+@inlined
+def steer(p, values, directions, state, draws, out, out_directions, phase):
+    """Love, hate and avoid for every vehicle (row) of a group (see the module docstring and
+    :mod:`vehicles.network.nodes.avoid`). State: ``[turn of the last tick, this tick's]``."""
+    for v in range(values.shape[0]):
+        if phase & PULSE:
+            _steer_pulse(p, values, directions, state, out, out_directions, v)
+        if phase & END:
+            state[v, 0] = state[v, 1]
+
+
+@inlined
+def _steer_pulse(p, values, directions, state, out, out_directions, v):
+    n = int(p[P_PORTS])
+    low, high = p[P_LOW], p[P_HIGH]
+    avoid = p[P_AVOID] > 0
+    sx = 0.0
+    sy = 0.0
+    urgency = 0.0
+    for i in range(n):
+        x = values[v, i]
+        if avoid:
+            growth = math.expm1(p[P_STEEPNESS] * (1.0 - x / high))
+            strength = growth if (x >= low and x < high) else 0.0
+            urgency = max(urgency, strength)
+        else:
+            strength = abs(x) if (x >= low and x <= high and x != 0) else 0.0
+            if strength > 0:
+                urgency = 1.0
+        if i == 0:
+            sx = strength * directions[v, i, 0]
+            sy = strength * directions[v, i, 1]
+        else:
+            sx += strength * directions[v, i, 0]
+            sy += strength * directions[v, i, 1]
+    bearing = math.atan2(sy, sx)
+    if p[P_AWAY] > 0:
+        bearing = bearing - math.pi if bearing > 0 else bearing + math.pi
+    sensed = urgency > 0 and math.hypot(sx, sy) > 0
+    turn = relay(bearing, state[v, 0], p[P_THRESHOLD]) if sensed else NOT_TURNING
+    state[v, 1] = turn
+    forward = urgency if avoid else 1.0
+    on = 1.0 if sensed else 0.0
+    for i in range(n):
+        helps = 1.0 if turn * p[P_SIGNS + n + i] > 0 else 0.0
+        value = p[P_FORWARD] * p[P_SIGNS + i] * forward + p[P_REVOLUTE] * urgency * helps
+        out[v, i] = value * on
+        out_directions[v, i, 0] = directions[v, i, 0]
+        out_directions[v, i, 1] = directions[v, i, 1]
+
+
 class SteeringNode(NodeType):
     """Base of love, hate and avoid; subclasses say which way to go and how strongly."""
 
@@ -78,12 +165,17 @@ class SteeringNode(NodeType):
     uses_directions = True
     steers = True  # its outputs' turning signs come from the wiring (checked by the ports)
     away = False
+    avoids = False  # the urgency grows as distances shrink (avoid) rather than being 1
+    kernel = staticmethod(steer)
 
     def inputs(self, params: Any) -> tuple[str, ...]:
         return tuple(f"in{i}" for i in range(params.ports))
 
     def outputs(self, params: Any) -> tuple[str, ...]:
         return tuple(f"out{i}" for i in range(params.ports))
+
+    def output_count(self, prepared: Steering) -> int:
+        return int(prepared.params.ports)
 
     def prepare(self, params: Any, context: NodeContext) -> Steering:
         return Steering(
@@ -94,67 +186,26 @@ class SteeringNode(NodeType):
             away=self.away,
         )
 
+    def pack(self, prepared: Steering) -> np.ndarray:
+        p = prepared.params
+        header = [
+            p.ports,
+            p.range[0],
+            p.range[1],
+            p.forward_scale,
+            p.revolute_scale,
+            prepared.threshold,
+            float(prepared.away),
+            float(self.avoids),
+            getattr(p, "steepness", 0.0),
+        ]
+        return np.concatenate((header, prepared.forward_sign, prepared.turn_sign)).astype(
+            np.float64
+        )
+
     def initial_state(self, prepared: Steering, count: int) -> np.ndarray:
         # column 0: the turn of the last tick (committed); column 1: this tick's (scratch)
         return np.zeros((count, 2))
-
-    def end_tick(self, prepared, values, outputs, state):
-        state[:, 0] = state[:, 1]
-
-    def strength(self, prepared: Steering, values: np.ndarray) -> np.ndarray:
-        """``(V, n)`` how strongly each input counts (0 where it does not)."""
-        low, high = prepared.params.range
-        counts = (values >= low) & (values <= high) & (values != 0)
-        return np.where(counts, np.abs(values), 0.0)
-
-    def urgency(self, prepared: Steering, values: np.ndarray, strength: np.ndarray) -> np.ndarray:
-        """``(V,)`` how hard to turn: 1 for love and hate whenever an input counts."""
-        return (strength.sum(axis=1) > 0).astype(np.float64)
-
-    def forward_urgency(self, urgency: np.ndarray) -> np.ndarray:
-        """``(V,)`` how hard to push forward: 1 for love and hate (avoid: its urgency)."""
-        return np.ones_like(urgency)
-
-    def pulse(self, prepared, values, directions, state):
-        strength = self.strength(prepared, values)
-        summed = (strength[:, :, None] * directions).sum(axis=1)
-        bearing = np.arctan2(summed[:, 1], summed[:, 0])
-        if prepared.away:
-            bearing = opposite(bearing)
-        urgency = self.urgency(prepared, values, strength)
-        sensed = (urgency > 0) & (np.hypot(summed[:, 0], summed[:, 1]) > 0)
-        turn = _relay(bearing, state[:, 0], prepared.threshold)
-        turn = np.where(sensed, turn, NOT_TURNING)
-        state[:, 1] = turn
-        p = prepared.params
-        helps = (turn[:, None] * prepared.turn_sign[None, :]) > 0
-        forward = self.forward_urgency(urgency)[:, None]
-        out = p.forward_scale * prepared.forward_sign[None, :] * forward + (
-            p.revolute_scale * urgency[:, None] * helps
-        )
-        return out * sensed[:, None], directions
-
-
-def opposite(bearing: np.ndarray) -> np.ndarray:
-    """The bearing turned half a circle, kept within (-pi, pi]."""
-    return np.where(bearing > 0, bearing - math.pi, bearing + math.pi)
-
-
-def _relay(error: np.ndarray, previous: np.ndarray, threshold: float) -> np.ndarray:
-    """Turn +1 (left) above +threshold, -1 below -threshold, else as before (hysteresis).
-
-    A turn already under way also goes on while the goal lies nearly behind (within
-    :data:`BEHIND` of 180 degrees), where left and right are equally good and the sign of the
-    error flips with every small wobble: without this, a vehicle facing a wall squarely would
-    dither instead of turning away.
-    """
-    turning = previous != NOT_TURNING
-    keep = np.where(turning, previous, np.sign(error))
-    behind = turning & (np.abs(error) > math.pi - BEHIND)
-    if threshold <= 0:
-        return np.where(behind, previous, np.sign(error))
-    turn = np.where(error > threshold, TURN_LEFT, np.where(error < -threshold, TURN_RIGHT, keep))
-    return np.where(behind, previous, turn)
 
 
 class Love(SteeringNode):

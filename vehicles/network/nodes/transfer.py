@@ -6,7 +6,7 @@ output is y0, above the last x the last y. One point gives a constant (a motor k
 the points may rise, fall or turn (monotonic or not). Two neighbouring points may share an x: a
 vertical step, a threshold (paper 2.3), whose first y is the value just left of it and whose
 second y the value at and right of it; at most two points share an x. The output's direction
-is the input's.
+is the input's. The law is the kernel :func:`transfer_kernel`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,8 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field, field_validator
 
-from vehicles.network.registry import NodeContext, NodeType
+from vehicles.jit import inlined
+from vehicles.network.registry import PULSE, NodeContext, NodeType
 from vehicles.schema_types import Spec, Vec2
 
 MAX_POINTS = 64  # points in one transfer function
@@ -45,22 +46,45 @@ class TransferParams(Spec):
         return points
 
 
-def transfer(xs: np.ndarray, ys: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """The piecewise-linear function through ``(xs, ys)`` (x never decreasing, steps allowed)
-    at each of ``values``, clamped at the ends; at a step, the value right of it."""
-    right = np.searchsorted(xs, values, side="right")  # points at or left of each value
-    k = np.clip(right - 1, 0, len(xs) - 1)
-    after = np.minimum(k + 1, len(xs) - 1)
-    span = xs[after] - xs[k]
-    fraction = np.divide(values - xs[k], span, out=np.zeros_like(values), where=span > 0)
-    out = ys[k] + (ys[after] - ys[k]) * np.clip(fraction, 0.0, 1.0)
-    return np.where(right == 0, ys[0], out)
+@inlined
+def transfer(points: np.ndarray, n: int, value: float) -> float:
+    """The piecewise-linear function through ``n`` points, x values ``points[1 : n + 1]`` (never
+    decreasing, steps allowed) and y values ``points[n + 1 : 2n + 1]``, at ``value``, clamped at
+    the ends; at a step, the value right of it."""
+    low, high = 0, n  # binary search: how many x are at or left of the value
+    while low < high:
+        middle = (low + high) // 2
+        if points[1 + middle] <= value:
+            low = middle + 1
+        else:
+            high = middle
+    right = low
+    if right == 0:
+        return points[1 + n]
+    k = min(max(right - 1, 0), n - 1)
+    after = min(k + 1, n - 1)
+    span = points[1 + after] - points[1 + k]
+    fraction = (value - points[1 + k]) / span if span > 0 else 0.0
+    y_k = points[1 + n + k]
+    return y_k + (points[1 + n + after] - y_k) * min(max(fraction, 0.0), 1.0)
+
+
+@inlined
+def transfer_kernel(p, values, directions, state, draws, out, out_directions, phase):
+    """A transfer node for every vehicle (row). ``p``: ``[n, x0..., y0...]``."""
+    if not phase & PULSE:
+        return
+    for v in range(values.shape[0]):
+        out[v, 0] = transfer(p, int(p[0]), values[v, 0])
+        out_directions[v, 0, 0] = directions[v, 0, 0]
+        out_directions[v, 0, 1] = directions[v, 0, 1]
 
 
 class TransferFunction(NodeType):
     name = "transfer"
     description = "Maps the sum of its inputs through a piecewise-linear function of points."
     Params = TransferParams
+    kernel = staticmethod(transfer_kernel)
 
     def routes(self, params: TransferParams) -> tuple[tuple[str, str], ...]:
         return (("in", "out"),)
@@ -79,7 +103,6 @@ class TransferFunction(NodeType):
         points = np.asarray(params.points, dtype=np.float64)
         return points[:, 0].copy(), points[:, 1].copy()
 
-    def pulse(self, prepared, values, directions, state):
+    def pack(self, prepared: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
         xs, ys = prepared
-        out = transfer(xs, ys, values[:, 0])
-        return out[:, None], directions[:, :1, :]
+        return np.concatenate(([len(xs)], xs, ys)).astype(np.float64)

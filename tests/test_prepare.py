@@ -1,0 +1,132 @@
+"""Start-up: the kernels are compiled once and cached on disk (in the package's folder, or where
+numba is told, or in the user's cache folder when the package is read-only); a first run says
+that it is preparing, on the terminal and in the window."""
+
+import os
+import shutil
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import ROOT
+from vehicles import jit, prepare
+
+# A small kernel of the world step, compiled in a fresh process (seconds, not the network's
+# tens of seconds); then asked in a second process whether it is cached.
+SCRIPT = """
+import sys
+import numpy as np
+from vehicles import jit
+from vehicles.world import dynamics
+if sys.argv[1] == "call":
+    n = 3
+    dynamics.contact_memory(np.zeros((n, 2)), np.zeros(n), np.ones(n, dtype=bool),
+                            np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
+print(jit.is_cached(dynamics.contact_memory), dynamics.__file__)
+"""
+
+
+def _run(args, env, cwd):
+    out = subprocess.run(
+        [sys.executable, "-c", SCRIPT, *args], env=env, cwd=cwd, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr
+    cached, source = out.stdout.split()
+    return cached == "True", source
+
+
+def _copy_of_the_package(tmp_path):
+    target = tmp_path / "site"
+    shutil.copytree(
+        ROOT / "vehicles", target / "vehicles", ignore=shutil.ignore_patterns("__pycache__")
+    )
+    return target
+
+
+def _clean_env(tmp_path, site, **extra):
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    env.update(PYTHONPATH=str(site), XDG_CACHE_HOME=str(tmp_path / "user-cache"), **extra)
+    return env
+
+
+def test_numba_cache_dir_holds_the_compiled_kernels_for_the_next_run(tmp_path):
+    site = _copy_of_the_package(tmp_path)
+    cache = tmp_path / "numba-cache"
+    env = _clean_env(tmp_path, site, NUMBA_CACHE_DIR=str(cache))
+    cached, source = _run(["ask"], env, tmp_path)
+    assert Path(source).is_relative_to(site) and not cached
+    _run(["call"], env, tmp_path)
+    assert list(cache.rglob("dynamics.contact_memory-*.nbi"))
+    assert not list((site / "vehicles").rglob("*.nbi"))  # nothing beside the source
+    cached, _ = _run(["ask"], env, tmp_path)
+    assert cached
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
+def test_a_read_only_package_caches_in_the_users_cache_folder(tmp_path):
+    site = _copy_of_the_package(tmp_path)
+    for path in [site, *site.rglob("*")]:
+        path.chmod(path.stat().st_mode & ~(stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH))
+    env = _clean_env(tmp_path, site)
+    try:
+        _run(["call"], env, tmp_path)
+        assert list((tmp_path / "user-cache" / "numba").rglob("dynamics.contact_memory-*.nbi"))
+        cached, _ = _run(["ask"], env, tmp_path)
+        assert cached
+    finally:
+        for path in [site, *site.rglob("*")]:
+            path.chmod(path.stat().st_mode | stat.S_IWUSR)
+
+
+def test_prepare_reports_each_part_and_leaves_nothing_to_prepare():
+    seen = []
+    prepare.prepare(lambda done, total, what: seen.append((done, total, what)))
+    total = seen[0][1]
+    assert [d for d, _, _ in seen] == list(range(total + 1))
+    assert all(what for _, _, what in seen[:-1]) and seen[-1][2] == ""
+    assert not prepare.needs_preparing()
+    assert all(jit.is_cached(k) for k in prepare._game_kernels())
+
+
+def test_the_window_says_it_is_preparing_on_a_first_run(monkeypatch):
+    import pygame
+
+    from vehicles.frontend import preparing
+
+    captions, lines = [], []
+    monkeypatch.setattr(preparing, "needs_preparing", lambda: True)
+
+    def slow_prepare(progress):
+        for done, what in enumerate(("sensors", "network")):
+            progress(done, 2, what)
+            lines.append(done)
+            pygame.time.wait(150)
+        progress(2, 2, "")
+
+    monkeypatch.setattr(preparing, "prepare", slow_prepare)
+    monkeypatch.setattr(pygame.display, "set_caption", captions.append)
+    pygame.display.init()
+    pygame.font.init()
+    try:
+        window = pygame.display.set_mode((320, 200))
+        assert preparing.prepare_in_window(window, "Vehicles")
+    finally:
+        pygame.quit()
+    assert captions == [preparing.TITLE, "Vehicles"]
+    assert lines == [0, 1]
+
+
+def test_a_run_on_a_terminal_says_it_is_preparing(monkeypatch, capsys):
+    import io
+
+    from vehicles.run import progressbar
+
+    stream = io.StringIO()
+    monkeypatch.setattr(prepare, "needs_preparing", lambda: True)
+    monkeypatch.setattr(prepare, "prepare", lambda progress: progress(1, 1, ""))
+    progressbar.prepare_on_terminal(stream)
+    assert "prepared" in stream.getvalue()
+    progressbar.prepare_on_terminal(None)  # not a terminal: nothing is said
