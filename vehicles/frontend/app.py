@@ -35,7 +35,7 @@ IDLE_WAIT_MS = 250  # while nothing moves, a frame waits this long for input at 
 EXIT_BAD_INPUT = 2  # as vehicles.run.cli
 THEME = ASSETS_DIR / "theme.json"
 TITLE = "Vehicles"
-PRELOADED_FONTS = [  # fonts the theme and help text use, loaded once at start
+PRELOADED_FONTS: list[dict[str, str | int | float]] = [  # fonts the theme and help text use
     {"name": "noto_sans", "point_size": 14, "style": "bold", "antialiased": "1"},
 ]
 

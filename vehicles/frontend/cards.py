@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pygame
+import pygame_gui
 from pygame_gui.elements import UIButton, UIImage, UIPanel
 
 from vehicles.campaign.attempt import Score
@@ -55,8 +56,8 @@ def render_blocks(blocks: Sequence[Block], width: int) -> pygame.Surface:
     rendered: list[list[pygame.Surface]] = []
     for block in blocks:
         font = fonts.setdefault(block.size, pygame.font.Font(STATUS_FONT, block.size))
-        lines = wrap(font, block.text, width)
-        rendered.append([font.render(line, True, block.colour) for line in lines])
+        wrapped = wrap(font, block.text, width)
+        rendered.append([font.render(line, True, block.colour) for line in wrapped])
     height = sum(sum(s.get_height() for s in lines) + LINE_GAP for lines in rendered)
     surface = pygame.Surface((width, max(height, 1)), pygame.SRCALPHA)
     y = 0
@@ -75,7 +76,7 @@ class Card:
 
     def __init__(
         self,
-        manager,
+        manager: pygame_gui.UIManager,
         view: pygame.Rect,
         blocks: Sequence[Block],
         buttons: Sequence[tuple[str, str, str]],
@@ -115,8 +116,8 @@ class Card:
             x += BUTTON_WIDTH + GAP
         self.by_name = {name: button for button, name in self.buttons.items()}
 
-    def pressed(self, element) -> str | None:
-        return self.buttons.get(element)
+    def pressed(self, element: object) -> str | None:
+        return self.buttons.get(element) if isinstance(element, UIButton) else None
 
     def kill(self) -> None:
         self.panel.kill()

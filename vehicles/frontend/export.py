@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from vehicles.commands.objects import AddObject
 from vehicles.errors import InputError, Problem
 from vehicles.replay.format import Replay
 
@@ -105,7 +106,9 @@ class ExportOptions:
         kind, _, name = self.camera.partition(":")
         known = {o.name for o in replay.level.vehicles} | {p.name for p in replay.level.props}
         added = {
-            c.spec.get("name") for _, c in replay.commands if getattr(c, "kind", None) == "vehicle"
+            c.spec.get("name")
+            for _, c in replay.commands
+            if isinstance(c, AddObject) and c.kind == "vehicle"
         }
         if kind not in ("fit", "follow") or (kind == "follow" and name not in known | added):
             problems.append(
@@ -161,7 +164,9 @@ def export(
     return count
 
 
-def _render(replay: Replay, options: ExportOptions, progress: Callable[[int], None] | None):
+def _render(
+    replay: Replay, options: ExportOptions, progress: Callable[[int], None] | None
+) -> Iterator[np.ndarray]:
     """Frames as ``(height, width, 3)`` uint8 arrays, one at a time."""
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
@@ -206,7 +211,7 @@ def _render(replay: Replay, options: ExportOptions, progress: Callable[[int], No
             progress(k + 1)
 
 
-def _write_gif(frames, out: str | Path, fps: int) -> int:
+def _write_gif(frames: Iterable[np.ndarray], out: str | Path, fps: int) -> int:
     from PIL import Image
 
     images = [
@@ -224,7 +229,7 @@ def _write_gif(frames, out: str | Path, fps: int) -> int:
     return len(images)
 
 
-def _write_video(frames, out: str | Path, fps: int, codec: str) -> int:
+def _write_video(frames: Iterable[np.ndarray], out: str | Path, fps: int, codec: str) -> int:
     import imageio.v2 as imageio
 
     count = 0
@@ -232,7 +237,7 @@ def _write_video(frames, out: str | Path, fps: int, codec: str) -> int:
     try:
         writer = imageio.get_writer(
             tmp,
-            format="FFMPEG",  # type: ignore[arg-type]
+            format="FFMPEG",
             fps=fps,
             codec=codec,
             quality=VIDEO_QUALITY,

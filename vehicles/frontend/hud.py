@@ -41,7 +41,9 @@ class Hud:
     def __init__(self) -> None:
         self.font = pygame.font.Font(STATUS_FONT, HUD_FONT_SIZE)
 
-    def draw_goal(self, surface: pygame.Surface, world: World, camera: Camera, puzzle: Puzzle):
+    def draw_goal(
+        self, surface: pygame.Surface, world: World, camera: Camera, puzzle: Puzzle
+    ) -> None:
         """Mark the goal region in the world view."""
         surface.set_clip(pygame.Rect(camera.viewport))
         self._draw_goal(surface, world, camera, puzzle)
@@ -62,22 +64,24 @@ class Hud:
         x = max(area.x, area.x + (area.width - strip.get_width()) // 2)
         return surface.blit(strip, (x, y))
 
-    def _draw_goal(self, surface, world: World, camera: Camera, puzzle: Puzzle) -> None:
+    def _draw_goal(
+        self, surface: pygame.Surface, world: World, camera: Camera, puzzle: Puzzle
+    ) -> None:
         """A dashed halo and a label around the goal region (its outline is the view's)."""
         goal = puzzle.level.goal
         obj = world.by_name.get(goal.region) if goal is not None else None
         if obj is None or obj.shape is None:
             return
-        centre = camera.point_to_screen(tuple(obj.position))
+        centre = camera.point_to_screen((obj.position[0], obj.position[1]))
         corners = obj.shape.vertices()
         if corners:  # a polygon: its outline, pushed out by the halo's width
             turn = math.radians(obj.heading)
             c, s = math.cos(turn), math.sin(turn)
-            world = [
+            outline = [
                 (obj.position[0] + c * x - s * y, obj.position[1] + s * x + c * y)
                 for x, y in corners
             ]
-            points = camera.to_screen(np.array(world))
+            points = camera.to_screen(np.array(outline))
             out = points - np.array(centre)
             length = np.maximum(np.hypot(out[:, 0], out[:, 1]), 1e-9)[:, None]
             halo = points + out / length * GOAL_HALO_PIXELS * math.sqrt(2)

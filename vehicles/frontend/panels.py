@@ -7,6 +7,7 @@ turns them into commands); they hold no world state of their own.
 from __future__ import annotations
 
 import math
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -35,6 +36,7 @@ from vehicles.frontend.widgets import (
 
 if TYPE_CHECKING:
     from vehicles.frontend.screens.play import PlayScreen
+    from vehicles.level.schema import WorldSpec
 
 CONTROL_LINES = 2  # lines of the control panel at least
 
@@ -185,7 +187,7 @@ class ControlPanel:
         if self.blueprint is not None:
             self.blueprint.kill()
 
-    def show_clock(self, spec) -> None:
+    def show_clock(self, spec: WorldSpec) -> None:
         """Show the world's clock settings (after a refused change)."""
         self.time_step.set_text(f"{spec.time_step:g}")
         self.ticks.set_text(str(spec.ticks_per_step))
@@ -227,7 +229,8 @@ class ControlPanel:
             }
             if self.keyframes is not None:
                 actions[self.keyframes] = s.toggle_keyframe_control
-            actions.update({b: (lambda k=k: s.tool(k)) for k, b in self.tools.items()})
+            for k, b in self.tools.items():
+                actions[b] = partial(s.tool, k)
             action = actions.get(event.ui_element)
             if action is not None:
                 action()

@@ -91,7 +91,7 @@ class PlayLoop:
         p = self.puzzle
         hint = p.level.hint if self.hinted else None
         blocks = briefing_blocks(p.title, p.briefing, p.goal_line(), p.rules_lines(), hint)
-        buttons = BRIEFING_BUTTONS
+        buttons: tuple[tuple[str, str, str], ...] = BRIEFING_BUTTONS
         if p.level.hint and not self.hinted:
             buttons = (*BRIEFING_BUTTONS[:-1], HINT_BUTTON, BRIEFING_BUTTONS[-1])
         return Card(self.screen.app.manager, self._view(), blocks, buttons)

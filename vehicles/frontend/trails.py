@@ -1,15 +1,24 @@
 """Trails: the recent path of every moving object, and a screen layer that draws them fading.
 
-:class:`Trails` keeps a ring of recent positions (world units). :class:`TrailLayer` draws them
-on a surface of their own: each newly kept position adds one short segment per object, and the
-whole layer dims a little each time, so old parts of a path fade away without redrawing every
-path every frame. When the camera moves, the layer is drawn again from the kept positions.
+:class:`Trails` keeps a ring of recent positions (world units) in one numpy array. A
+:class:`TrailLayer` draws them on a surface of its own: each newly kept position adds one short
+segment per object, all drawn in one call (:func:`vehicles.frontend.raster.draw_segments`), and
+the whole layer dims a little each time, so old parts of a path fade away without redrawing
+every path every frame. When the camera moves, the layer is drawn again from the kept
+positions, every segment of every path in one call.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import pygame
+
+from vehicles.frontend.camera import Camera
+from vehicles.frontend.palette import Palette
+from vehicles.frontend.raster import draw_segments
+from vehicles.world.objects import WorldObject
 
 TRAIL_POINTS = 120  # positions kept per object
 TRAIL_EVERY = 3  # motion steps between kept positions
@@ -20,6 +29,12 @@ TRAIL_PIXELS = 2  # width of a trail
 
 
 class Trails:
+    """The last :data:`TRAIL_POINTS` kept positions of ``count`` objects, a ring.
+
+    Args:
+        count: how many objects.
+    """
+
     def __init__(self, count: int) -> None:
         self.points = np.zeros((TRAIL_POINTS, count, 2))
         self.filled = 0
@@ -48,51 +63,81 @@ class Trails:
             return self.points[: self.filled]
         return np.roll(self.points, -self.head, axis=0)
 
+    def latest(self, count: int) -> np.ndarray:
+        """``(count, objects, 2)`` the last ``count`` kept positions (at most
+        :attr:`filled`), oldest first, without reordering the whole ring."""
+        count = min(count, self.filled)
+        rows = (self.head - count + np.arange(count)) % TRAIL_POINTS
+        latest: np.ndarray = self.points[rows]
+        return latest
+
 
 class TrailLayer:
     """The fading trails of every moving object, drawn on a layer added onto the view."""
 
     def __init__(self) -> None:
         self.surface: pygame.Surface | None = None
-        self.view_key: tuple = ()
+        self.view_key: tuple[object, ...] = ()
         self.drawn = 0  # Trails.kept when last drawn
+        self._palette = Palette()
 
-    def draw(self, target: pygame.Surface, trails: Trails, camera, objects) -> None:
+    def draw(
+        self,
+        target: pygame.Surface,
+        trails: Trails,
+        camera: Camera,
+        objects: Sequence[WorldObject],
+    ) -> None:
         x, y, w, h = camera.viewport
         key = (camera.viewport, camera.centre, camera.zoom, len(objects))
-        colours = np.array([pygame.Color(o.colour)[:3] for o in objects], dtype=np.float64)
+        colours = self._palette.array([o.colour for o in objects]).astype(np.float64)
         colours = colours + (255.0 - colours) * TRAIL_LIFT
-        if key != self.view_key or self.surface is None:
-            self.surface = pygame.Surface((w, h))
+        layer = self.surface
+        if key != self.view_key or layer is None:
+            layer = pygame.Surface((w, h))
+            self.surface = layer
             self.view_key = key
-            self._redraw(trails, camera, colours)
+            self._redraw(layer, trails, camera, colours)
         elif trails.kept != self.drawn:
             fresh = min(trails.kept - self.drawn, trails.filled - 1)
-            points = trails.ordered()
-            for k in range(len(points) - fresh, len(points)):
-                self._fade()
-                self._segments(points[k - 1], points[k], camera, colours, TRAIL_BRIGHTNESS)
+            points = trails.latest(fresh + 1)
+            for k in range(1, len(points)):
+                self._fade(layer)
+                self._segments(layer, points[k - 1], points[k], camera, colours, TRAIL_BRIGHTNESS)
         self.drawn = trails.kept
-        target.blit(self.surface, (x, y), special_flags=pygame.BLEND_ADD)
+        target.blit(layer, (x, y), special_flags=pygame.BLEND_ADD)
 
-    def _fade(self) -> None:
+    def _fade(self, layer: pygame.Surface) -> None:
         keep = round(255 * TRAIL_FADE)
-        self.surface.fill((keep, keep, keep), special_flags=pygame.BLEND_MULT)
+        layer.fill((keep, keep, keep), special_flags=pygame.BLEND_MULT)
 
-    def _redraw(self, trails: Trails, camera, colours: np.ndarray) -> None:
-        self.surface.fill((0, 0, 0))
+    def _redraw(
+        self, layer: pygame.Surface, trails: Trails, camera: Camera, colours: np.ndarray
+    ) -> None:
+        """Every kept segment, oldest first, each as dim as the fading has made it."""
+        layer.fill((0, 0, 0))
         points = trails.ordered()
         count = len(points)
-        for k in range(1, count):
-            brightness = TRAIL_BRIGHTNESS * TRAIL_FADE ** (count - 1 - k)
-            self._segments(points[k - 1], points[k], camera, colours, brightness)
+        if count < 2:
+            return
+        age = count - 1 - np.arange(1, count)
+        brightness = TRAIL_BRIGHTNESS * TRAIL_FADE**age
+        self._segments(layer, points[:-1], points[1:], camera, colours, brightness[:, None])
 
-    def _segments(self, start, end, camera, colours, brightness) -> None:
+    def _segments(
+        self,
+        layer: pygame.Surface,
+        start: np.ndarray,
+        end: np.ndarray,
+        camera: Camera,
+        colours: np.ndarray,
+        brightness: float | np.ndarray,
+    ) -> None:
+        """Segments from ``start`` to ``end`` (world units, ``(..., objects, 2)``) in each
+        object's colour times ``brightness`` (a number or one per leading row)."""
         x, y, _, _ = camera.viewport
         offset = np.array([x, y])
-        a = (camera.to_screen(start) - offset).tolist()
-        b = (camera.to_screen(end) - offset).tolist()
-        shades = (colours * brightness).astype(int).tolist()
-        line = pygame.draw.line
-        for p, q, c in zip(a, b, shades, strict=True):
-            line(self.surface, c, p, q, TRAIL_PIXELS)
+        a = camera.to_screen(start.reshape(-1, 2)) - offset
+        b = camera.to_screen(end.reshape(-1, 2)) - offset
+        shades = (colours * np.asarray(brightness)[..., None]).astype(np.int64)
+        draw_segments(layer, a, b, shades.reshape(-1, 3), TRAIL_PIXELS)

@@ -11,10 +11,13 @@ and fades out after a while, so a message is read whole and never outstays what 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Literal, overload
 
 import pygame
 import pygame_gui
+from pygame_gui.core.interfaces import IContainerLikeInterface
 from pygame_gui.elements import UIButton, UIDropDownMenu, UIImage, UILabel, UITextEntryLine
 from pygame_gui.windows import UIFileDialog
 
@@ -39,7 +42,13 @@ FILE_DIALOG_SIZE = (520, 420)  # pixels
 class Row:
     """Places widgets one after another along a line in a container."""
 
-    def __init__(self, manager: pygame_gui.UIManager, container, x: int, y: int) -> None:
+    def __init__(
+        self,
+        manager: pygame_gui.UIManager,
+        container: IContainerLikeInterface | None,
+        x: int,
+        y: int,
+    ) -> None:
         self.manager = manager
         self.container = container
         self.x = x
@@ -71,7 +80,12 @@ class Flow(Row):
     ``lines`` counts the lines used."""
 
     def __init__(
-        self, manager: pygame_gui.UIManager, container, x: int, y: int, width: int
+        self,
+        manager: pygame_gui.UIManager,
+        container: IContainerLikeInterface | None,
+        x: int,
+        y: int,
+        width: int,
     ) -> None:
         super().__init__(manager, container, x, y)
         self.left, self.width, self.lines = x, width, 1
@@ -88,13 +102,19 @@ class Flow(Row):
             self.x = self.left + self.width  # the next widget starts a line
 
 
+def item_list(labels: Sequence[str]) -> list[str | tuple[str, str]]:
+    """Labels as the item list pygame_gui's lists and menus take (typed there as a list of
+    labels or ``(label, id)`` pairs, and a list is invariant)."""
+    return list(labels)
+
+
 def dropdown(
     options: list[str],
     chosen: str,
     rect: pygame.Rect,
     manager: pygame_gui.UIManager,
     room: pygame.Rect,
-    container=None,
+    container: IContainerLikeInterface | None = None,
 ) -> UIDropDownMenu:
     """A drop-down menu that opens downward when its options fit below it, else toward the
     side with more room, never past ``room``.
@@ -113,7 +133,7 @@ def dropdown(
     above = rect.top - room.top
     up = below < needed and above > below
     return UIDropDownMenu(
-        options,
+        item_list(options),
         chosen,
         rect,
         manager,
@@ -173,7 +193,7 @@ class Status:
         x: int,
         y: int,
         width: int,
-        container=None,
+        container: IContainerLikeInterface | None = None,
         grow: str = "down",
     ) -> None:
         self.font = pygame.font.Font(STATUS_FONT, STATUS_FONT_SIZE)
@@ -267,6 +287,21 @@ def file_dialog(
         initial_file_path=str(initial),
         allowed_suffixes={".toml"},
     )
+
+
+@overload
+def parse_number(
+    text: str, low: float | None = None, high: float | None = None, *, whole: Literal[True]
+) -> int: ...
+
+
+@overload
+def parse_number(
+    text: str,
+    low: float | None = None,
+    high: float | None = None,
+    whole: Literal[False] = False,
+) -> float: ...
 
 
 def parse_number(

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from vehicles.network.model import Network
 from vehicles.network.ports import PortMap
 
 BOX_WIDTH = 130.0  # editor units
@@ -80,7 +81,7 @@ def depths(ports: PortMap) -> dict[str, int]:
     return depth
 
 
-def diagram(ports: PortMap, network) -> list[Box]:
+def diagram(ports: PortMap, network: Network) -> list[Box]:
     """Boxes for every sensor, node and effector of a wired network: sensors in the first
     column, each node one column after the deepest node feeding it, effectors last."""
     boxes: list[Box] = []

@@ -26,7 +26,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pygame
 import pygame_gui
+from pydantic import BaseModel
 from pygame_gui.elements import UIHorizontalSlider, UIPanel, UITextEntryLine
+from pygame_gui.windows import UIFileDialog
 
 from vehicles.autosave import data_folder, in_folder
 from vehicles.commands import CommandError, EditNetwork, Fork, Session, SetNetwork
@@ -58,7 +60,7 @@ from vehicles.network.edits import (
     copy_nodes,
 )
 from vehicles.network.files import load_network, save_network
-from vehicles.network.model import Network, Node, split_port
+from vehicles.network.model import Connection, Network, Node, split_port
 from vehicles.network.ports import PortMap
 
 if TYPE_CHECKING:
@@ -151,7 +153,8 @@ class NetworkEditor:
         self.view_mode = view_mode
         self.wants_mode: str | None = None
         self.toolbar_height = 2 * ROW_HEIGHT + 3 * GAP  # pixels; more when the toolbar wraps
-        self.file_dialog = None
+        self.file_dialog: UIFileDialog | None = None
+        self.selection_panel: UIPanel | None = None
         self.graph_panning = False
         self._build_toolbar()
         self._build_selection()
@@ -162,7 +165,7 @@ class NetworkEditor:
     def world(self) -> World:
         return self.session.world
 
-    def network(self):
+    def network(self) -> Network:
         return self.world.network_of(self.vehicle)
 
     def ports(self) -> PortMap:
@@ -257,7 +260,7 @@ class NetworkEditor:
             entry.kill()
             if slider is not None:
                 slider.kill()
-        if getattr(self, "selection_panel", None) is not None:
+        if self.selection_panel is not None:
             self.selection_panel.kill()
         r = self.rect
         m = self.manager
@@ -322,7 +325,8 @@ class NetworkEditor:
             widget.kill()
         if self.file_dialog is not None:
             self.file_dialog.kill()
-        self.selection_panel.kill()
+        if self.selection_panel is not None:
+            self.selection_panel.kill()
         if self.graph is not None:
             self.graph = None
 
@@ -389,7 +393,9 @@ class NetworkEditor:
                 label = self.small.render(name, True, PORT_TEXT)
                 surface.blit(label, (px - 7 - label.get_width(), py - 6))
 
-    def _wire_ends(self, wire, boxes) -> tuple[tuple[float, float], tuple[float, float]] | None:
+    def _wire_ends(
+        self, wire: Connection, boxes: dict[str, Box]
+    ) -> tuple[tuple[float, float], tuple[float, float]] | None:
         (sn, sp), (tn, tp) = split_port(wire.source), split_port(wire.target)
         source, target = boxes.get(sn), boxes.get(tn)
         if source is None or target is None:
@@ -401,7 +407,7 @@ class NetworkEditor:
             return None
         return source.output_at(k), target.input_at(j)
 
-    def _wire_value(self, wire, boxes, outputs) -> float:
+    def _wire_value(self, wire: Connection, boxes: dict[str, Box], outputs: np.ndarray) -> float:
         (sn, sp) = split_port(wire.source)
         box = boxes.get(sn)
         if box is None or not box.outputs:
@@ -409,7 +415,14 @@ class NetworkEditor:
         k = box.outputs.index(sp or box.outputs[0])
         return wire.scale * float(outputs[box.output_slots[k]]) + wire.offset
 
-    def _draw_wires(self, surface, network, ports, boxes, outputs) -> None:
+    def _draw_wires(
+        self,
+        surface: pygame.Surface,
+        network: Network,
+        ports: PortMap,
+        boxes: dict[str, Box],
+        outputs: np.ndarray,
+    ) -> None:
         for i, wire in enumerate(network.connections):
             ends = self._wire_ends(wire, boxes)
             if ends is None:
@@ -424,7 +437,16 @@ class NetworkEditor:
             a, b = self.to_screen(*ends[0]), self.to_screen(*ends[1])
             pygame.draw.line(surface, colour, a, b, width)
 
-    def _draw_hover(self, surface, boxes, network, outputs, inputs, effector_inputs, ports):
+    def _draw_hover(
+        self,
+        surface: pygame.Surface,
+        boxes: dict[str, Box],
+        network: Network,
+        outputs: np.ndarray,
+        inputs: np.ndarray,
+        effector_inputs: np.ndarray,
+        ports: PortMap,
+    ) -> None:
         text = None
         hit = self._port_at(self.pointer, boxes)
         if hit is not None:
@@ -449,13 +471,15 @@ class NetworkEditor:
             pygame.draw.rect(surface, HOVER_BORDER, back, 1, border_radius=3)
             surface.blit(label, where)
 
-    def _single_node(self):
+    def _single_node(self) -> Node | None:
         if len(self.selected) != 1:
             return None
         (name,) = self.selected
         return next((n for n in self.network().nodes if n.id == name), None)
 
-    def _draw_scope(self, surface: pygame.Surface, node, ports: PortMap, outputs) -> None:
+    def _draw_scope(
+        self, surface: pygame.Surface, node: Node, ports: PortMap, outputs: np.ndarray
+    ) -> None:
         slots = next((s for s in ports.nodes if s.node_id == node.id), None)
         if slots is None or not slots.outputs:
             return
@@ -473,7 +497,9 @@ class NetworkEditor:
         caption = f"{node.id}.{slots.outputs[0]}  {values[-1]:.3f}  (last {SCOPE_SECONDS:g} s)"
         surface.blit(self.font.render(caption, True, TEXT), (rect.x + 4, rect.y + 4))
 
-    def _transfer_graph(self, node, ports, outputs, inputs) -> TransferGraph:
+    def _transfer_graph(
+        self, node: Node, ports: PortMap, outputs: np.ndarray, inputs: np.ndarray
+    ) -> TransferGraph:
         slots = next(s for s in ports.nodes if s.node_id == node.id)
         a = self.area()
         rect = pygame.Rect(a.right - 300 - GAP, a.bottom - 200 - GAP, 300, 200)
@@ -492,7 +518,9 @@ class NetworkEditor:
     def _boxes(self) -> dict[str, Box]:
         return {b.name: b for b in diagram(self.ports(), self.network())}
 
-    def _port_at(self, pixel, boxes):
+    def _port_at(
+        self, pixel: tuple[float, float], boxes: dict[str, Box]
+    ) -> tuple[Box, str, int] | None:
         for box in boxes.values():
             for k in range(len(box.outputs)):
                 if (
@@ -508,15 +536,18 @@ class NetworkEditor:
                     return box, "in", k
         return None
 
-    def _box_at(self, pixel, boxes) -> Box | None:
+    def _box_at(self, pixel: tuple[float, float], boxes: dict[str, Box]) -> Box | None:
         x, y = self.to_editor(pixel)
         for box in reversed(list(boxes.values())):
             if box.contains(x, y):
                 return box
         return None
 
-    def _wire_at(self, pixel, network, boxes) -> int | None:
-        best, best_d = None, WIRE_PICK_PIXELS
+    def _wire_at(
+        self, pixel: tuple[float, float], network: Network, boxes: dict[str, Box]
+    ) -> int | None:
+        best: int | None = None
+        best_d = WIRE_PICK_PIXELS
         for i, wire in enumerate(network.connections):
             ends = self._wire_ends(wire, boxes)
             if ends is None:
@@ -567,7 +598,7 @@ class NetworkEditor:
             return True
         return self.area().collidepoint(getattr(event, "pos", (-1, -1)))
 
-    def _button(self, element) -> bool:
+    def _button(self, element: object) -> bool:
         if element in self.palette:
             x, y = self.to_editor(self.area().center)
             return self.apply(AddNode(self.palette[element], at=(x - BOX_WIDTH / 2, y)))
@@ -646,7 +677,7 @@ class NetworkEditor:
             return
         self._build_selection()
 
-    def _key(self, event) -> bool:
+    def _key(self, event: pygame.event.Event) -> bool:
         ctrl = event.mod & pygame.KMOD_CTRL
         shift = event.mod & pygame.KMOD_SHIFT
         if ctrl and event.key == pygame.K_z:
@@ -714,7 +745,7 @@ class NetworkEditor:
             noun = "node" if count == 1 else "nodes"
             self.say(f"Pasted {count} {noun}: {', '.join(sorted(self.selected))}")
 
-    def _press(self, event) -> bool:
+    def _press(self, event: pygame.event.Event) -> bool:
         if self.graph is not None and self.graph.rect.collidepoint(event.pos):
             if event.button == 2:
                 self.graph_panning = True
@@ -746,7 +777,7 @@ class NetworkEditor:
         self._build_selection()
         return True
 
-    def _motion(self, event) -> bool:
+    def _motion(self, event: pygame.event.Event) -> bool:
         if self.graph is not None and self.graph_panning:
             self.graph.pan(*event.rel)
             return True
@@ -761,7 +792,7 @@ class NetworkEditor:
             return True
         return self.dragging is not None or self.wiring_from is not None
 
-    def _release(self, event) -> bool:
+    def _release(self, event: pygame.event.Event) -> bool:
         self.graph_panning = False
         if self.graph is not None and self.graph.dragging is not None:
             self._graph_edit(self.graph.release())
@@ -862,7 +893,7 @@ class NetworkEditor:
         self._replace(network, self.scope)
         self.say(f"Loaded {path}")
 
-    def _replace(self, network, scope) -> None:
+    def _replace(self, network: Network, scope: Scope) -> None:
         """Put a whole network in place (a loaded file), as one undoable edit."""
         reason = self.refused(network)
         if reason is not None:
@@ -877,7 +908,10 @@ class NetworkEditor:
         self._build_selection()
 
 
-def _segment_distance(p, a, b) -> float:
+def _segment_distance(
+    p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]
+) -> float:
+    """Pixels from point ``p`` to the segment from ``a`` to ``b`` (screen pixels)."""
     ax, ay = a
     bx, by = b
     dx, dy = bx - ax, by - ay
@@ -886,9 +920,9 @@ def _segment_distance(p, a, b) -> float:
     return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
 
 
-def _bounds(params_model) -> dict[str, tuple[float, float]]:
+def _bounds(params_model: type[BaseModel]) -> dict[str, tuple[float, float]]:
     """Parameters with both a lower and an upper bound in their schema."""
-    bounds = {}
+    bounds: dict[str, tuple[float, float]] = {}
     for name, info in params_model.model_json_schema().get("properties", {}).items():
         low = info.get("minimum", info.get("exclusiveMinimum"))
         high = info.get("maximum", info.get("exclusiveMaximum"))

@@ -12,8 +12,12 @@ points share an x.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import pygame
+
+Pixel = tuple[float, float]  # a screen point, pixels
+Points = list[list[float]]  # the transfer function's (x, y) points, in order of x
 
 GRID = (45, 48, 60)
 AXES = (100, 104, 120)
@@ -34,7 +38,7 @@ class TransferGraph:
     return it, or None when nothing changed); the caller turns it into a SetParams edit.
     """
 
-    def __init__(self, node_id: str, rect: pygame.Rect, points: list) -> None:
+    def __init__(self, node_id: str, rect: pygame.Rect, points: Sequence[Sequence[float]]) -> None:
         self.node_id = node_id
         self.rect = pygame.Rect(rect)
         self.points = [list(map(float, p)) for p in points]
@@ -55,7 +59,7 @@ class TransferGraph:
         r = self.rect
         return (r.x + (x - x0) / (x1 - x0) * r.width, r.bottom - (y - y0) / (y1 - y0) * r.height)
 
-    def to_graph(self, pixel) -> tuple[float, float]:
+    def to_graph(self, pixel: Pixel) -> tuple[float, float]:
         x0, x1, y0, y1 = self._view
         r = self.rect
         return (
@@ -63,15 +67,16 @@ class TransferGraph:
             y0 + (r.bottom - pixel[1]) / r.height * (y1 - y0),
         )
 
-    def _nearest(self, pixel) -> int | None:
-        best, best_d = None, PICK_PIXELS
+    def _nearest(self, pixel: Pixel) -> int | None:
+        best: int | None = None
+        best_d = PICK_PIXELS
         for i, (x, y) in enumerate(self.points):
             d = math.dist(self.to_screen(x, y), pixel)
             if d < best_d:
                 best, best_d = i, d
         return best
 
-    def press(self, pixel, button: int) -> list | None:
+    def press(self, pixel: Pixel, button: int) -> Points | None:
         hit = self._nearest(pixel)
         if button == 3:
             if hit is not None and len(self.points) > 1:
@@ -92,8 +97,10 @@ class TransferGraph:
         self.selected = next(i for i, p in enumerate(self.points) if p == [x, y])
         return self.points
 
-    def drag(self, pixel) -> None:
+    def drag(self, pixel: Pixel) -> None:
         i = self.dragging
+        if i is None:
+            return
         points = self.points
         x, y = self.to_graph(pixel)
         low = points[i - 1][0] if i > 0 else -math.inf
@@ -115,7 +122,7 @@ class TransferGraph:
             return False
         return abs(self.to_screen(x, 0.0)[0] - self.to_screen(target, 0.0)[0]) <= SNAP_PIXELS
 
-    def zoom(self, pixel, notches: float) -> None:
+    def zoom(self, pixel: Pixel, notches: float) -> None:
         """Zoom the view about a pixel (the wheel), keeping the point under it in place."""
         gx, gy = self.to_graph(pixel)
         x0, x1, y0, y1 = self._view
@@ -134,11 +141,11 @@ class TransferGraph:
         sy = (y1 - y0) / self.rect.height
         self._view = (x0 - dx * sx, x1 - dx * sx, y0 + dy * sy, y1 + dy * sy)
 
-    def release(self) -> list | None:
+    def release(self) -> Points | None:
         self.dragging = None
         return self.points
 
-    def remove_selected(self) -> list | None:
+    def remove_selected(self) -> Points | None:
         if self.selected is None or len(self.points) <= 1:
             return None
         del self.points[self.selected]

@@ -24,7 +24,7 @@ from vehicles.frontend.cards import (
     Block,
     render_blocks,
 )
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Status
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Status, item_list
 from vehicles.level.constraints import count
 
 if TYPE_CHECKING:
@@ -94,7 +94,7 @@ class CampaignList:
         top = rect.y + HEADING_HEIGHT
         list_height = rect.height - HEADING_HEIGHT - BRIEFING_HEIGHT - ROW_HEIGHT - 2 * GAP
         self.list = UISelectionList(
-            pygame.Rect(rect.x, top, rect.width, list_height), self.items, m
+            pygame.Rect(rect.x, top, rect.width, list_height), item_list(self.items), m
         )
         self.briefing_rect = pygame.Rect(
             rect.x, top + list_height + GAP, rect.width, BRIEFING_HEIGHT

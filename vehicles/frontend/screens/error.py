@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import html
+from typing import TYPE_CHECKING
 
 import pygame
 import pygame_gui
@@ -11,12 +12,15 @@ from pygame_gui.elements import UIButton, UILabel, UITextBox
 from vehicles.errors import InputError
 from vehicles.frontend.screens.base import Screen
 
+if TYPE_CHECKING:
+    from vehicles.frontend.app import App
+
 MARGIN = 40  # pixels
 
 
 class ErrorScreen(Screen):
     def __init__(
-        self, app, error: InputError, heading: str = "This level cannot be opened"
+        self, app: App, error: InputError, heading: str = "This level cannot be opened"
     ) -> None:
         super().__init__(app)
         self.error = error

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pygame
+import pygame_gui
 from pygame_gui.elements import UITextBox, UIWindow
 
 SHORTCUTS = (
@@ -32,7 +33,7 @@ SHORTCUTS = (
 HELP_SIZE = (500, 560)  # pixels
 
 
-def help_window(manager, size: tuple[int, int]) -> UIWindow:
+def help_window(manager: pygame_gui.UIManager, size: tuple[int, int]) -> UIWindow:
     w, h = HELP_SIZE
     rect = pygame.Rect((size[0] - w) // 2, (size[1] - h) // 2, w, h)
     window = UIWindow(rect, manager, "Keyboard and mouse")
@@ -41,7 +42,9 @@ def help_window(manager, size: tuple[int, int]) -> UIWindow:
     return window
 
 
-def toggle_help(current: UIWindow | None, manager, size: tuple[int, int]) -> UIWindow | None:
+def toggle_help(
+    current: UIWindow | None, manager: pygame_gui.UIManager, size: tuple[int, int]
+) -> UIWindow | None:
     """Close the help window if it is open, else open it; returns the one open now, if any."""
     if current is not None and current.alive():
         current.kill()

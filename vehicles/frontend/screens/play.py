@@ -13,11 +13,13 @@ from __future__ import annotations
 import contextlib
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pygame
 import pygame_gui
-from pygame_gui.windows import UIConfirmationDialog
+from pygame_gui.elements import UIWindow
+from pygame_gui.windows import UIConfirmationDialog, UIFileDialog
 
 from vehicles.autosave import Autosaves, data_folder, in_folder
 from vehicles.commands import (
@@ -49,9 +51,13 @@ from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import GAP, chosen_option, file_dialog, parse_number
 from vehicles.level.constraints import check_part_edit
 from vehicles.level.io import level_from_data, save_level
-from vehicles.level.schema import LevelSpec
+from vehicles.level.schema import ControlMode, EffectorSpec, LevelSpec, SensorSpec
+from vehicles.network.model import Network
 from vehicles.replay.store import Recordings
 from vehicles.world import World
+
+if TYPE_CHECKING:
+    from vehicles.frontend.app import App
 
 PAN_PIXELS = 40  # per arrow key press
 DOCK_SHARE = 0.6  # of the world view's width, for a docked network editor
@@ -104,7 +110,7 @@ class PlayScreen(Screen):
 
     def __init__(
         self,
-        app,
+        app: App,
         level: LevelSpec,
         source: str = "",
         session: Session | None = None,
@@ -117,7 +123,7 @@ class PlayScreen(Screen):
         # A puzzle with rules is solved by wiring, not by building: no objects placed.
         self.editable = level.editable and (puzzle is None or level.constraints is None)
         self.save_path = str(data_folder(LEVELS_FOLDER) / DEFAULT_SAVE)
-        self.file_dialog = None
+        self.file_dialog: UIFileDialog | None = None
         self.session = session or Session(level)
         self.recordings = Recordings(source)
         self.recordings.recorder(self.world, earlier)
@@ -125,11 +131,14 @@ class PlayScreen(Screen):
         self.view = WorldView(self.world, self.camera)
         self._revision = (id(self.world), self.world.revision)
         self.clock = SimulationClock(level.world.time_step)
-        self.help = None
+        self.help: UIWindow | None = None
         self.editor: NetworkEditor | None = None
+        # made by the first layout (checked with hasattr before that)
+        self.control: ControlPanel
+        self.inspector: Inspector
         self.autosaves = Autosaves()
-        self.restore_dialog = None
-        self.restore_level_dialog = None
+        self.restore_dialog: UIConfirmationDialog | None = None
+        self.restore_level_dialog: UIConfirmationDialog | None = None
         self.restorable: LevelSpec | None = None
         self._last_click: tuple[str | None, int] = (None, -10_000)
         self.placing: str | None = None
@@ -157,7 +166,7 @@ class PlayScreen(Screen):
     def layout(self, size: tuple[int, int]) -> None:
         self._size = size
         self._build_panels()  # first: the control panel's height depends on the width
-        self.camera.viewport = tuple(self._world_area())
+        self.camera.viewport = self._world_viewport()
         if not self._fitted:
             self.camera.fit(self.world.spec.size)
             self._fitted = True
@@ -171,6 +180,11 @@ class PlayScreen(Screen):
         return pygame.Rect(
             0, 0, max(self._size[0] - INSPECTOR_WIDTH, 100), max(self._control_top(), 100)
         )
+
+    def _world_viewport(self) -> tuple[int, int, int, int]:
+        """:meth:`_world_area` as a camera's viewport ``(x, y, width, height)``, pixels."""
+        area = self._world_area()
+        return (area.x, area.y, area.width, area.height)
 
     def _control_top(self) -> int:
         """The top of the control panel (pixels), which takes as many lines as it needs."""
@@ -245,7 +259,7 @@ class PlayScreen(Screen):
         """Whether the level has rules the editors keep (a puzzle's constraints)."""
         return self.puzzle is not None and self.puzzle.level.constraints is not None
 
-    def _network_refusals(self, vehicle: str, network) -> list[str]:
+    def _network_refusals(self, vehicle: str, network: Network) -> list[str]:
         """Why the level's rules refuse ``network`` for ``vehicle`` (empty: allowed)."""
         assert self.puzzle is not None
         return self.puzzle.refusals(self.world.by_name[vehicle].blueprint, network)
@@ -254,8 +268,8 @@ class PlayScreen(Screen):
         if self.editor is not None:
             self.editor.close()
             self.editor = None
-            if tuple(self.camera.viewport) != tuple(self._world_area()):
-                self.camera.viewport = tuple(self._world_area())  # no longer docked
+            if tuple(self.camera.viewport) != self._world_viewport():
+                self.camera.viewport = self._world_viewport()  # no longer docked
                 self.camera.fit(self.world.spec.size)
                 self._fit_messages()
 
@@ -333,7 +347,9 @@ class PlayScreen(Screen):
             self.control.say(f"Could not keep the replay: {exc.strerror}", refused=True)
             return
         if path is not None:
-            self.control.say(f"Level over ({self.world.goal_status.state}); replay kept in {path}")
+            status = self.world.goal_status
+            over = f"Level over ({status.state})" if status is not None else "Level over"
+            self.control.say(f"{over}; replay kept in {path}")
 
     def _follow_world(self) -> None:
         """After Reset, undo or an added or removed object, draw the world as it is now."""
@@ -515,7 +531,7 @@ class PlayScreen(Screen):
         )
         self._last_click = (name, now)
         self.select(name)
-        if double and self.world.by_name[name].controller >= 0:
+        if double and name is not None and self.world.by_name[name].controller >= 0:
             self.open_editor(name)
             return
         if name is not None and self.world.by_name[name].body_index >= 0:
@@ -544,7 +560,13 @@ class PlayScreen(Screen):
         self.clock.paused = True
         self.clock.request_step()
 
-    def do(self, command: Command, panel=None, quiet: bool = False, merge: bool = False) -> bool:
+    def do(
+        self,
+        command: Command,
+        panel: ControlPanel | Inspector | None = None,
+        quiet: bool = False,
+        merge: bool = False,
+    ) -> bool:
         """Apply a command through the session; a refusal is shown with its reason. Returns
         whether it was applied (and then the work is autosaved). ``merge``: one history entry
         with the last one (the moves of one drag)."""
@@ -664,7 +686,7 @@ class PlayScreen(Screen):
         """The control panel's switch: every object with keyframes follows them, or goes back
         under behavioural control (paper 3)."""
         keyed = any(o.control == "keyframes" for o in self.world.moving)
-        mode = "behaviour" if keyed else "keyframes"
+        mode: ControlMode = "behaviour" if keyed else "keyframes"
         if self.do(SetControl(mode)):
             self.control.say(f"The world is under {'behavioural' if keyed else 'keyframe'} control")
 
@@ -678,7 +700,7 @@ class PlayScreen(Screen):
         if self.do(command):
             self.control.say(f"Present time {command.time:g} s")
 
-    def part_spec(self, name: str | None, part: str):
+    def part_spec(self, name: str | None, part: str) -> SensorSpec | EffectorSpec | None:
         """The sensor or effector spec a ``sensor:NAME`` / ``effector:NAME`` entry names."""
         if name is None or ":" not in part:
             return None

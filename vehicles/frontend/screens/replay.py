@@ -12,12 +12,13 @@ recording starts with the replay's commands up to there.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pygame
 import pygame_gui
-from pygame_gui.elements import UIPanel
+from pygame_gui.elements import UIButton, UIPanel, UIWindow
 
-from vehicles.commands import CommandError
+from vehicles.commands import Command, CommandError
 from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
@@ -27,6 +28,10 @@ from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row
 from vehicles.replay.format import Replay
 from vehicles.replay.playback import DivergenceError, Playback
+from vehicles.world.world import World
+
+if TYPE_CHECKING:
+    from vehicles.frontend.app import App
 
 SCRUB_HEIGHT = 18  # pixels
 PANEL_HEIGHT = ROW_HEIGHT + 2 * GAP  # pixels: the row of controls
@@ -63,10 +68,10 @@ class ReadOnlySession:
         self.playback = playback
 
     @property
-    def world(self):
+    def world(self) -> World:
         return self.playback.world
 
-    def do(self, command, merge: bool = False) -> None:
+    def do(self, command: Command, merge: bool = False) -> None:
         raise CommandError(READ_ONLY)
 
     def undo(self) -> str | None:
@@ -85,7 +90,7 @@ class ReplayScreen(Screen):
         source: the replay file.
     """
 
-    def __init__(self, app, replay: Replay, source: str = "") -> None:
+    def __init__(self, app: App, replay: Replay, source: str = "") -> None:
         super().__init__(app)
         self.replay = replay
         self.source = source
@@ -95,7 +100,8 @@ class ReplayScreen(Screen):
         self._shown = (id(self.world), self.world.revision)
         self.clock = SimulationClock(replay.level.world.time_step)
         self.editor: NetworkEditor | None = None
-        self.help = None
+        self._editing: str | None = None  # the vehicle whose network the editor shows
+        self.help: UIWindow | None = None
         self.scrubbing = False
         self.seek_to: int | None = None
         self.message = ""
@@ -105,7 +111,7 @@ class ReplayScreen(Screen):
         self.widgets: list = []
 
     @property
-    def world(self):
+    def world(self) -> World:
         return self.playback.world
 
     # -- layout --------------------------------------------------------------------------
@@ -280,7 +286,7 @@ class ReplayScreen(Screen):
         elif event.type == pygame.MOUSEWHEEL:
             self.camera.zoom_at(pygame.mouse.get_pos(), event.precise_y or event.y)
 
-    def _button(self, element) -> None:
+    def _button(self, element: object) -> None:
         actions = {
             self.run: self.toggle_run,
             self.step: self.single_step,
@@ -291,7 +297,7 @@ class ReplayScreen(Screen):
             self.help_button: self.toggle_help,
             self.back_button: self.back,
         }
-        action = actions.get(element)
+        action = actions.get(element) if isinstance(element, UIButton) else None
         if action is not None:
             action()
 
@@ -350,14 +356,14 @@ class ReplayScreen(Screen):
         self._build_editor()
 
     def _build_editor(self) -> None:
-        name = getattr(self, "_editing", None)
+        name = self._editing
         self.close_editor()
         if name is None or name not in self.world.by_name:
             return
         self._editing = name
         x, y, w, h = self.camera.viewport
         self.editor = NetworkEditor(
-            ReadOnlySession(self.playback),  # type: ignore[arg-type]
+            ReadOnlySession(self.playback),  # type: ignore[arg-type]  # a Session's stand-in
             name,
             self.app.manager,
             pygame.Rect(x, y, w, h),

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pygame
 import pygame_gui
 from pygame_gui.elements import UIButton, UILabel, UISelectionList
 
 from vehicles.frontend.screens.base import Screen
+from vehicles.frontend.widgets import item_list
 from vehicles.replay.store import REPLAY_SUFFIX, replay_folder, saved_replays
+
+if TYPE_CHECKING:
+    from vehicles.frontend.app import App
 
 MARGIN = 40  # pixels
 
@@ -23,7 +28,7 @@ def replay_title(path: Path) -> str:
 
 
 class ReplayListScreen(Screen):
-    def __init__(self, app) -> None:
+    def __init__(self, app: App) -> None:
         super().__init__(app)
         self.paths = saved_replays()
         self.titles = [replay_title(p) for p in self.paths]
@@ -45,7 +50,9 @@ class ReplayListScreen(Screen):
         note = UILabel(pygame.Rect(MARGIN, MARGIN + 50, w - 2 * MARGIN, 24), where, m)
         list_height = h - 2 * MARGIN - 150
         self.list = UISelectionList(
-            pygame.Rect(MARGIN, MARGIN + 90, w - 2 * MARGIN, list_height), self.titles, m
+            pygame.Rect(MARGIN, MARGIN + 90, w - 2 * MARGIN, list_height),
+            item_list(self.titles),
+            m,
         )
         y = MARGIN + 100 + list_height
         self.watch = UIButton(
@@ -62,8 +69,9 @@ class ReplayListScreen(Screen):
         watch = (
             event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.watch
         ) or event.type == pygame_gui.UI_SELECTION_LIST_DOUBLE_CLICKED_SELECTION
-        if watch and self.chosen() is not None:
-            self.app.open_replay(self.chosen())
+        chosen = self.chosen() if watch else None
+        if chosen is not None:
+            self.app.open_replay(chosen)
         elif (event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.back) or (
             event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE
         ):

@@ -19,7 +19,7 @@ from pygame_gui.elements import UIButton, UILabel, UISelectionList
 from vehicles.errors import InputError
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.campaign_list import CampaignList
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, item_list
 from vehicles.level import load_level
 from vehicles.resources import LEVELS_DIR, shipped_levels
 
@@ -87,7 +87,7 @@ class TitleScreen(Screen):
             sections.right - left,
             sections.height - SECTION_HEADING - ROW_HEIGHT - GAP,
         )
-        self.list = UISelectionList(list_rect, self.titles, m)
+        self.list = UISelectionList(list_rect, item_list(self.titles), m)
         self.play = UIButton(
             pygame.Rect(left, list_rect.bottom + GAP, OTHER_PLAY_WIDTH, ROW_HEIGHT),
             "Play chosen level",
