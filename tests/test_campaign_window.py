@@ -1,13 +1,15 @@
 """The campaign in the window: briefing and result cards with real events, the editor keeping
 a level's rules, progress on the title screen, the sandbox's puzzle maker, and readability."""
 
+import os
+
 import numpy as np
 import pygame
 import pytest
 from frontend_util import click, drag, frame, key, press
 
 from vehicles.campaign.attempt import attempt
-from vehicles.campaign.entries import load_campaign
+from vehicles.campaign.entries import load_campaign, par
 from vehicles.campaign.progress import ProgressStore
 from vehicles.frontend.app import App
 from vehicles.frontend.editor.diagram import diagram
@@ -333,3 +335,19 @@ def test_reset_from_the_control_panel_puts_the_result_card_away(app):
     run_until_decided(app, screen)
     press(app, screen.control.reset)
     assert screen.world.time == 0 and screen.loop.card is None
+
+
+def test_a_campaign_level_opened_by_its_path_is_played_as_that_campaign_level(app):
+    entry = load_campaign(CAMPAIGN_FILE)[FIRST]
+    relative = os.path.relpath(entry.level_path)  # as typed: main.py play levels/campaign/...
+    assert app.open_level(relative)
+    screen = app.screen
+    frame(app)
+    assert screen.puzzle.index == FIRST and screen.puzzle.key == entry.key
+    assert screen.puzzle.par() == par(entry)  # the result card shows par, not "no par"
+    wire_eye_to_motor(app, screen)
+    key(app, pygame.K_ESCAPE)
+    score = run_until_decided(app, screen)
+    assert score.met and screen.loop.card.by_name["next"].is_enabled
+    progress = app.progress.load()[0].of(entry.key)  # kept as the campaign's own progress
+    assert progress.solved and progress.best["time"].value == pytest.approx(score.time)

@@ -10,7 +10,7 @@ import pygame
 import pytest
 
 from tests.conftest import LEVELS, ROOT
-from tests.frontend_util import click, drag, frame, key, press
+from tests.frontend_util import click, drag, frame, key, press, type_into
 from vehicles.autosave import Autosaves
 from vehicles.frontend.app import App
 from vehicles.frontend.editor.diagram import diagram
@@ -298,3 +298,25 @@ def test_the_transfer_graph_makes_a_vertical_step_by_snapping_a_point_onto_its_n
     added = graph.press((x - 2, y), 1)
     assert [p[0] for p in added] == [0, 1.0, 1.0]
     NODE_TYPES["transfer"].parse({"points": added})
+
+
+def test_the_transfer_graph_fits_points_typed_far_outside_it_and_shows_their_scale(app):
+    from vehicles.frontend.editor.transfer_graph import CURVE, ticks
+
+    _screen, editor = open_editor(app)
+    click(app, centre(editor, "left_wire"))
+    frame(app)
+    step = [[150.0, 0.0], [150.0, 1.0]]  # level 12-springy's threshold
+    type_into(app, editor.param_fields["points"][0], "[[150, 0], [150, 1]]")
+    press(app, editor.apply_button)
+    frame(app)
+    assert editor.network().node("left_wire").params["points"] == step
+    graph = editor.graph
+    inner = graph.rect.inflate(-8, -8)  # inside the graph, not on its border
+    assert all(inner.collidepoint(graph.to_screen(*p)) for p in step)
+    x, y = graph.to_screen(150.0, 0.5)  # the step itself is drawn in the curve's colour
+    seen = {tuple(app.window.get_at((round(x) + dx, round(y)))[:3]) for dx in (-1, 0, 1)}
+    assert CURVE in seen
+    x0, x1, _, _ = graph._view
+    grid = ticks(x0, x1)  # a readable grid, its values written along the edge
+    assert 3 <= len(grid) <= 10 and min(grid) <= 0 and max(grid) >= 150

@@ -116,6 +116,24 @@ def load_campaign(path: str | Path) -> list[Entry]:
     return entries
 
 
+def index_of_level(campaign: str | Path, level: str | Path) -> int | None:
+    """Where a level file stands in a campaign (0 is the first), or None when the campaign
+    does not name it or cannot be read; only the campaign file is read, not its levels.
+
+    Args:
+        campaign: the campaign file.
+        level: the level file, by any path to it (compared once resolved).
+    """
+    try:
+        spec = CampaignSpec.model_validate(load_toml(campaign))
+    except (InputError, ValidationError):
+        return None
+    folder, wanted = Path(campaign).parent, Path(level).resolve()
+    return next(
+        (i for i, e in enumerate(spec.levels) if (folder / e.level).resolve() == wanted), None
+    )
+
+
 def par(entry: Entry, progress: TextIO | None = None) -> Score:
     """A level's par: the score of its reference solution, run now (never typed in)."""
     return attempt(entry.level, entry.solution, progress)

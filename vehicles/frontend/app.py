@@ -20,7 +20,7 @@ import pygame_gui
 from pygame_gui.elements import UITextEntryLine
 
 from vehicles.campaign.attempt import Score
-from vehicles.campaign.entries import Entry, load_campaign, par
+from vehicles.campaign.entries import Entry, index_of_level, load_campaign, par
 from vehicles.campaign.progress import ProgressStore
 from vehicles.errors import InputError, Problem
 from vehicles.frontend.puzzle import puzzle_for
@@ -100,6 +100,9 @@ class App:
         except InputError as exc:
             self.switch(ErrorScreen(self, exc))
             return False
+        if campaign_index is None and not sandbox:
+            campaign_index = self._campaign_index(path)
+            campaign = self._campaign if campaign_index is not None else None
         if sandbox:
             level = level.model_copy(update={"editable": True})
         puzzle = (
@@ -147,6 +150,19 @@ class App:
         if self._campaign is None:
             self._campaign = load_campaign(CAMPAIGN_FILE)
         return self._campaign
+
+    def _campaign_index(self, path: Path | str) -> int | None:
+        """Where a level file stands in the campaign (it is then played as that level: its
+        par, its progress, Next), or None when the campaign does not name it or cannot be
+        read (the level is then played on its own)."""
+        index = index_of_level(CAMPAIGN_FILE, path)
+        if index is None:
+            return None
+        try:
+            self.campaign()
+        except InputError:
+            return None
+        return index
 
     def _par_of(self, entry: Entry) -> Future[Score]:
         """A campaign level's par, run once per session in the background."""

@@ -8,6 +8,13 @@ row edits a node's parameters (entries and sliders within the type's bounds) or 
 and offset. A transfer function's points are edited on a graph with a live dot at the current
 input and output; a scope plots the selected node's first output over the last seconds.
 
+The diagram opens fitted to the editor's area (every box in view, never above zoom 1; Home fits
+it again), its text scaled with the zoom. A narrow editor (docked beside the world, or a small
+window) gets a two-row toolbar: the node types in a "+ node" menu, short buttons with
+tooltips, and the less used actions (fork, whom edits touch, choosing a file, fitting) in a
+"More" menu; the menus lie in a see-through container above the toolbar, so an open list is
+not cut off at the toolbar's edge.
+
 Every edit is an :class:`~vehicles.commands.EditNetwork` command kept in an
 :class:`~vehicles.commands.EditHistory` (Ctrl+Z undo, Ctrl+Shift+Z or Ctrl+Y redo); Ctrl+C and
 Ctrl+V copy and paste nodes with the wires among them. Edits apply to the vehicle alone or to
@@ -27,7 +34,14 @@ import numpy as np
 import pygame
 import pygame_gui
 from pydantic import BaseModel
-from pygame_gui.elements import UIHorizontalSlider, UIPanel, UITextEntryLine
+from pygame_gui.core import UIContainer
+from pygame_gui.elements import (
+    UIButton,
+    UIDropDownMenu,
+    UIHorizontalSlider,
+    UIPanel,
+    UITextEntryLine,
+)
 from pygame_gui.windows import UIFileDialog
 
 from vehicles.autosave import data_folder, in_folder
@@ -42,6 +56,7 @@ from vehicles.frontend.widgets import (
     Flow,
     Row,
     Status,
+    dropdown,
     file_dialog,
     parse_number,
 )
@@ -75,6 +90,45 @@ VIEW_MODE_TEXT = {
     "translucent": "View: see-through",
     "docked": "View: docked",
 }
+#: The view button's text in the compact toolbar.
+VIEW_MODE_SHORT = {"overlay": "Cover", "translucent": "See-thru", "docked": "Docked"}
+VIEW_TIP = "Cover the world, see it through the editor, or dock the editor beside it"
+SCOPE_TEXT: dict[str, str] = {
+    "blueprint": "Edits: whole blueprint",
+    "vehicle": "Edits: this vehicle",
+}
+SCOPE_TIP = "Who an edit touches: this vehicle, or its whole group"
+FORK_TIP = "Give this vehicle a private copy of its network"
+UNDO_TIP = "Undo (Ctrl+Z)"
+REDO_TIP = "Redo (Ctrl+Shift+Z or Ctrl+Y)"
+CHOOSE_TIP = "Choose the network file (a file dialog)"
+SAVE_TIP = "Save this network as a file"
+LOAD_TIP = "Load a network file into this vehicle"
+CLOSE_TIP = "Close the editor (N or Esc)"
+COMPACT_WIDTH = 700  # pixels: a narrower editor (docked) gets the two-row toolbar
+COMPACT_BUTTON = 46  # pixels: Undo, Redo, Save, Load in the compact toolbar
+VIEW_BUTTON = 74  # pixels
+CLOSE_BUTTON = 30  # pixels
+MORE_BUTTON = 116  # pixels: its open list is as wide, less the arrow, for the options
+ADD_NODE = "+ node"  # the compact toolbar's menu of node types
+MORE = "More"  # ... and of the less used actions:
+FORK_OPTION = "Fork vehicle"
+SCOPE_OPTION: dict[str, str] = {  # the option switches to the other scope
+    "blueprint": "Edit: 1 vehicle",
+    "vehicle": "Edit: blueprint",
+}
+CHOOSE_OPTION = "Choose file"
+FIT_OPTION = "Fit (Home)"
+FIT_MARGIN = (24.0, 20.0)  # pixels kept round a fitted diagram, across and down
+MAX_FIT_ZOOM = 1.0  # a fitted diagram is never drawn larger than its editor units
+MIN_ZOOM, MAX_ZOOM = 0.3, 3.0
+MENU_LAYER = 7  # the toolbar's menus lie above the toolbar panel (layer 5) and its widgets
+LABEL_FONT_SIZE = 18  # pixels at zoom 1: a box's label
+PORT_FONT_SIZE = 15  # pixels at zoom 1: a port's name
+MIN_FONT_SIZE = 10  # pixels: the diagram's text is never smaller
+LABEL_INSET = 4.0  # editor units from a box's corner to its label
+PORT_DOT = 4.0  # editor units: a port's dot's radius
+MIN_PORT_DOT = 2.5  # pixels
 HOVER_TEXT = (255, 240, 160)
 HOVER_BACKGROUND = (20, 20, 28)  # behind a hover label, so it reads over the wires
 HOVER_BORDER = (90, 95, 115)
@@ -90,7 +144,8 @@ WIRE_PICK_PIXELS = 6.0  # how close a click must be to a wire
 MAX_WIRE_WIDTH = 6  # pixels, for a strong signal
 NETWORKS_FOLDER = "networks"  # in the user's data folder: where network files go
 SCOPE_SECONDS = 5.0  # of history in the scope
-SCOPE_SIZE = (260, 110)  # pixels
+SCOPE_SIZE = (260, 110)  # pixels, at most
+GRAPH_SIZE = (300, 200)  # pixels, at most: the transfer graph
 SELECTION_HEIGHT = 3 * ROW_HEIGHT + 4 * GAP  # pixels: a description row, two rows of fields
 MAX_PARAM_FIELDS = 6  # parameters shown in the selection row
 ARROW_PAN = {  # pixels the diagram scrolls per arrow key press
@@ -144,8 +199,8 @@ class NetworkEditor:
         self.panning = False
         self.pointer = (0, 0)
         self.trace: deque[float] = deque(maxlen=int(SCOPE_SECONDS * 60))
-        self.font = pygame.font.Font(None, 18)
-        self.small = pygame.font.Font(None, 15)
+        self.font = pygame.font.Font(None, LABEL_FONT_SIZE)  # hover labels, the scope
+        self._fonts: dict[int, pygame.font.Font] = {}  # pixels: the diagram's, by zoom
         self.graph: TransferGraph | None = None
         self.widgets: list[Any] = []
         self.param_fields: dict[str, tuple[UITextEntryLine, UIHorizontalSlider | None]] = {}
@@ -158,6 +213,7 @@ class NetworkEditor:
         self.graph_panning = False
         self._build_toolbar()
         self._build_selection()
+        self.fit()
 
     # -- what is being edited --------------------------------------------------------------
 
@@ -223,36 +279,107 @@ class NetworkEditor:
             pygame.Rect(r.x, r.y, r.width, self.toolbar_height), starting_height=5, manager=m
         )
         self.widgets.append(self.toolbar)
-        row = Flow(m, self.toolbar, GAP, GAP, r.width - 2 * GAP)
-        self.palette = {}
-        for name, node_type in self.world.registry.items():
-            refusal = self._type_refusal(name)
-            tip = node_type.description + (f" (not allowed here: {refusal})" if refusal else "")
-            self.palette[row.button(f"+ {name}", 78, tip)] = name
-        row.new_line()
-        self.view_button = row.button(
-            VIEW_MODE_TEXT[self.view_mode],
-            130,
-            "Cover the world, see it through the editor, or dock the editor beside it",
-        )
-        self.scope_button = row.button(
-            "Edits: whole blueprint" if self.scope == "blueprint" else "Edits: this vehicle",
-            160,
-            "Who an edit touches: this vehicle, or its whole group",
-        )
-        self.fork = row.button("Fork", 50, "Give this vehicle a private copy of its network")
-        self.undo_button = row.button("Undo", 56, "Undo (Ctrl+Z)")
-        self.redo_button = row.button("Redo", 56, "Redo (Ctrl+Shift+Z or Ctrl+Y)")
-        self.path = row.entry(str(data_folder(NETWORKS_FOLDER) / f"{self.vehicle}.toml"), 180)
-        self.choose_button = row.button("...", 30, "Choose the network file (a file dialog)")
-        self.save_button = row.button("Save", 50, "Save this network as a file")
-        self.load_button = row.button("Load", 50, "Load a network file into this vehicle")
-        self.close_button = row.button("Close", 56, "Close the editor (N or Esc)")
-        self.toolbar_height = row.lines * (ROW_HEIGHT + GAP) + GAP
+        self.palette: dict[UIButton, str] = {}
+        self.add_menu: UIDropDownMenu | None = None
+        self.more_menu: UIDropDownMenu | None = None
+        self.menus: UIContainer | None = None
+        self.scope_button: UIButton | None = None
+        self.fork: UIButton | None = None
+        self.choose_button: UIButton | None = None
+        lines = self._compact_tools() if r.width < COMPACT_WIDTH else self._full_tools()
+        self.toolbar_height = lines * (ROW_HEIGHT + GAP) + GAP
         self.toolbar.set_dimensions((r.width, self.toolbar_height))
         area = self.area()
         self.message = Status(m, area.x + GAP, area.y + GAP, area.width - 2 * GAP)
         self.widgets.append(self.message)
+
+    def _full_tools(self) -> int:
+        """The toolbar with a button for everything (a wide editor); the lines it takes."""
+        m = self.manager
+        row = Flow(m, self.toolbar, GAP, GAP, self.rect.width - 2 * GAP)
+        for name in self.world.registry:
+            self.palette[row.button(f"+ {name}", 78, self._type_tip(name))] = name
+        row.new_line()
+        self.view_button = row.button(VIEW_MODE_TEXT[self.view_mode], 130, VIEW_TIP)
+        self.scope_button = row.button(SCOPE_TEXT[self.scope], 160, SCOPE_TIP)
+        self.fork = row.button("Fork", 50, FORK_TIP)
+        self.undo_button = row.button("Undo", 56, UNDO_TIP)
+        self.redo_button = row.button("Redo", 56, REDO_TIP)
+        self.path = row.entry(self._default_path(), 180)
+        self.choose_button = row.button("...", 30, CHOOSE_TIP)
+        self.save_button = row.button("Save", 50, SAVE_TIP)
+        self.load_button = row.button("Load", 50, LOAD_TIP)
+        self.close_button = row.button("Close", 56, CLOSE_TIP)
+        return row.lines
+
+    def _compact_tools(self) -> int:
+        """The toolbar of a narrow (docked) editor in two rows: the node types in a menu, short
+        buttons with tooltips, and the less used actions (fork, whom edits touch, choosing a
+        file, fitting the diagram) in a "More" menu; the lines it takes."""
+        m = self.manager
+        width = self.rect.width - 2 * GAP
+        row = Row(m, self.toolbar, GAP, GAP)
+        fixed = 2 * COMPACT_BUTTON + CLOSE_BUTTON + VIEW_BUTTON + 4 * GAP
+        self.add_menu = self._menu(row.rect(max(width - fixed, COMPACT_BUTTON)), ADD_NODE)
+        self.undo_button = row.button("Undo", COMPACT_BUTTON, UNDO_TIP)
+        self.redo_button = row.button("Redo", COMPACT_BUTTON, REDO_TIP)
+        self.view_button = row.button(VIEW_MODE_SHORT[self.view_mode], VIEW_BUTTON, VIEW_TIP)
+        self.close_button = row.button("X", CLOSE_BUTTON, CLOSE_TIP)
+        row = Row(m, self.toolbar, GAP, 2 * GAP + ROW_HEIGHT)
+        fixed = 2 * COMPACT_BUTTON + MORE_BUTTON + 3 * GAP
+        self.path = row.entry(self._default_path(), max(width - fixed, COMPACT_BUTTON))
+        self.save_button = row.button("Save", COMPACT_BUTTON, SAVE_TIP)
+        self.load_button = row.button("Load", COMPACT_BUTTON, LOAD_TIP)
+        self.more_menu = self._menu(row.rect(MORE_BUTTON), MORE)
+        return 2
+
+    def _menu(self, rect: pygame.Rect, title: str) -> UIDropDownMenu:
+        """A menu of actions in the toolbar that shows its title (not the last pick); its
+        list may open over the diagram."""
+        options = self._menu_options(title)
+        layer = self._menu_layer()
+        menu = dropdown(options, title, rect, self.manager, self._menu_room(), layer)
+        self.widgets.append(menu)
+        return menu
+
+    def _menu_layer(self) -> UIContainer:
+        """The see-through container over the whole editor, above its toolbar, that holds
+        the toolbar's menus: an open list is not cut off at the toolbar's edge."""
+        if self.menus is None:
+            inner = self.toolbar.get_container().get_rect()  # inside the panel's border
+            where = pygame.Rect(inner.topleft, self.rect.size)
+            self.menus = PassThrough(where, self.manager, starting_height=MENU_LAYER)
+            self.widgets.append(self.menus)
+        return self.menus
+
+    def _menu_options(self, title: str) -> list[str]:
+        """A menu's entries: its title first (pygame_gui lists the one shown; picking it does
+        nothing), then the actions."""
+        if title == ADD_NODE:
+            return [title, *self.world.registry]
+        return [title, FORK_OPTION, SCOPE_OPTION[self.scope], CHOOSE_OPTION, FIT_OPTION]
+
+    def _menu_room(self) -> pygame.Rect:
+        """Where a toolbar menu's list may open, in the menus' container's coordinates: down
+        to the editor's bottom."""
+        inner = self.toolbar.get_container().get_rect()
+        return pygame.Rect(0, 0, self.rect.width, self.rect.bottom - inner.top)
+
+    def _rebuild_menu(self, menu: UIDropDownMenu) -> UIDropDownMenu:
+        """The same menu afresh (its title shown again, its options up to date)."""
+        title = ADD_NODE if menu is self.add_menu else MORE
+        rect = pygame.Rect(menu.relative_rect)
+        menu.kill()
+        self.widgets.remove(menu)
+        return self._menu(rect, title)
+
+    def _type_tip(self, name: str) -> str:
+        refusal = self._type_refusal(name)
+        description = self.world.registry[name].description
+        return description + (f" (not allowed here: {refusal})" if refusal else "")
+
+    def _default_path(self) -> str:
+        return str(data_folder(NETWORKS_FOLDER) / f"{self.vehicle}.toml")
 
     def _build_selection(self) -> None:
         """The row that edits the selected node's parameters or wire's scale and offset."""
@@ -338,6 +465,22 @@ class NetworkEditor:
         top = self.toolbar_height
         return pygame.Rect(r.x, r.y + top, r.width, r.height - top - SELECTION_HEIGHT)
 
+    def fit(self) -> None:
+        """Zoom and pan so every box of the diagram is in view (never larger than editor
+        units: a small network stays at zoom 1, in the top-left corner)."""
+        boxes = list(self._boxes().values())
+        if not boxes:
+            return
+        left = min(b.x for b in boxes)
+        top = min(b.y for b in boxes)
+        right = max(b.x + BOX_WIDTH for b in boxes)
+        bottom = max(b.y + b.height for b in boxes)
+        a = self.area()
+        room_x, room_y = a.width - 2 * FIT_MARGIN[0], a.height - 2 * FIT_MARGIN[1]
+        wanted = min(MAX_FIT_ZOOM, room_x / (right - left), room_y / max(bottom - top, 1.0))
+        self.zoom = float(np.clip(wanted, MIN_ZOOM, MAX_ZOOM))
+        self.pan = (left - FIT_MARGIN[0] / self.zoom, top - FIT_MARGIN[1] / self.zoom)
+
     def to_screen(self, x: float, y: float) -> tuple[float, float]:
         a = self.area()
         return a.x + (x - self.pan[0]) * self.zoom, a.y + (y - self.pan[1]) * self.zoom
@@ -376,22 +519,35 @@ class NetworkEditor:
 
     def _draw_box(self, surface: pygame.Surface, box: Box) -> None:
         x, y = self.to_screen(box.x, box.y)
-        rect = pygame.Rect(x, y, BOX_WIDTH * self.zoom, box.height * self.zoom)
+        z = self.zoom
+        rect = pygame.Rect(x, y, BOX_WIDTH * z, box.height * z)
         pygame.draw.rect(surface, BOX_COLOURS[box.kind], rect, border_radius=4)
         border = SELECTED if box.name in self.selected else (90, 95, 115)
         pygame.draw.rect(surface, border, rect, 1, border_radius=4)
-        surface.blit(self.font.render(box.label, True, TEXT), (x + 4, y + 4))
+        label = self._font(LABEL_FONT_SIZE).render(box.label, True, TEXT)
+        surface.blit(label, (x + LABEL_INSET * z, y + LABEL_INSET * z))
+        small = self._font(PORT_FONT_SIZE)
+        radius = max(PORT_DOT * z, MIN_PORT_DOT)
         for k, name in enumerate(box.inputs):
             px, py = self.to_screen(*box.input_at(k))
-            pygame.draw.circle(surface, TEXT, (px, py), 4)
+            pygame.draw.circle(surface, TEXT, (px, py), radius)
             if name:
-                surface.blit(self.small.render(name, True, PORT_TEXT), (px + 7, py - 6))
+                text = small.render(name, True, PORT_TEXT)
+                surface.blit(text, (px + radius + 3, py - text.get_height() / 2))
         for k, name in enumerate(box.outputs):
             px, py = self.to_screen(*box.output_at(k))
-            pygame.draw.circle(surface, TEXT, (px, py), 4)
+            pygame.draw.circle(surface, TEXT, (px, py), radius)
             if name:
-                label = self.small.render(name, True, PORT_TEXT)
-                surface.blit(label, (px - 7 - label.get_width(), py - 6))
+                text = small.render(name, True, PORT_TEXT)
+                surface.blit(text, (px - radius - 3 - text.get_width(), py - text.get_height() / 2))
+
+    def _font(self, size: int) -> pygame.font.Font:
+        """The diagram's font of ``size`` pixels at zoom 1, scaled with the zoom (so a label
+        stays inside its box in a fitted diagram), never below :data:`MIN_FONT_SIZE`."""
+        pixels = max(round(size * self.zoom), MIN_FONT_SIZE)
+        if pixels not in self._fonts:
+            self._fonts[pixels] = pygame.font.Font(None, pixels)
+        return self._fonts[pixels]
 
     def _wire_ends(
         self, wire: Connection, boxes: dict[str, Box]
@@ -485,7 +641,8 @@ class NetworkEditor:
             return
         self.trace.append(float(outputs[slots.output_start]))
         a = self.area()
-        rect = pygame.Rect(a.x + GAP, a.bottom - SCOPE_SIZE[1] - GAP, *SCOPE_SIZE)
+        width, height = self._corner_size(SCOPE_SIZE)
+        rect = pygame.Rect(a.x + GAP, a.bottom - height - GAP, width, height)
         pygame.draw.rect(surface, (25, 28, 38), rect)
         pygame.draw.rect(surface, (90, 95, 115), rect, 1)
         values = np.array(self.trace)
@@ -497,19 +654,28 @@ class NetworkEditor:
         caption = f"{node.id}.{slots.outputs[0]}  {values[-1]:.3f}  (last {SCOPE_SECONDS:g} s)"
         surface.blit(self.font.render(caption, True, TEXT), (rect.x + 4, rect.y + 4))
 
+    def _corner_size(self, size: tuple[int, int]) -> tuple[int, int]:
+        """The scope's or the transfer graph's size (pixels) in the diagram's bottom corners:
+        as wanted, but each within half the diagram's width and height, so the two stay
+        side by side and the diagram above them."""
+        a = self.area()
+        return (
+            min(size[0], (a.width - 3 * GAP) // 2),
+            min(size[1], a.height // 2 - GAP),
+        )
+
     def _transfer_graph(
         self, node: Node, ports: PortMap, outputs: np.ndarray, inputs: np.ndarray
     ) -> TransferGraph:
         slots = next(s for s in ports.nodes if s.node_id == node.id)
         a = self.area()
-        rect = pygame.Rect(a.right - 300 - GAP, a.bottom - 200 - GAP, 300, 200)
+        width, height = self._corner_size(GRAPH_SIZE)
+        rect = pygame.Rect(a.right - width - GAP, a.bottom - height - GAP, width, height)
         points = node.params.get("points", [[0, 0], [1, 1]])
         if self.graph is None or self.graph.node_id != node.id:
             self.graph = TransferGraph(node.id, rect, points)
         self.graph.rect = rect
-        self.graph.points = (
-            [list(p) for p in points] if not self.graph.dragging else self.graph.points
-        )
+        self.graph.show(points)
         self.graph.live = (float(inputs[slots.input_start]), float(outputs[slots.output_start]))
         return self.graph
 
@@ -569,6 +735,12 @@ class NetworkEditor:
             return True
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
             return self._button(event.ui_element)
+        if event.type == pygame_gui.UI_DROP_DOWN_MENU_CHANGED and event.ui_element in (
+            self.add_menu,
+            self.more_menu,
+        ):
+            self._menu_pick(event.ui_element, event.text)
+            return True
         if event.type == pygame_gui.UI_HORIZONTAL_SLIDER_MOVED:
             for entry, slider in self.param_fields.values():
                 if slider is event.ui_element:
@@ -592,7 +764,7 @@ class NetworkEditor:
             return True
         if event.type == pygame.MOUSEWHEEL and self.area().collidepoint(pygame.mouse.get_pos()):
             before = self.to_editor(pygame.mouse.get_pos())
-            self.zoom = float(np.clip(self.zoom * 1.15**event.y, 0.3, 3.0))
+            self.zoom = float(np.clip(self.zoom * 1.15**event.y, MIN_ZOOM, MAX_ZOOM))
             after = self.to_editor(pygame.mouse.get_pos())
             self.pan = (self.pan[0] + before[0] - after[0], self.pan[1] + before[1] - after[1])
             return True
@@ -600,22 +772,13 @@ class NetworkEditor:
 
     def _button(self, element: object) -> bool:
         if element in self.palette:
-            x, y = self.to_editor(self.area().center)
-            return self.apply(AddNode(self.palette[element], at=(x - BOX_WIDTH / 2, y)))
-        if element is self.scope_button:
-            self.scope = "blueprint" if self.scope == "vehicle" else "vehicle"
-            self.scope_button.set_text(
-                "Edits: whole blueprint" if self.scope == "blueprint" else "Edits: this vehicle"
-            )
+            return self._add_node(self.palette[element])
+        if element is self.scope_button and self.scope_button is not None:
+            self._switch_scope()
+            self.scope_button.set_text(SCOPE_TEXT[self.scope])
             return True
         if element is self.fork:
-            try:
-                self.session.do(Fork(self.vehicle))
-            except CommandError as exc:
-                self.say(f"Refused: {exc.reason}", refused=True)
-                return True
-            self.on_edit()
-            self.say("This vehicle now has a network of its own")
+            self._fork()
             return True
         if element is self.undo_button:
             self.undo()
@@ -627,9 +790,7 @@ class NetworkEditor:
             self._save()
             return True
         if element is self.choose_button:
-            self.file_dialog = file_dialog(
-                self.manager, self.manager.window_resolution, "A network file", self._path()
-            )
+            self._choose_file()
             return True
         if element is self.load_button:
             self._load()
@@ -645,6 +806,46 @@ class NetworkEditor:
             self.wants_mode = following
             return True
         return False
+
+    def _menu_pick(self, menu: UIDropDownMenu, option: str) -> None:
+        """An option picked from a compact toolbar's menu."""
+        if menu is self.add_menu:
+            self.add_menu = self._rebuild_menu(menu)
+            if option in self.world.registry:
+                self._add_node(option)
+            return
+        if option == FORK_OPTION:
+            self._fork()
+        elif option == SCOPE_OPTION[self.scope]:
+            self._switch_scope()
+            self.say(SCOPE_TEXT[self.scope])
+        elif option == CHOOSE_OPTION:
+            self._choose_file()
+        elif option == FIT_OPTION:
+            self.fit()
+        self.more_menu = self._rebuild_menu(menu)
+
+    def _add_node(self, node_type: str) -> bool:
+        """A new node of that type in the middle of the diagram's view."""
+        x, y = self.to_editor(self.area().center)
+        return self.apply(AddNode(node_type, at=(x - BOX_WIDTH / 2, y)))
+
+    def _switch_scope(self) -> None:
+        self.scope = "blueprint" if self.scope == "vehicle" else "vehicle"
+
+    def _fork(self) -> None:
+        try:
+            self.session.do(Fork(self.vehicle))
+        except CommandError as exc:
+            self.say(f"Refused: {exc.reason}", refused=True)
+            return
+        self.on_edit()
+        self.say("This vehicle now has a network of its own")
+
+    def _choose_file(self) -> None:
+        self.file_dialog = file_dialog(
+            self.manager, self.manager.window_resolution, "A network file", self._path()
+        )
 
     def _type_refusal(self, node_type: str) -> str | None:
         """Why the level's rules refuse a node of this type, or None."""
@@ -691,6 +892,9 @@ class NetworkEditor:
             return True
         if ctrl and event.key == pygame.K_v and self.clipboard is not None:
             self.paste()
+            return True
+        if event.key == pygame.K_HOME:
+            self.fit()
             return True
         if event.key in ARROW_PAN:
             dx, dy = ARROW_PAN[event.key]
@@ -906,6 +1110,14 @@ class NetworkEditor:
             return
         self.on_edit()
         self._build_selection()
+
+
+class PassThrough(UIContainer):
+    """A container that is never hovered itself, so the widgets and the diagram under it
+    still get the pointer; only the elements it holds do."""
+
+    def check_hover(self, time_delta: float, hovered_higher_element: bool) -> bool:
+        return False
 
 
 def _segment_distance(

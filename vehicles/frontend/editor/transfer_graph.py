@@ -7,6 +7,11 @@ their order in x: a point dragged past a neighbour stops at it. Dragged (or adde
 pixels of a neighbour's x, a point snaps onto it and makes a vertical step (a threshold, paper
 2.3); a neighbour already in a step keeps the dragged point just short of it, since at most two
 points share an x.
+
+The view fits the function's points with a margin (and the origin, so the axes show), and fits
+them again whenever they change from outside the graph (typed into the parameter field, undone,
+loaded); the grid is drawn at a round step (1, 2 or 5 times a power of ten) with its values
+written along the edges, so a step at x = 150 reads as such.
 """
 
 from __future__ import annotations
@@ -29,6 +34,11 @@ MIN_GAP = 1e-3  # smallest x step beside a vertical step (which two points alrea
 SNAP_PIXELS = 6.0  # this close to a neighbour's x, a point snaps onto it: a vertical step
 MARGIN = 0.25  # of the points' span added round the view
 ZOOM_STEP = 1.2  # one wheel notch
+TICKS = 5  # grid lines wanted across each axis, about
+NICE_STEPS = (1.0, 2.0, 5.0, 10.0)  # a grid step is one of these times a power of ten
+TICK_TEXT = (150, 155, 175)
+TICK_FONT_SIZE = 14  # pixels
+TICK_PAD = 2  # pixels between a tick's value and the graph's edge
 
 
 class TransferGraph:
@@ -46,6 +56,16 @@ class TransferGraph:
         self.dragging: int | None = None
         self.selected: int | None = None
         self._view = self._fit()
+
+    def show(self, points: list) -> None:
+        """Show the node's points as they now are: when they changed from outside the graph
+        (not by a drag here), the view fits them again."""
+        if self.dragging is not None:
+            return
+        fresh = [list(map(float, p)) for p in points]
+        if fresh != self.points:
+            self.points = fresh
+            self._view = self._fit()
 
     def _fit(self) -> tuple[float, float, float, float]:
         xs = [p[0] for p in self.points] + [0.0, 1.0]
@@ -156,12 +176,21 @@ class TransferGraph:
         r = self.rect
         pygame.draw.rect(surface, (22, 24, 32), r)
         x0, x1, y0, y1 = self._view
-        for gx in range(math.floor(x0), math.ceil(x1) + 1):
-            a = self.to_screen(gx, y0)
-            pygame.draw.line(surface, GRID, (a[0], r.top), (a[0], r.bottom))
-        for gy in range(math.floor(y0), math.ceil(y1) + 1):
-            a = self.to_screen(x0, gy)
-            pygame.draw.line(surface, GRID, (r.left, a[1]), (r.right, a[1]))
+        font = pygame.font.Font(None, TICK_FONT_SIZE)
+        for gx in ticks(x0, x1):
+            sx = self.to_screen(gx, y0)[0]
+            pygame.draw.line(surface, GRID, (sx, r.top), (sx, r.bottom))
+            label = font.render(f"{gx:g}", True, TICK_TEXT)
+            left = min(
+                max(sx - label.get_width() / 2, r.left + TICK_PAD), r.right - label.get_width()
+            )
+            surface.blit(label, (left, r.bottom - label.get_height() - TICK_PAD))
+        for gy in ticks(y0, y1):
+            sy = self.to_screen(x0, gy)[1]
+            pygame.draw.line(surface, GRID, (r.left, sy), (r.right, sy))
+            label = font.render(f"{gy:g}", True, TICK_TEXT)
+            top = min(max(sy - label.get_height() / 2, r.top), r.bottom - label.get_height())
+            surface.blit(label, (r.left + TICK_PAD, top))
         ox, oy = self.to_screen(0, 0)
         pygame.draw.line(surface, AXES, (ox, r.top), (ox, r.bottom))
         pygame.draw.line(surface, AXES, (r.left, oy), (r.right, oy))
@@ -178,3 +207,16 @@ class TransferGraph:
         if x0 <= lx <= x1 and y0 <= ly <= y1:
             pygame.draw.circle(surface, LIVE, self.to_screen(lx, ly), 5)
         pygame.draw.rect(surface, AXES, r, 1)
+
+
+def ticks(low: float, high: float) -> list[float]:
+    """Round values between ``low`` and ``high`` (graph units) for grid lines: about
+    :data:`TICKS` of them, a step of 1, 2 or 5 times a power of ten apart."""
+    span = high - low
+    if not span > 0 or not math.isfinite(span):
+        return []
+    rough = span / TICKS
+    power = 10.0 ** math.floor(math.log10(rough))
+    step = next(k * power for k in NICE_STEPS if k * power >= rough)
+    first = math.ceil(low / step)
+    return [round(k * step, 12) for k in range(first, math.floor(high / step) + 1)]
