@@ -11,13 +11,21 @@ the summary so far. The last line is::
     soak: steps=200000 nan=0 outside=0 exceptions=0 rss_growth=0.4%
 
 ``nan`` counts steps after which some state was NaN or infinite, ``outside`` steps after which
-a body's centre was outside the world, ``exceptions`` levels that raised; ``rss_growth`` is the
-growth of the resident memory from the end of the first level to the end of the run.
+a body's centre was outside the world, ``exceptions`` levels that raised.
+
+``rss_growth`` is the growth of the resident memory from the end of a warm-up, the first
+:data:`WARM_UP` of the steps (caches filling, numba compiling, the allocator's pools and
+chipmunk's contact buffers reaching their working size), to the end of the run, as a
+percentage of the resident memory at the end of the warm-up. Both readings come after a full
+garbage collection, so that the figure is memory still held, not garbage waiting for the
+collector; nothing is trimmed or returned to the system by the script. ``--warm-up`` changes
+the fraction (0 measures from the first step).
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import resource
 import sys
 import time
@@ -41,6 +49,7 @@ MAX_SCALE = 4.0  # wire scales are drawn from [-MAX_SCALE, MAX_SCALE]
 WORLD_SIZE = 1500.0  # world units, square
 RADIUS = 8.0  # vehicle radius, world units
 MAX_PULSES = 3  # pulses per tick: feedback makes every tick use them all
+WARM_UP = 0.1  # fraction of the steps run before the resident memory is first read
 PARAMS: dict[str, dict[str, Any]] = {  # parameters that make each type do something
     "transfer": {"points": [[-1, -2], [0, 0], [1, 3], [2, -1]]},
     "arbitrate": {"groups": ["avoid", "seek"], "ports": 2},
@@ -176,16 +185,26 @@ def rss_bytes() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
+def settled_rss() -> int:
+    """Resident memory after a full garbage collection."""
+    gc.collect()
+    return rss_bytes()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=200_000, help="steps in all")
     parser.add_argument("--steps-per-level", type=int, default=5_000, help="steps per level")
     parser.add_argument("--seed", type=int, default=0, help="seed of the level generator")
     parser.add_argument("--vehicles", type=int, default=VEHICLES, help="vehicles per level")
+    parser.add_argument(
+        "--warm-up", type=float, default=WARM_UP, help="fraction of the steps before measuring"
+    )
     args = parser.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     done = nan = out = exceptions = levels = 0
-    first_rss = 0
+    warm_up = int(args.warm_up * args.steps)
+    first_rss = settled_rss() if warm_up <= 0 else 0
     start = time.perf_counter()
     stopped = False
     try:
@@ -201,6 +220,8 @@ def main(argv: list[str] | None = None) -> int:
                     done += 1
                     nan += bool(non_finite(world))
                     out += outside(world) > 0
+                    if done == warm_up:
+                        first_rss = settled_rss()
             except InputError as exc:
                 print(f"level {levels}: an invalid level: {exc.first_line}", file=sys.stderr)
                 exceptions += 1
@@ -210,8 +231,8 @@ def main(argv: list[str] | None = None) -> int:
                 exceptions += 1
                 done = level_start + steps
             levels += 1
-            if levels == 1:
-                first_rss = rss_bytes()
+            if not first_rss and done >= warm_up:  # a level that raised skipped the warm-up
+                first_rss = settled_rss()
             print(
                 f"after level {levels}: steps={done} nan={nan} outside={out}"
                 f" exceptions={exceptions} rss={rss_bytes() / 2**20:.0f}MiB",
@@ -219,7 +240,7 @@ def main(argv: list[str] | None = None) -> int:
             )
     except KeyboardInterrupt:  # Ctrl+C: the summary of the steps run so far
         stopped = True
-    growth = 100.0 * (rss_bytes() - first_rss) / max(first_rss, 1)
+    growth = 100.0 * (settled_rss() - first_rss) / first_rss if first_rss else float("nan")
     seconds = time.perf_counter() - start
     early = " (stopped early)" if stopped else ""
     print(f"levels={levels} vehicles={args.vehicles} seconds={seconds:.0f}{early}")

@@ -1,5 +1,6 @@
 """The guarded loader: any bytes end in a document or in one clear InputError, quickly."""
 
+import gc
 import os
 import subprocess
 import sys
@@ -156,3 +157,34 @@ def test_special_files_are_refused_without_blocking(tmp_path):
     assert lines[1] == f"{tmp_path}: not a regular file (a folder)"
     assert lines[2:] in ([], ["/dev/zero: not a regular file (a character device)"])
     assert "Traceback" not in out.stderr
+
+
+DEEP_IN_THE_PARSER = 200  # Python frames on the stack: far more than the test's own
+
+
+def test_no_garbage_collection_runs_inside_the_parser():
+    """A collection deep in the parser's recursion runs pymunk's finalizers with no stack left
+    for their callbacks and crashed the fuzz script (a segmentation fault): none may run there,
+    and the collector is back on afterwards."""
+    collections = []
+
+    def count(phase, info):
+        frame, depth = sys._getframe(), 0
+        while frame is not None:
+            frame, depth = frame.f_back, depth + 1
+        if phase == "start" and depth > DEEP_IN_THE_PARSER:
+            collections.append(depth)
+
+    depth = 100_000
+    text = "deep = " + "[" * depth + "]" * depth
+    threshold = gc.get_threshold()
+    gc.callbacks.append(count)
+    gc.set_threshold(1)  # a collection at nearly every allocation, were the collector on
+    try:
+        with pytest.raises(InputError, match="nested"):
+            parse_toml(text, "deep")
+    finally:
+        gc.callbacks.remove(count)
+        gc.set_threshold(*threshold)
+    assert collections == []
+    assert gc.isenabled()

@@ -11,7 +11,10 @@ expected; never in another exception, a hang or unbounded memory. In order:
 2. the text must be UTF-8 and its line endings LF or CRLF (TOML refuses a bare CR, and so do we,
    for JSON too, so that one problem is one line);
 3. the parser's own errors, nesting deep enough to exhaust Python's stack and integers too long
-   for Python to convert become one problem each;
+   for Python to convert become one problem each; the cyclic garbage collector is paused while
+   the parser runs (:func:`_parse`), because a collection deep in its recursion would run
+   pymunk's finalizers with no stack left for their callbacks, and cffi then frees a space with
+   its shapes still in it (a segmentation fault, seen in the fuzz script);
 4. :func:`check_document` walks the result without recursion and refuses nesting deeper than
    :data:`MAX_DEPTH`, more than :data:`MAX_VALUES` values, numbers that are not finite or whose
    size is outside :data:`MIN_MAGNITUDE` to :data:`MAX_MAGNITUDE` (zero is always fine),
@@ -27,6 +30,7 @@ size, depth or integer-length limits of their own and report those cases as othe
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import os
@@ -151,6 +155,8 @@ def _refuse_constant(name: str) -> Any:
 
 
 def _parse(loads: Callable[[str], Any], kind: str, text: str, source: str) -> Any:
+    collecting = gc.isenabled()
+    gc.disable()  # no finalizer may run deep in the parser's recursion (module docstring)
     try:
         data = loads(text)
     except RecursionError:
@@ -161,6 +167,9 @@ def _parse(loads: Callable[[str], Any], kind: str, text: str, source: str) -> An
         raise _error(source, (), f"not valid {kind}: {exc}") from None
     except (ValueError, OverflowError):  # int() of thousands of digits, float overflow
         raise _error(source, (), "a number has too many digits to read") from None
+    finally:
+        if collecting:
+            gc.enable()
     problems = check_document(data)
     if problems:
         raise InputError(source, problems)

@@ -7,15 +7,23 @@ own iteration order (dynamic bodies first, in the order they were added, then th
 unpacked into the world's arrays by a compiled kernel, and velocities go out through one record
 array and buffer kept for the space's lifetime, so a step costs two calls into pymunk and one
 kernel each way.
+
+pymunk 7.4's ``batch.Buffer()`` allocates two C arrays that nothing ever frees (about 160
+bytes each time; a buffer made per step grew the soak's memory by about 160 KiB per 1,000
+steps), and ``Buffer.set_float_buf`` drops the pointer to the buffer's own float array. Our
+buffers come from :func:`_buffer`, which frees those arrays when the buffer goes.
 """
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
+from pymunk._chipmunk import lib
 
 from vehicles.jit import kernel
 
@@ -27,6 +35,29 @@ _STATE = (
     | batch.BodyFields.ANGULAR_VELOCITY
 )
 _MOTION = batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY
+
+
+def _buffer(records: np.ndarray | None = None) -> batch.Buffer:
+    """A batch buffer whose two C arrays are freed with it (pymunk 7.4 never frees them).
+
+    Args:
+        records: float records the buffer is to hold in place of its own array (they must
+            outlive it and never be resized); without them, it fills its own arrays.
+    """
+    buffer = batch.Buffer()
+    own_floats = None
+    if records is not None:  # the buffer's own array never grows: free it, not the records
+        own_floats = buffer._float_arr.arr
+        buffer.set_float_buf(records)
+    weakref.finalize(buffer, _free_arrays, buffer._float_arr, own_floats, buffer._int_arr)
+    return buffer
+
+
+def _free_arrays(float_array: Any, own_floats: Any, int_array: Any) -> None:
+    if own_floats is not None:
+        float_array.arr = own_floats
+    lib.pmFloatArrayFree(float_array)
+    lib.pmIntArrayFree(int_array)
 
 
 @kernel
@@ -64,7 +95,7 @@ class BodyIO:
     def __init__(self, space: pymunk.Space, bodies: Sequence[pymunk.Body] | np.ndarray) -> None:
         self.space = space
         self.count = len(bodies)
-        self._buffer = batch.Buffer()
+        self._buffer = _buffer()
         self._layout = batch.get_body_layout(_STATE)
         self._motion_layout = batch.get_body_layout(_MOTION)
         batch.get_space_bodies(space, _STATE, self._buffer)
@@ -99,9 +130,7 @@ class BodyIO:
         self._motion_buffer = self._new_motion_buffer()
 
     def _new_motion_buffer(self) -> batch.Buffer:
-        buffer = batch.Buffer()
-        buffer.set_float_buf(self._records)
-        return buffer
+        return _buffer(self._records)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
@@ -111,7 +140,7 @@ class BodyIO:
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        self._buffer = batch.Buffer()
+        self._buffer = _buffer()
         self._motion_buffer = self._new_motion_buffer()
 
     def read(self) -> None:
