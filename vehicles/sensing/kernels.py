@@ -17,8 +17,10 @@ never narrower than the mean spacing of the shapes (the square root of the box's
 shape), so a grid has at most about three cells per shape, and at least one. A sensor of range
 ``r`` then visits only the cells that the disc of radius ``r + R`` around it reaches (``R`` the
 largest bounding radius in the grid), row by row, and computes the exact sector geometry only
-for shapes whose own bounding circle comes within ``r``. The four border walls are tested
-directly: a sensor is paired with a wall when the wall is within its range.
+for shapes whose own bounding circle comes within ``r``; of those, when the sensor's cone is
+convex (half-angle below 90 degrees), a shape whose bounding circle lies wholly outside the cone
+(by more than rounding) is dropped with a few products, before any square root. The four border
+walls are tested directly: a sensor is paired with a wall when the wall is within its range.
 
 What it costs, with ``S`` sensors, ``M`` shapes in a channel and ``k`` shapes a sensor's disc
 reaches: building the grids is ``O(M)`` time and memory each read; a sensor costs ``O(k)``
@@ -62,6 +64,7 @@ BEARING_SLACK = 1e-12  # cosine slack, so a point exactly on the cone's edge cou
 #: Relative slack of the search radius (times the coordinates' size), so rounding never drops a
 #: shape the exact test would see; it only adds candidates that the exact test then refuses.
 SEARCH_SLACK = 1e-9
+CONVEX_CONE = 0.5 * math.pi  # half-angles below this make a convex cone (radians)
 WALL_NORMALS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])  # outward, by wall
 
 # Columns of the per-sensor float table (see SensorBank):
@@ -342,12 +345,13 @@ def _cell_index(value, origin, cell, count):
 
 
 @inline
-def _pair_reading(i, j, px, py, params, kind, shape_kind, shapes, rays, match, size):
+def _pair_reading(
+    i, j, px, py, params, kind, shape_kind, centre, radius, vertices, wall, rays, match, size
+):
     """Whether sensor ``i`` (at ``px, py``) senses shape row ``j`` and, if so, the distance,
     the reading, its weight in the average and the unit direction (world frame)."""
     rmin, rmax = params[i, RANGE_MIN], params[i, RANGE_MAX]
     half = params[i, HALF_ANGLE]
-    centre, radius, vertices, wall = shapes
     near, far, ux, uy = _sector_nearest(
         px, py, j, shape_kind, centre, radius, vertices, wall, rays, half, params[i, COS_HALF],
         rmin, size,
@@ -401,37 +405,6 @@ def _sift_down(keys, root, end):
             return
         keys[root], keys[child] = keys[child], keys[root]
         root = child
-
-
-@inline
-def _gather(found, count, px, py, rmax, body, slack, grid, centre, radius, shape_body):
-    """Add to ``found[count:]`` the shapes of one grid whose bounding circles come within
-    ``rmax`` of the point, skipping the sensor's own body; returns the new count."""
-    box, size, cell_start, items = grid
-    if len(items) == 0:
-        return count
-    x0, y0, x1, y1, cell, largest = box[0], box[1], box[2], box[3], box[4], box[5]
-    columns, lines = size[0], size[1]
-    search = rmax + largest + slack + SEARCH_SLACK * cell
-    if px + search < x0 or px - search > x1 or py + search < y0 or py - search > y1:
-        return count
-    row_lo = _cell_index(py - search, y0, cell, lines)
-    row_hi = _cell_index(py + search, y0, cell, lines)
-    for row in range(row_lo, row_hi + 1):
-        gap = max(0.0, y0 + row * cell - py, py - (y0 + (row + 1) * cell))
-        if gap > search:
-            continue
-        half_x = math.sqrt(search * search - gap * gap)  # the disc's half-width in this row
-        first = row * columns + _cell_index(px - half_x, x0, cell, columns)
-        last = row * columns + _cell_index(px + half_x, x0, cell, columns)
-        for q in range(cell_start[first], cell_start[last + 1]):  # cells are numbered by row
-            j = items[q]
-            dx, dy = centre[j, 0] - px, centre[j, 1] - py
-            bound = rmax + radius[j] + slack
-            if dx * dx + dy * dy <= bound * bound and shape_body[j] != body:
-                found[count] = j
-                count += 1
-    return count
 
 
 @kernel
@@ -489,7 +462,6 @@ def read_sensors(
     count = centre.shape[0]
     shape_body = np.ascontiguousarray(shape_ints[:, SHAPE_BODY])
     wall = np.ascontiguousarray(shape_ints[:, SHAPE_WALL])
-    shapes = (centre, radius, vertices, wall)
     rows = np.empty((3, count), dtype=np.int64)  # a channel's fixed, moving and wall rows
     found = np.empty(count, dtype=np.int64)  # one sensor's candidates
     held_row = np.empty(count, dtype=np.int64)  # an average-mode sensor's objects
@@ -514,8 +486,18 @@ def read_sensors(
                 continue  # a shape nowhere is never seen
             rows[group, held_by[group]] = j
             held_by[group] += 1
+        # The fixed and the moving grid in one set of arrays (grid g's cells start at
+        # cell_base[g]), so the search below never copies an array variable: in compiled code
+        # each copy costs a reference count, more than the arithmetic of a cell.
         fixed = build_grid(rows[0, : held_by[0]], centre, radius, reach)
         moving = build_grid(rows[1, : held_by[1]], centre, radius, reach)
+        grid_box = np.empty((2, 6))
+        grid_box[0], grid_box[1] = fixed[0], moving[0]
+        grid_size = np.empty((2, 2), dtype=np.int64)
+        grid_size[0], grid_size[1] = fixed[1], moving[1]
+        cell_base = np.array([0, len(fixed[2])], dtype=np.int64)
+        cell_start = np.concatenate((fixed[2], moving[2] + len(fixed[3])))
+        items = np.concatenate((fixed[3], moving[3]))
         for k in range(first, last):
             i = order[k]
             px, py = world_position[i, 0], world_position[i, 1]
@@ -523,8 +505,34 @@ def read_sensors(
                 continue
             rmax, body = params[i, RANGE_MAX], ints[i, BODY]
             slack = SEARCH_SLACK * (abs(px) + abs(py) + rmax)
-            n = _gather(found, 0, px, py, rmax, body, slack, fixed, centre, radius, shape_body)
-            n = _gather(found, n, px, py, rmax, body, slack, moving, centre, radius, shape_body)
+            n = 0
+            for g in range(2):  # the shapes whose bounding circles come within rmax
+                base = cell_base[g]
+                columns, lines = grid_size[g, 0], grid_size[g, 1]
+                if cell_start[base + columns * lines] == cell_start[base]:
+                    continue  # an empty grid
+                x0, y0, x1, y1 = grid_box[g, 0], grid_box[g, 1], grid_box[g, 2], grid_box[g, 3]
+                cell, largest = grid_box[g, 4], grid_box[g, 5]
+                search = rmax + largest + slack + SEARCH_SLACK * cell
+                if px + search < x0 or px - search > x1 or py + search < y0 or py - search > y1:
+                    continue
+                row_lo = _cell_index(py - search, y0, cell, lines)
+                row_hi = _cell_index(py + search, y0, cell, lines)
+                for row in range(row_lo, row_hi + 1):
+                    gap = max(0.0, y0 + row * cell - py, py - (y0 + (row + 1) * cell))
+                    if gap > search:
+                        continue
+                    half_x = math.sqrt(search * search - gap * gap)  # the disc's half-width
+                    first_cell = base + row * columns
+                    lo = first_cell + _cell_index(px - half_x, x0, cell, columns)
+                    hi = first_cell + _cell_index(px + half_x, x0, cell, columns)
+                    for q in range(cell_start[lo], cell_start[hi + 1]):  # cells run by row
+                        j = items[q]
+                        dx, dy = centre[j, 0] - px, centre[j, 1] - py
+                        bound = rmax + radius[j] + slack
+                        if dx * dx + dy * dy <= bound * bound and shape_body[j] != body:
+                            found[n] = j
+                            n += 1
             for q in range(held_by[2]):
                 j = rows[2, q]
                 edge = (0.0, width, 0.0, height)[wall[j]]
@@ -544,11 +552,26 @@ def read_sensors(
             kind, average = ints[i, KIND], ints[i, AVERAGE] != 0
             best, best_row = np.inf, -1
             n_held = 0
+            ca, sa = rays[0, 0], rays[0, 1]
+            cos_half, sin_half = params[i, COS_HALF], math.sin(half)
             for q in range(n):
                 j = found[q]
+                if half < CONVEX_CONE and shape_ints[j, SHAPE_KIND] != WALL:
+                    # A shape whose bounding circle lies wholly outside the (convex) cone, by
+                    # more than rounding, is never sensed: skip its exact geometry.
+                    ox, oy = centre[j, 0] - px, centre[j, 1] - py
+                    along = ox * ca + oy * sa
+                    across = abs(oy * ca - ox * sa)
+                    outside = across * cos_half - along * sin_half  # beyond the edge ray's line
+                    clear = radius[j] * (1.0 + SEARCH_SLACK) + slack
+                    if outside > clear and (
+                        along * cos_half + across * sin_half > 0.0
+                        or ox * ox + oy * oy > clear * clear
+                    ):
+                        continue
                 seen, distance, reading, weight, ux, uy = _pair_reading(
-                    i, j, px, py, params, kind, shape_ints[j, SHAPE_KIND], shapes, rays,
-                    match[ch, j], (width, height),
+                    i, j, px, py, params, kind, shape_ints[j, SHAPE_KIND], centre, radius,
+                    vertices, wall, rays, match[ch, j], (width, height),
                 )  # fmt: skip
                 if not seen:
                     continue

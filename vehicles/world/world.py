@@ -178,6 +178,7 @@ class World:
             sensors += [(index, s) for s in obj.sensors]
             effectors += [(index, e) for e in obj.effectors]
             controllers.append(self._controller_for(obj))
+        self._note_keyframed()
         self.shapes = ShapeTable([self._shape_entry(o) for o in self.objects])
         self.sensors = SensorBank(sensors, self.shapes, self.spec.size)
         self.effectors = EffectorBank(effectors, len(self.moving))
@@ -295,6 +296,7 @@ class World:
     def _after_change(self) -> None:
         """What follows any change to which objects there are."""
         self.bodies = BodyIO(self.space, np.array([o.body_id for o in self.moving], np.uintp))
+        self._note_keyframed()
         self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
         self.goal = self._goal_monitor(self.goal)
         self.revision += 1
@@ -351,10 +353,10 @@ class World:
     def _touching(self) -> np.ndarray:
         """``(B,)`` whether each moving body touches something solid after the step."""
         touching = np.zeros(len(self.moving), dtype=bool)
-        for name in self.collisions.touching():
-            obj = self.by_name.get(name)
-            if obj is not None and obj.body_index >= 0:
-                touching[obj.body_index] = True
+        body_of = self._body_of_name
+        rows = [body_of[name] for name in self.collisions.touching() if name in body_of]
+        if rows:
+            touching[rows] = True
         return touching
 
     @property
@@ -365,7 +367,14 @@ class World:
     @property
     def keyframed(self) -> list[WorldObject]:
         """The moving objects under keyframe control."""
-        return [o for o in self.moving if o.control == "keyframes"]
+        return [o for o in self._may_keyframe if o.control == "keyframes"]
+
+    def _note_keyframed(self) -> None:
+        """Index the moving objects for the per-step bookkeeping: which are under keyframe
+        control (so each step looks only at those, and at any put under it later, see
+        :meth:`set_control`) and each one's body row by name (for :meth:`_touching`)."""
+        self._may_keyframe = [o for o in self.moving if o.control == "keyframes"]
+        self._body_of_name = {o.name: o.body_index for o in self.moving if o.body_index >= 0}
 
     def _drive_keyframed(self) -> None:
         """Set each keyframed body's velocity so this step ends on its keyframed pose."""
@@ -431,6 +440,8 @@ class World:
         next step on; a body leaving keyframe control starts at rest."""
         obj = self.by_name[name]
         obj.control = mode
+        if mode == "keyframes" and obj not in self._may_keyframe:
+            self._may_keyframe.append(obj)
         set_body_control(obj)
         if obj.controller >= 0:
             on = mode == "behaviour"
