@@ -208,12 +208,7 @@ def _run(args: argparse.Namespace) -> int:
         )
     if recorder is not None:
         recorder.finish(outcome.as_dict())
-        try:
-            recorder.save(args.trace)
-        except OSError as exc:
-            raise InputError(
-                args.trace, [Problem((), f"cannot write the trace: {exc.strerror}")]
-            ) from None
+        recorder.save(args.trace)
     print(outcome.line())
     if args.solution is not None:
         from vehicles.level.constraints import count, parts_used, rules_of, wired_blueprint

@@ -105,12 +105,7 @@ def run_replay(args: argparse.Namespace) -> int:
     if traces:
         recorder = traces[0]
         recorder.finish(goal_outcome(recorder.world))
-        try:
-            recorder.save(args.trace)
-        except OSError as exc:
-            raise InputError(
-                args.trace, [Problem((), f"cannot write the trace: {exc.strerror}")]
-            ) from None
+        recorder.save(args.trace)
     print(verdict.line(args.file), file=sys.stdout if verdict.ok else sys.stderr)
     return EXIT_OK if verdict.ok else EXIT_DIVERGED
 

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from vehicles.atomic import write_atomic
+from vehicles.errors import InputError, Problem
 from vehicles.world.world import World
 
 TRACE_FORMAT = "vehicles-trace"
@@ -100,4 +101,14 @@ class TraceRecorder:
         return self.data
 
     def save(self, path: str | Path) -> None:
-        write_atomic(path, json.dumps(self.data, separators=(",", ":")))
+        """Write the trace atomically to ``path``.
+
+        Raises:
+            InputError: naming ``path`` when it cannot be written.
+        """
+        try:
+            write_atomic(path, json.dumps(self.data, separators=(",", ":")))
+        except OSError as exc:
+            raise InputError(
+                str(path), [Problem((), f"cannot write the trace: {exc.strerror}")]
+            ) from None
