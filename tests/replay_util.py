@@ -23,7 +23,7 @@ from vehicles.commands import (
 from vehicles.level import load_level
 from vehicles.level.schema import KeyframeSpec
 from vehicles.network.edits import AddNode, Connect
-from vehicles.replay import Recorder
+from vehicles.replay import Playback, Recorder
 
 LEVEL = LEVELS / "paper-path-finding.toml"
 RUN_STEPS = 260  # motion steps of the scripted run
@@ -82,3 +82,14 @@ def record_scripted_run(steps: int = RUN_STEPS):
         session.world.step()
         recorder.after_step()
     return session, recorder
+
+
+def straight_hashes(replay) -> dict[int, str]:
+    """The state hash at every step of a replay played straight through from step 0, the
+    states a seek must land on."""
+    straight = Playback(replay)
+    hashes = {0: straight.world.state_hash()}
+    while not straight.at_end:
+        straight.advance()
+        hashes[straight.step] = straight.world.state_hash()
+    return hashes

@@ -9,6 +9,7 @@ import sys
 import pytest
 
 from tests.conftest import LEVELS, ROOT, make_level, make_world
+from tests.replay_util import straight_hashes
 from vehicles.commands import Session, SetControl, SetKeyframes, SetPresent
 from vehicles.commands.base import CommandError
 from vehicles.errors import InputError
@@ -130,11 +131,7 @@ def test_a_run_with_keyframe_control_verifies_and_seeks_exactly_through_contacts
         recorder.after_step()
     replay = recorder.replay()
     assert verify(replay).ok
-    straight = Playback(replay)
-    hashes = {}
-    while not straight.at_end:
-        straight.advance()
-        hashes[straight.step] = straight.world.state_hash()
+    hashes = straight_hashes(replay)
     playback = Playback(replay, snapshot_seconds=0.2)
     playback.build_index()
     for step in (290, 120, 160, 101, 250, 131):  # the ghost pushes the crate from step 95 on

@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from tests.conftest import ROOT
-from tests.replay_util import LEVEL, RUN_STEPS, record_scripted_run
+from tests.replay_util import LEVEL, RUN_STEPS, record_scripted_run, straight_hashes
 from vehicles.commands import Command, Session
 from vehicles.errors import InputError
 from vehicles.level import load_level
@@ -193,11 +193,7 @@ def test_another_kind_of_file_is_refused_by_the_command_line(tmp_path):
 
 def test_seeking_backward_and_forward_lands_on_the_straight_runs_state(recorded):
     _, replay = recorded
-    straight = Playback(replay)
-    hashes = {0: straight.world.state_hash()}
-    while not straight.at_end:
-        straight.advance()
-        hashes[straight.step] = straight.world.state_hash()
+    hashes = straight_hashes(replay)
     playback = Playback(replay, snapshot_seconds=1.0)
     assert playback.build_index()
     assert len(playback.snapshots) == RUN_STEPS // 50 + 1
@@ -270,11 +266,7 @@ def test_seeking_is_exact_while_vehicles_touch_and_sit_in_a_region():
         session.world.step()
         recorder.after_step()
     replay = recorder.replay()
-    straight = Playback(replay)
-    hashes = {}
-    while not straight.at_end:
-        straight.advance()
-        hashes[straight.step] = straight.world.state_hash()
+    hashes = straight_hashes(replay)
     playback = Playback(replay, snapshot_seconds=0.5)
     playback.build_index()
     assert max(playback.snapshots) > 400  # copies are kept in the region too
