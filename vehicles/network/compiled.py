@@ -32,9 +32,8 @@ from vehicles.network.registry import NodeContext, NodeType
 class CompiledNode:
     """One node's place in the slot rows, and the part of the wiring that feeds it.
 
-    ``sources`` are the output slots wired into the node's inputs; ``in_scale``/``in_weight``
-    (``(len(sources), n_inputs)``) and ``in_offset`` are the wiring restricted to them, so the
-    node's inputs are ``outputs[:, sources] @ in_scale + in_offset``.
+    ``sources`` are the output slots wired into the node's inputs (what orders the nodes); the
+    wiring itself is read by the kernel from the network's flat tables.
     """
 
     slots: NodeSlots
@@ -42,9 +41,6 @@ class CompiledNode:
     inputs: slice
     outputs: slice
     sources: np.ndarray
-    in_scale: np.ndarray
-    in_weight: np.ndarray
-    in_offset: np.ndarray
 
 
 class CompiledNetwork:
@@ -84,10 +80,8 @@ class CompiledNetwork:
             scale[source, target] += s
             offset[target] += o
         n = ports.node_input_count
-        self.node_scale = scale[:, :n].copy()
+        node_scale = scale[:, :n]
         self.node_offset = offset[:n].copy()
-        self.node_weight = np.abs(self.node_scale)
-        self.effector_scale = scale[:, n:].copy()
         self.effector_offset = offset[n:].copy()
         push = _output_push(ports, scale, np.asarray(effector_push, dtype=np.float64))
         self.nodes = []
@@ -95,7 +89,7 @@ class CompiledNetwork:
             outputs = slice(slots.output_start, slots.output_start + len(slots.outputs))
             inputs = slice(slots.input_start, slots.input_start + len(slots.inputs))
             context = NodeContext(push=push[outputs].copy())
-            feed = self.node_scale[:, inputs]
+            feed = node_scale[:, inputs]
             sources = np.flatnonzero(np.any(feed != 0, axis=1))
             self.nodes.append(
                 CompiledNode(
@@ -104,14 +98,11 @@ class CompiledNetwork:
                     inputs,
                     outputs,
                     sources,
-                    feed[sources].copy(),
-                    np.abs(feed[sources]),
-                    self.node_offset[inputs].copy(),
                 )
             )
         self.uses_directions = any(n.slots.node_type.uses_directions for n in self.nodes)
         self.order, self.depth = _topological(self.nodes)
-        self._tables(scale[:, :n], scale[:, n:])
+        self._tables(node_scale, scale[:, n:])
 
     def _tables(self, node_scale: np.ndarray, effector_scale: np.ndarray) -> None:
         """The flat tables the network kernel reads (see the module docstring)."""
