@@ -12,7 +12,11 @@ set). Nothing here sets global state.
 
 Kernels see only validated worlds (see ``vehicles.reading``), so they do no input checking of
 their own; they must stay deterministic: no parallel reductions, no ``fastmath`` (which would let
-the compiler reorder floating-point sums and break bit-for-bit replays). Arithmetic follows
+the compiler reorder floating-point sums and break bit-for-bit replays). A kernel over many
+independent rows (sensors, vehicles) may share its outer loop among the machine's cores
+(:func:`parallel_kernel`, ``numba.prange``): each row is then computed by one thread alone, in
+the same arithmetic as the serial loop, and nothing is summed across rows, so the results do
+not depend on how many threads ran or how the rows were split. Arithmetic follows
 numpy's rules (``error_model="numpy"``): a division by zero gives an infinity or NaN, which the
 laws then clamp, exactly as the numpy code they replace did, instead of raising.
 
@@ -46,6 +50,24 @@ def kernel(function: F) -> F:
         The compiled dispatcher; it is called exactly like ``function``.
     """
     return cast(F, numba.njit(cache=True, **OPTIONS)(function))
+
+
+def parallel_kernel(function: F) -> F:
+    """Like :func:`kernel`, with ``numba.prange`` loops shared among the cores (numba's
+    ``parallel=True``; see the module docstring for what keeps it deterministic). numba uses
+    every core by default; :func:`one_thread` limits a process (a sweep's worker) to one.
+
+    Args:
+        function: a function of numpy arrays and scalars only, whose ``prange`` iterations
+            write disjoint rows and read nothing another iteration writes.
+    """
+    return cast(F, numba.njit(cache=True, parallel=True, **OPTIONS)(function))
+
+
+def one_thread() -> None:
+    """Run this process's parallel kernels on one thread (for processes that already share
+    the cores among themselves, such as a sweep's workers)."""
+    numba.set_num_threads(1)
 
 
 def inlined(function: F) -> F:

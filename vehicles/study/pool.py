@@ -18,6 +18,8 @@ import signal
 from concurrent.futures import Executor, ProcessPoolExecutor
 from types import TracebackType
 
+from vehicles.jit import one_thread
+
 PRELOAD = ["vehicles.study.measures"]  # imported once by the fork server, shared by workers
 
 
@@ -29,8 +31,10 @@ def _context() -> multiprocessing.context.BaseContext:
     return multiprocessing.get_context()
 
 
-def _ignore_interrupt() -> None:
+def _start_worker() -> None:
+    """Ignore SIGINT, and run the kernels on one thread: the workers already share the cores."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    one_thread()
 
 
 def default_workers() -> int:
@@ -56,7 +60,7 @@ class PoolBackend:
 
     def __enter__(self) -> Executor:
         self._executor = ProcessPoolExecutor(
-            self.workers, mp_context=_context(), initializer=_ignore_interrupt
+            self.workers, mp_context=_context(), initializer=_start_worker
         )
         return self._executor
 
