@@ -133,3 +133,21 @@ def test_the_more_menu_options_are_whole_and_switch_whom_edits_touch(app):
     assert editor.scope == "vehicle"
     pick(app, editor.more_menu, "Edit: blueprint")
     assert editor.scope == "blueprint"
+
+
+def test_the_node_menu_lists_only_allowed_types_and_says_which_those_are(app):
+    from vehicles.frontend.editor.overlay import LOCKED
+    from vehicles.frontend.widgets import STATUS_FONT, STATUS_FONT_SIZE
+
+    _screen, editor = docked_springy(app)  # the springy level allows transfer nodes only
+    listed = open_list(app, editor.add_menu)
+    items = listed.item_list_container.elements
+    assert [item.text for item in items] == ["+ node", "transfer", LOCKED]
+    font = pygame.font.Font(STATUS_FONT, STATUS_FONT_SIZE)
+    cut = [(i.text, i.rect.width) for i in items if font.size(i.text)[0] > i.rect.width]
+    assert not cut, cut
+    press(app, editor.add_menu)  # closed again
+    before = editor.network()
+    pick(app, editor.add_menu, LOCKED)
+    assert editor.network() == before
+    assert editor.message.text == "This level allows these node types only: transfer"

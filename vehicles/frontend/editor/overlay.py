@@ -111,6 +111,7 @@ VIEW_BUTTON = 74  # pixels
 CLOSE_BUTTON = 30  # pixels
 MORE_BUTTON = 116  # pixels: its open list is as wide, less the arrow, for the options
 ADD_NODE = "+ node"  # the compact toolbar's menu of node types
+LOCKED = "Others?"  # the "+ node" menu's last entry when the level's rules refuse some types
 MORE = "More"  # ... and of the less used actions:
 FORK_OPTION = "Fork vehicle"
 SCOPE_OPTION: dict[str, str] = {  # the option switches to the other scope
@@ -355,8 +356,10 @@ class NetworkEditor:
     def _menu_options(self, title: str) -> list[str]:
         """A menu's entries: its title first (pygame_gui lists the one shown; picking it does
         nothing), then the actions."""
-        if title == ADD_NODE:
-            return [title, *self.world.registry]
+        if title == ADD_NODE:  # the types the level allows, and why not the others
+            allowed = self._allowed_types()
+            locked = [LOCKED] if len(allowed) < len(self.world.registry) else []
+            return [title, *allowed, *locked]
         return [title, FORK_OPTION, SCOPE_OPTION[self.scope], CHOOSE_OPTION, FIT_OPTION]
 
     def _menu_room(self) -> pygame.Rect:
@@ -813,6 +816,9 @@ class NetworkEditor:
             self.add_menu = self._rebuild_menu(menu)
             if option in self.world.registry:
                 self._add_node(option)
+            elif option == LOCKED:
+                allowed = ", ".join(self._allowed_types()) or "none"
+                self.say(f"This level allows these node types only: {allowed}", refused=True)
             return
         if option == FORK_OPTION:
             self._fork()
@@ -846,6 +852,10 @@ class NetworkEditor:
         self.file_dialog = file_dialog(
             self.manager, self.manager.window_resolution, "A network file", self._path()
         )
+
+    def _allowed_types(self) -> list[str]:
+        """The node types the level's rules allow, in registry order."""
+        return [n for n in self.world.registry if self._type_refusal(n) is None]
 
     def _type_refusal(self, node_type: str) -> str | None:
         """Why the level's rules refuse a node of this type, or None."""
