@@ -238,6 +238,33 @@ def test_the_layout_follows_the_window_size(app):
     assert screen.control.panel.rect.width == 1000
 
 
+def world_corners_on_screen(screen):
+    w, h = screen.world.spec.size
+    return [screen.camera.point_to_screen(c) for c in ((0, 0), (w, h))]
+
+
+def test_a_fitted_world_is_fitted_again_when_the_window_shrinks_and_a_zoomed_view_keeps_its_centre(
+    app,
+):
+    screen = play(app)
+    frame(app, pygame.event.Event(pygame.VIDEORESIZE, size=(960, 600), w=960, h=600))
+    x, y, vw, vh = screen.camera.viewport
+    view = pygame.Rect(x, y, vw, vh)
+    corners = world_corners_on_screen(screen)
+    assert all(view.collidepoint(c) for c in corners)  # the whole world still in view
+    filled = max(abs(corners[1][0] - corners[0][0]) / vw, abs(corners[1][1] - corners[0][1]) / vh)
+    assert filled > 0.9  # and filling it, not left at the old, larger scale's fraction
+    middle = (x + vw // 2 + 40, y + vh // 2)
+    pygame.mouse.set_pos(middle)
+    frame(app, pygame.event.Event(pygame.MOUSEWHEEL, x=0, y=3, precise_x=0.0, precise_y=3.0))
+    centre, zoom = screen.camera.centre, screen.camera.zoom
+    w, h = screen.world.spec.size
+    assert centre != (w / 2, h / 2)  # zoomed in off the middle
+    frame(app, pygame.event.Event(pygame.VIDEORESIZE, size=(1280, 720), w=1280, h=720))
+    assert screen.camera.centre == centre  # a view the player chose keeps its middle
+    assert screen.camera.zoom > zoom  # and grows with the window
+
+
 def test_building_in_the_sandbox_is_autosaved_and_offered_back(app):
     app.open_level(LEVELS / "sandbox.toml", sandbox=True)
     screen = app.screen

@@ -19,11 +19,14 @@ class Camera:
         centre: the world point at the middle of the view (world units).
         zoom: pixels per world unit.
         viewport: ``(x, y, width, height)`` of the view on the screen, pixels.
+        fitted: the world size last fitted, while the view has not been zoomed or panned
+            since (None after that).
     """
 
     centre: tuple[float, float] = (0.0, 0.0)
     zoom: float = 1.0
     viewport: tuple[int, int, int, int] = (0, 0, 800, 600)
+    fitted: tuple[float, float] | None = None
 
     def fit(self, world_size: tuple[float, float]) -> None:
         """Show the whole world, centred."""
@@ -31,6 +34,21 @@ class Camera:
         _, _, vw, vh = self.viewport
         self.centre = (w / 2.0, h / 2.0)
         self.zoom = min(vw / w, vh / h) * FIT_MARGIN
+        self.fitted = world_size
+
+    def reframe(self, viewport: tuple[int, int, int, int]) -> None:
+        """Move the view to a new screen rectangle (the window was resized): a fitted view
+        is fitted again; otherwise the same world point stays in the middle, and the zoom
+        changes with the rectangle, so about the same part of the world stays in view."""
+        _, _, old_w, old_h = self.viewport
+        self.viewport = viewport
+        if self.fitted is not None:
+            self.fit(self.fitted)
+            return
+        _, _, vw, vh = viewport
+        if old_w > 0 and old_h > 0:
+            wanted = self.zoom * min(vw / old_w, vh / old_h)
+            self.zoom = float(np.clip(wanted, MIN_ZOOM, MAX_ZOOM))
 
     def to_screen(self, points: np.ndarray) -> np.ndarray:
         """``(N, 2)`` world points to screen pixels (floats)."""
@@ -52,6 +70,7 @@ class Camera:
 
     def zoom_at(self, pixel: tuple[float, float], notches: float) -> None:
         """Zoom by wheel notches, keeping the world point under ``pixel`` where it is."""
+        self.fitted = None
         before = self.to_world(pixel)
         self.zoom = float(np.clip(self.zoom * ZOOM_STEP**notches, MIN_ZOOM, MAX_ZOOM))
         after = self.to_world(pixel)
@@ -62,4 +81,5 @@ class Camera:
 
     def pan_pixels(self, dx: float, dy: float) -> None:
         """Move the view by a drag of ``(dx, dy)`` pixels (the world follows the pointer)."""
+        self.fitted = None
         self.centre = (self.centre[0] - dx / self.zoom, self.centre[1] + dy / self.zoom)

@@ -166,7 +166,7 @@ class PlayScreen(Screen):
     def layout(self, size: tuple[int, int]) -> None:
         self._size = size
         self._build_panels()  # first: the control panel's height depends on the width
-        self.camera.viewport = self._world_viewport()
+        self.camera.reframe(self._world_viewport())
         if not self._fitted:
             self.camera.fit(self.world.spec.size)
             self._fitted = True

@@ -120,7 +120,7 @@ class ReplayScreen(Screen):
         self.close_widgets()
         w, h = size
         self._size = size
-        self.camera.viewport = (0, 0, max(w - PANEL_WIDTH, 100), max(h - BAR_HEIGHT, 100))
+        self.camera.reframe((0, 0, max(w - PANEL_WIDTH, 100), max(h - BAR_HEIGHT, 100)))
         if not self._fitted:
             self.camera.fit(self.world.spec.size)
             self._fitted = True
