@@ -8,7 +8,7 @@ each for ``--steps-per-level`` steps until ``--steps`` steps have run in all. Af
 it checks that the state is finite and every body inside the world; Ctrl+C stops it early with
 the summary so far. The last line is::
 
-    soak: steps=200000 nan=0 outside=0 exceptions=0 rss_growth=0.4%
+    soak: steps=200000 nan=0 outside=0 exceptions=0 rss_growth=0.0%
 
 ``nan`` counts steps after which some state was NaN or infinite, ``outside`` steps after which
 a body's centre was outside the world, ``exceptions`` levels that raised.
@@ -20,6 +20,17 @@ percentage of the resident memory at the end of the warm-up. Both readings come 
 garbage collection, so that the figure is memory still held, not garbage waiting for the
 collector; nothing is trimmed or returned to the system by the script. ``--warm-up`` changes
 the fraction (0 measures from the first step).
+
+Each level's world is dropped and a full collection run before the next level is built (the
+``rss`` of each level's line is read after it), as the game does when it changes screens.
+pymunk's bodies and shapes each hold a handle to themselves, so only Python's cycle collector
+frees them, and it makes a full pass only after ten of its middle-generation passes: a soak
+step allocates so few Python objects that no full pass came in the first 10 levels, and the
+dead levels' bodies and shapes (about 1,500 objects a level) piled up in between. Measured
+over levels 4 to 10 of 5,000 steps (dead worlds' spaces freed with them by
+:func:`vehicles.world.collisions.release`): +0.18 MiB a level without this collection,
++0.02 MiB a level with it. Before ``release``, the dead spaces (about 0.4 MiB of chipmunk
+memory each) waited for the collector too: +0.66 MiB a level, and 7.6% at 200,000 steps.
 """
 
 from __future__ import annotations
@@ -207,6 +218,7 @@ def main(argv: list[str] | None = None) -> int:
     first_rss = settled_rss() if warm_up <= 0 else 0
     start = time.perf_counter()
     stopped = False
+    world: World | None = None
     try:
         while done < args.steps:
             steps = min(args.steps_per_level, args.steps - done)
@@ -230,12 +242,14 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"level {levels}: {traceback.format_exc(limit=-4)}", file=sys.stderr)
                 exceptions += 1
                 done = level_start + steps
+            world = None  # the level is over: free it before the next (module docstring)
+            gc.collect()
             levels += 1
             if not first_rss and done >= warm_up:  # a level that raised skipped the warm-up
                 first_rss = settled_rss()
             print(
                 f"after level {levels}: steps={done} nan={nan} outside={out}"
-                f" exceptions={exceptions} rss={rss_bytes() / 2**20:.0f}MiB",
+                f" exceptions={exceptions} rss={rss_bytes() / 2**20:.1f}MiB",
                 flush=True,
             )
     except KeyboardInterrupt:  # Ctrl+C: the summary of the steps run so far

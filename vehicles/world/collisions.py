@@ -15,6 +15,14 @@ inelastic), so pymunk's product of the two elasticities already gives the world'
 with their own setting carry :data:`OWN_RESPONSE` as collision type, and a ``pre_solve``
 handler sets the arbiter's restitution by the rule above. Friction is the world's for every
 contact.
+
+pymunk keeps each collision handler in its space, and the handler holds the space back (a
+reference cycle), so a space with handlers outlives its world until Python's cycle collector
+runs a full collection, holding all of chipmunk's memory for it (contact buffers, arbiters,
+spatial index: about 0.4 MiB, for a level of 10 vehicles as for one of 80). That collection is
+scheduled by counts of Python objects, not bytes, so a process that runs world after world
+(the soak benchmark, a campaign check, a sweep's worker) piled up dead spaces. The world calls
+:func:`release` when it goes, which breaks the cycle, so its space is freed there and then.
 """
 
 from __future__ import annotations
@@ -26,6 +34,19 @@ from typing import Any
 import pymunk
 
 OWN_RESPONSE = 1  # pymunk collision type of shapes that set their own collision response
+
+
+def release(space: pymunk.Space) -> None:
+    """Break the cycle between a space and its collision handlers (module docstring), so that
+    the space is freed as soon as nothing else holds it. The space's callbacks no longer run
+    (chipmunk calls its default, which does nothing); only for a space that is done with.
+
+    pymunk 7 has no public way to reach a space's handlers: this reads ``Space._handlers`` and
+    clears ``CollisionHandler._space``.
+    """
+    for handler in space._handlers.values():
+        handler.begin = handler.pre_solve = handler.post_solve = handler.separate = None
+        handler._space = None  # type: ignore[assignment]
 
 
 @dataclass(frozen=True)

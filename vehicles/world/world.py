@@ -26,6 +26,7 @@ import copy
 import hashlib
 import math
 import time
+import weakref
 from collections.abc import Mapping
 from typing import Literal
 
@@ -60,7 +61,7 @@ from vehicles.schema_types import colour_rgb, rgb_colour
 from vehicles.sensing.bank import DISTANCE, SensorBank
 from vehicles.sensing.shapes import ShapeEntry, ShapeTable
 from vehicles.world.bodies import BodyIO
-from vehicles.world.collisions import CollisionLog, ContactResponse
+from vehicles.world.collisions import CollisionLog, ContactResponse, release
 from vehicles.world.dynamics import Dynamics
 from vehicles.world.effectors import EffectorBank
 from vehicles.world.goal import GoalMonitor, GoalStatus
@@ -135,6 +136,7 @@ class World:
         self.seed = level.world.seed if seed is None else seed
         self.rng = np.random.default_rng(self.seed)
         self.space = pymunk.Space(threaded=False)
+        weakref.finalize(self, release, self.space)  # freed with the world (collisions.release)
         self.space.gravity = (0.0, 0.0)
         self.objects: list[WorldObject] = build_objects(level, self.space)
         self.networks: dict[str, Network] = level_networks(level)
@@ -748,6 +750,7 @@ class World:
         two solid shapes touch (a copy made during a contact differs in the last digits of
         the contact solver's result; see vehicles.replay.playback)."""
         twin = copy.deepcopy(self)
+        weakref.finalize(twin, release, twin.space)  # freed with the copy (collisions.release)
         for obj in twin.moving:  # a copied pymunk body has an id of its own
             if obj.pm_body is not None:
                 obj.body_id = obj.pm_body.id
