@@ -2,7 +2,7 @@
 
 import sys
 
-from vehicles.run.cli import main
+from vehicles.run.entry import command_line
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(command_line())

@@ -2,6 +2,7 @@
 numba is told, or in the user's cache folder when the package is read-only); a first run says
 that it is preparing, on the terminal and in the window."""
 
+import json
 import os
 import shutil
 import stat
@@ -130,3 +131,78 @@ def test_a_run_on_a_terminal_says_it_is_preparing(monkeypatch, capsys):
     progressbar.prepare_on_terminal(stream)
     assert "prepared" in stream.getvalue()
     progressbar.prepare_on_terminal(None)  # not a terminal: nothing is said
+
+
+# A fresh process steps the small world of every node type, then lists the cached kernels the
+# step ran (their own machine code loaded or compiled: not inlined into a caller).
+STEPPED = """
+import json, sys
+from numba.core.caching import FunctionCache
+from numba.core.registry import CPUDispatcher
+from vehicles import prepare
+from vehicles.world import World
+
+World(prepare._small_level()).step(3)
+ran = {
+    f"{value.py_func.__module__}.{value.py_func.__qualname__}"
+    for name, module in list(sys.modules.items())
+    if name.startswith("vehicles.")
+    for value in vars(module).values()
+    if isinstance(value, CPUDispatcher)
+    and value.overloads
+    and value.targetoptions.get("inline", "never") == "never"
+    and isinstance(getattr(value, "_cache", None), FunctionCache)
+}
+watched = {f"{k.py_func.__module__}.{k.py_func.__qualname__}" for k in prepare._game_kernels()}
+print(json.dumps({"ran": sorted(ran), "watched": sorted(watched), "modules": sorted(sys.modules)}))
+"""
+
+
+@pytest.fixture(scope="module")
+def stepped():
+    out = subprocess.run(
+        [sys.executable, "-c", STEPPED], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    return json.loads(out.stdout)
+
+
+def test_the_first_run_check_watches_every_cached_kernel_a_step_runs(stepped):
+    ran = set(stepped["ran"])
+    assert {"vehicles.sensing.kernels.read_sensors", "vehicles.world.effectors.act"} <= ran
+    assert ran <= set(stepped["watched"])
+
+
+def test_numba_sets_up_without_cffis_parser_and_cffi_still_imports(stepped):
+    # numba's CFFI support would build a cffi.FFI() (cffi's C parser, 50-80 ms) at its first
+    # kernel call; no kernel calls CFFI, so vehicles.jit leaves it out (see its docstring).
+    assert "pycparser" not in stepped["modules"]
+    check = "import vehicles.jit, cffi, pymunk; cffi.FFI().cdef('int f(int);'); pymunk.Space()"
+    subprocess.run([sys.executable, "-c", check], cwd=ROOT, check=True)
+
+
+# The process entry with a stand-in command: is the collector on while the command runs, and
+# is a reference cycle the command drops collected?
+ENTRY = """
+import gc, sys, weakref
+from vehicles.run import cli, entry
+
+def command(argv):
+    class Node:
+        pass
+    a, b = Node(), Node()
+    a.other, b.other = b, a
+    gone = weakref.ref(a)
+    del a, b
+    kept = [[] for _ in range(5000)]  # enough new objects for the collector to run by itself
+    print(gc.isenabled(), gone() is None, list(argv))
+    return 3 + 0 * len(kept)
+
+cli.main = command
+sys.exit(entry.command_line(["run", "x.toml"]))
+"""
+
+
+def test_the_command_line_process_collects_the_commands_garbage_and_keeps_its_status():
+    out = subprocess.run([sys.executable, "-c", ENTRY], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 3, out.stderr
+    assert out.stdout.split() == ["True", "True", "['run',", "'x.toml']"]

@@ -8,7 +8,7 @@ disk so later processes load it instead of compiling again.
 Where the cache lives: numba writes beside the source file (``__pycache__``) when the package
 folder is writable; when it is not (a wheel installed system-wide), numba falls back by itself to
 a folder in the user's cache directory (``~/.cache/numba`` on Linux, or ``NUMBA_CACHE_DIR`` when
-set). Nothing here sets global state.
+set). Nothing here sets global state but numba's CFFI and BLAS support (off; see below).
 
 Kernels see only validated worlds (see ``vehicles.reading``), so they do no input checking of
 their own; they must stay deterministic: no parallel reductions, no ``fastmath`` (which would let
@@ -24,17 +24,66 @@ A function decorated with :func:`kernel` may call other kernels; numba compiles 
 the caller, so a cached caller does not notice when a callee in *another file* changes (numba's
 cache checks the caller's own file only). Kernels that call into other modules therefore carry a
 fingerprint of those modules' source (see ``vehicles.network.kernels``).
+
+Start-up cost of a process (``benchmarks/startup.py``): importing numba (about as long as the
+scipy.spatial it replaced took), then numba setting up its CPU target at the first kernel call,
+cache loads included (0.3 s of CPU on the 2-core test machine, once per process), then linking
+each cached kernel (2-20 ms each, the sensor read and the tick the longest; a kernel with
+``prange`` also starts the thread pool, 10-20 ms, once). Two parts of numba's set-up serve
+features no kernel here uses, and are skipped by importing numba's modules that look for them
+while those libraries cannot be imported (:func:`_import_numba`): its support for calling CFFI
+functions, which builds a ``cffi.FFI()`` and with it cffi's C parser (50-80 ms; cffi is always
+installed, pymunk is built on it), and its BLAS check for ``np.dot`` and ``np.linalg``, which
+imports ``scipy.linalg`` when scipy happens to be installed (0.25 s; scipy is not a dependency,
+so no kernel can rely on BLAS anyway). numba then records both as unsupported; everything else,
+pymunk included, imports cffi and scipy as usual.
 """
 
 from __future__ import annotations
 
 import hashlib
+import importlib
+import importlib.util
+import sys
 from collections.abc import Callable
+from types import ModuleType
 from typing import Any, TypeVar, cast
 
-import numba
-
 F = TypeVar("F", bound=Callable[..., Any])
+
+
+#: Libraries numba looks for to offer features no kernel here uses, each with the numba module
+#: that looks (see the module docstring).
+UNUSED_BY_KERNELS = {"cffi": "numba.core.typing.cffi_utils", "scipy": "numba.np.arraymath"}
+
+
+def _import_numba() -> ModuleType:
+    """numba, with the modules of :data:`UNUSED_BY_KERNELS` imported while the libraries they
+    look for cannot be imported (a ``None`` in ``sys.modules`` makes ``import`` fail), so that
+    numba's target set-up does not import those libraries; a module whose library is not
+    installed is left to be imported by numba as usual."""
+    installed = [
+        name
+        for name in UNUSED_BY_KERNELS
+        if name in sys.modules or importlib.util.find_spec(name) is not None
+    ]
+    absent = object()
+    saved = {name: sys.modules.get(name, absent) for name in installed}
+    sys.modules.update(dict.fromkeys(installed, None))  # type: ignore[arg-type]
+    try:
+        numba = importlib.import_module("numba")  # its own version check of scipy included
+        for name in installed:
+            importlib.import_module(UNUSED_BY_KERNELS[name])
+    finally:
+        for name, module in saved.items():
+            if module is absent:
+                del sys.modules[name]
+            else:
+                sys.modules[name] = module  # type: ignore[assignment]
+    return numba
+
+
+numba = _import_numba()
 
 #: How every kernel is compiled (see the module docstring).
 OPTIONS: dict[str, Any] = {"nogil": True, "fastmath": False, "error_model": "numpy"}

@@ -53,6 +53,7 @@ def _sensing_modules() -> list[Any]:
 
 def _entries_of(modules: Sequence[Any]) -> list[Any]:
     """Cached kernels defined in ``modules`` that are not compiled into their callers."""
+    from numba.core.caching import FunctionCache
     from numba.core.registry import CPUDispatcher
 
     found = []
@@ -62,7 +63,7 @@ def _entries_of(modules: Sequence[Any]) -> list[Any]:
                 isinstance(value, CPUDispatcher)
                 and value.py_func.__module__ == module.__name__
                 and value.targetoptions.get("inline", "never") == "never"
-                and value.targetoptions.get("cache", False)
+                and isinstance(getattr(value, "_cache", None), FunctionCache)  # cache=True
             ):
                 found.append(value)
     return found

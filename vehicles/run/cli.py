@@ -19,6 +19,7 @@ import argparse
 import os
 import sys
 from collections.abc import Callable, Mapping, Sequence
+from functools import partial
 from typing import NoReturn
 
 from vehicles.atomic import check_writable
@@ -162,13 +163,11 @@ def no_display(environ: Mapping[str, str], platform: str) -> str:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from vehicles.commands import Session
-    from vehicles.commands.files import Script, load_commands
-    from vehicles.replay.format import save_replay
-    from vehicles.replay.recorder import Recorder
+    # What only some runs need (commands, replays, traces) is imported only for them: a plain
+    # run starts faster (see benchmarks/startup.py).
     from vehicles.run.progressbar import prepare_on_terminal
     from vehicles.run.runner import run, stderr_if_tty, steps_for
-    from vehicles.run.trace import TraceRecorder
+    from vehicles.world.world import World
 
     if args.trace is not None:
         try:
@@ -183,24 +182,34 @@ def _run(args: argparse.Namespace) -> int:
         from vehicles.campaign.attempt import apply_solution, load_solution
 
         level = apply_solution(level, load_solution(level, args.solution))
-    session = Session(level, seed=args.seed)
-    script = Script(load_commands(args.commands), args.commands) if args.commands else None
-    world = session.world
-    recorder = (
-        TraceRecorder(world, args.level, args.trace_every) if args.trace is not None else None
-    )
-    replay = Recorder(world, source=args.level) if args.record else None
+    before_step: Callable[[], None] | None = None
+    if args.commands:
+        from vehicles.commands import Session
+        from vehicles.commands.files import Script, load_commands
+
+        session = Session(level, seed=args.seed)
+        script = Script(load_commands(args.commands), args.commands)
+        world = session.world
+        before_step = partial(script.apply_due, session)
+    else:
+        world = World(level, args.seed)  # what a Session would build, without the commands
+    recorder = None
+    if args.trace is not None:
+        from vehicles.run.trace import TraceRecorder
+
+        recorder = TraceRecorder(world, args.level, args.trace_every)
+    replay = None
+    if args.record:
+        from vehicles.replay.recorder import Recorder
+
+        replay = Recorder(world, source=args.level)
     hooks = [r.after_step for r in (recorder, replay) if r is not None]
     steps = steps_for(world, args.steps)
     progress = None if args.quiet else stderr_if_tty()
-    outcome = run(
-        world,
-        steps,
-        _each(hooks) if hooks else None,
-        progress,
-        (lambda: script.apply_due(session)) if script else None,
-    )
+    outcome = run(world, steps, _each(hooks) if hooks else None, progress, before_step)
     if replay is not None:
+        from vehicles.replay.format import save_replay
+
         _write(
             args.record,
             "replay",
