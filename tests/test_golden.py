@@ -17,7 +17,12 @@ from tests.conftest import ROOT
 LEVEL = "levels/paper-path-finding.toml"
 SEED = 7
 STEPS = 300
-GOLDEN_HASH = "41aecdcd92ffaa42a3f2f764c9a771b80ab9352254f4ad55ca148337482d85a7"
+# Changed on purpose (issue #13, the sensor read on both cores): a sensor's axis and its cone's
+# edge rays are now the body's heading turned by the sensor's precomputed orientation and
+# half-angle (rotation products) instead of sines and cosines of the summed angles, which moves
+# the last bits of some readings (at most a few 1e-15 on the benchmark crowd; the read still
+# agrees with the brute-force reference within 1e-9) and saves about 15% of the read.
+GOLDEN_HASH = "8b6fed35f608e997e0357cd39791d88a09799746d707ce50f4f2b41875498372"
 
 SCRIPT = f"""
 from vehicles.level import load_level

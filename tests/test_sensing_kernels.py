@@ -6,6 +6,7 @@ cell, empty worlds and a lone vehicle."""
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
@@ -246,3 +247,53 @@ def test_the_kernel_compiles_once_whatever_arrays_the_read_is_given():
         assert len(kernels.read_sensors.signatures) == 1
     bank.read(frozen, angle)
     np.testing.assert_array_equal(bank.values, expected)
+
+
+def _readings(bank, position, angle):
+    bank.read(position, angle)
+    return bank.values, bank.directions, bank.world_position, bank.world_axis
+
+
+def test_readings_are_the_same_to_the_last_bit_on_any_number_of_threads_and_chunks():
+    # a crowded world read by one chunk on this thread (the small-world path), by chunks
+    # shared among every thread numba may use and by chunks run one after another on one thread
+    bank, position, angle = random_world(
+        21, bodies=300, fixed=40, size=(1200.0, 1200.0), reach=300.0, sensors=3
+    )
+    bank.shapes.update(position, angle)
+    most = numba.config.NUMBA_NUM_THREADS
+    threads = numba.get_num_threads()
+    try:
+        bank.parallel_from = bank.count + 1  # one chunk
+        expected = _readings(bank, position, angle)
+        assert np.any(expected[0] != bank.empty_value)
+        bank.parallel_from = 0  # a chunk per thread
+        for count in sorted({1, 2, most}):
+            if count > most:
+                continue
+            numba.set_num_threads(count)
+            for got, want in zip(_readings(bank, position, angle), expected, strict=True):
+                assert np.array_equal(got, want)
+    finally:
+        numba.set_num_threads(threads)
+
+
+@pytest.mark.parametrize("chunks", [2, 3, 7])
+def test_the_kernel_gives_the_same_readings_however_the_sensors_are_chunked(chunks):
+    # more chunks than threads, too: each chunk then runs after another on the same thread
+    from vehicles.sensing import kernels
+
+    bank, position, angle = random_world(22, bodies=150, fixed=30, sensors=3)
+    bank.shapes.update(position, angle)
+    bank.parallel_from = bank.count + 1
+    expected = _readings(bank, position, angle)
+    shapes = bank.shapes
+    out = (np.empty(bank.count), np.empty((bank.count, 2)), np.empty((bank.count, 2)))
+    axis = np.empty(bank.count)
+    kernels.read_sensors(
+        bank._floats, bank._ints, bank._order, bank._channel_start, position, angle,
+        shapes.centre, shapes.radius, shapes.vertices, bank._shape_ints, bank._matches(),
+        *map(float, bank.world_size), chunks, *out, axis,
+    )  # fmt: skip
+    for got, want in zip((*out, axis), expected, strict=True):
+        assert np.array_equal(got, want)

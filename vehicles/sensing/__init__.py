@@ -50,5 +50,7 @@ sensor visits only the cells its range reaches and computes the exact geometry a
 shapes there whose bounding circles come within range. A read then costs time in proportion to
 the sensors plus the (sensor, nearby shape) pairs: linear in the vehicles at fixed density,
 growing as their square at fixed world size (each sensor really has more neighbours); memory is
-a few numbers per sensor and per shape, never per pair.
+a few numbers per sensor and per shape, never per pair. Large banks share the sensors among the
+machine's cores, each sensor read whole by one thread, so the readings do not depend on how
+many threads ran.
 """

@@ -5,7 +5,8 @@ one compiled kernel (:func:`vehicles.sensing.kernels.read_sensors`; how its neig
 works and what it costs is said there). Sensors are split into *channels*: all distance and
 proximity sensors share one, quality sensors share one per distinct filter; each channel's
 match with every shape (1 for solid shapes in the distance and proximity channel) is computed
-here with numpy, again only when the shape table changed.
+here with numpy, again only when the shape table changed. A bank of at least
+``PARALLEL_SENSORS`` sensors has the kernel share its sensors among numba's threads.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numba
 import numpy as np
 
 from vehicles.level.schema import QualityFilter, SensorSpec
@@ -23,6 +25,10 @@ from vehicles.sensing.shapes import ShapeTable
 __all__ = ["DISTANCE", "KINDS", "PROXIMITY", "PROXIMITY_UNIT", "QUALITY", "SensorBank"]
 
 KINDS = {"distance": DISTANCE, "proximity": PROXIMITY, "quality": QUALITY}
+#: Below this many sensors a read runs on the calling thread alone: waking the other cores
+#: costs more than they would save (measured on 2 cores: a launch costs about 8 us and the
+#: two break even at about 150 sensors of the benchmark crowd; this leaves a margin).
+PARALLEL_SENSORS = 256
 
 
 #: The per-sensor arrays of a bank, one row per sensor (see :meth:`SensorBank.splice`).
@@ -30,10 +36,13 @@ ROW_ARRAYS = (
     "body",
     "local_position",
     "orientation",
+    "cos_orientation",
+    "sin_orientation",
     "range_min",
     "range_max",
     "half_angle",
     "cos_half",
+    "sin_half",
     "scale_min",
     "scale_max",
     "falloff",
@@ -49,12 +58,15 @@ def _rows_from_specs(sensors: Sequence[tuple[int, SensorSpec]]) -> dict[str, Any
     rows: dict[str, Any] = {}
     rows["body"] = np.array([b for b, _ in sensors], dtype=np.intp)
     rows["local_position"] = np.array([s.position for s in specs], dtype=np.float64).reshape(-1, 2)
-    rows["orientation"] = np.radians(np.array([s.orientation for s in specs], dtype=np.float64))
+    orientation = np.radians(np.array([s.orientation for s in specs], dtype=np.float64))
+    rows["orientation"] = orientation
+    rows["cos_orientation"], rows["sin_orientation"] = np.cos(orientation), np.sin(orientation)
     range_min = np.array([s.range[0] for s in specs], dtype=np.float64)
     range_max = np.array([s.range[1] for s in specs], dtype=np.float64)
     rows["range_min"], rows["range_max"] = range_min, range_max
     half_angle = np.radians(np.array([s.angle for s in specs], dtype=np.float64))
     rows["half_angle"], rows["cos_half"] = half_angle, np.cos(half_angle)
+    rows["sin_half"] = np.sin(half_angle)
     scales = np.array([s.scales() for s in specs], dtype=np.float64).reshape(-1, 2)
     rows["scale_min"], rows["scale_max"] = scales[:, 0].copy(), scales[:, 1].copy()
     rows["falloff"] = np.array([s.falloff for s in specs], dtype=np.float64)
@@ -87,10 +99,13 @@ class SensorBank:
     body: np.ndarray  # (S,) the body each sensor is on
     local_position: np.ndarray  # (S, 2) body frame
     orientation: np.ndarray  # (S,) body frame, radians
+    cos_orientation: np.ndarray
+    sin_orientation: np.ndarray
     range_min: np.ndarray
     range_max: np.ndarray
     half_angle: np.ndarray  # radians
     cos_half: np.ndarray
+    sin_half: np.ndarray
     scale_min: np.ndarray
     scale_max: np.ndarray
     falloff: np.ndarray
@@ -108,6 +123,8 @@ class SensorBank:
     ) -> None:
         self.shapes = shapes
         self.world_size = world_size
+        #: From this many sensors on, a read is shared among the cores (see PARALLEL_SENSORS).
+        self.parallel_from = PARALLEL_SENSORS
         self._set_rows(_rows_from_specs(sensors))
         self.values = self.empty_value.copy()
         self.directions = np.zeros((self.count, 2))
@@ -122,10 +139,13 @@ class SensorBank:
                 (
                     self.local_position,
                     self.orientation,
+                    self.cos_orientation,
+                    self.sin_orientation,
                     self.range_min,
                     self.range_max,
                     self.half_angle,
                     self.cos_half,
+                    self.sin_half,
                     self.scale_min,
                     self.scale_max,
                     self.falloff,
@@ -253,6 +273,7 @@ class SensorBank:
             self._matches(),
             float(width),
             float(height),
+            numba.get_num_threads() if self.count >= self.parallel_from else 1,
             values,
             directions,
             position,

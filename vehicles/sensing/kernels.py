@@ -22,6 +22,23 @@ convex (half-angle below 90 degrees), a shape whose bounding circle lies wholly 
 (by more than rounding) is dropped with a few products, before any square root. The four border
 walls are tested directly: a sensor is paired with a wall when the wall is within its range.
 
+Sharing the read among the cores: the grids are built first, all channels' at once, on the
+calling thread (``O(M)``, a small part of a read). The sensors, in channel order, are then
+cut into blocks of :data:`SENSOR_BLOCK` and the blocks dealt round-robin to ``chunks`` chunks
+(one per thread, so each gets its share of every channel), which run in parallel
+(:func:`vehicles.jit.parallel_kernel`, ``numba.prange``). A chunk computes whole sensors, its
+own rows only (their world poses, then their readings), with its own scratch arrays; nothing
+is summed across sensors, so the readings are the same to the last bit whatever the number of
+threads or chunks. Small banks (below ``PARALLEL_SENSORS`` in :mod:`vehicles.sensing.bank`)
+run as one chunk on the calling thread, as waking the other cores would cost more than they
+save.
+
+Per sensor, the trigonometry is one sine and cosine of its body's heading (shared by the
+body's sensors): the sensor's axis and the edge rays of its cone are that heading turned by
+the sensor's orientation and half-angle, whose sines and cosines the bank keeps. The inner
+helpers take shapes and cones as tuples of numbers rather than arrays, so that the compiled
+inner loop does no reference counting.
+
 What it costs, with ``S`` sensors, ``M`` shapes in a channel and ``k`` shapes a sensor's disc
 reaches: building the grids is ``O(M)`` time and memory each read; a sensor costs ``O(k)``
 candidate tests plus the cells it visits, at most about ``k`` plus its disc's perimeter in cells
@@ -38,10 +55,13 @@ candidate tests plus the cells it visits, at most about ``k`` plus its disc's pe
   its grid (fixed shapes and moving shapes have separate grids, so a big obstacle does not make
   sensors visit more vehicles).
 
-Memory: the grids, the per-shape match table and one buffer for a sensor in average mode are
-``O(M)``; the readings are ``O(S)``. There is no per-pair storage, so however crowded a world,
-sensing needs a few numbers per sensor and per shape, and the level limits
-(:mod:`vehicles.level.schema`) bound those.
+On ``T`` threads the ``S k`` part takes about ``1 / T`` of the time, the grids' ``O(M)`` does
+not (it is the smaller part in every benchmark scene).
+
+Memory: the grids, the per-shape match table and, per chunk, the buffers for one sensor's
+candidates and objects are ``O(M)``; the readings are ``O(S)``. There is no per-pair storage,
+so however crowded a world, sensing needs a few numbers per sensor and per shape (times the
+threads, for the buffers), and the level limits (:mod:`vehicles.level.schema`) bound those.
 
 Order of sums: the nearest mode is a minimum (ties to the lowest shape row), independent of the
 order shapes are visited; the average mode sums its objects in shape-row order (the order of the
@@ -55,7 +75,7 @@ import math
 import numba
 import numpy as np
 
-from vehicles.jit import kernel
+from vehicles.jit import kernel, parallel_kernel
 from vehicles.sensing.shapes import CIRCLE, POLYGON, WALL
 
 DISTANCE, PROXIMITY, QUALITY = 0, 1, 2
@@ -68,15 +88,18 @@ CONVEX_CONE = 0.5 * math.pi  # half-angles below this make a convex cone (radian
 WALL_NORMALS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])  # outward, by wall
 
 # Columns of the per-sensor float table (see SensorBank):
-LOCAL_X, LOCAL_Y, ORIENTATION, RANGE_MIN, RANGE_MAX, HALF_ANGLE, COS_HALF = range(7)
-SCALE_MIN, SCALE_MAX, FALLOFF, EMPTY_VALUE = range(7, 11)
-SENSOR_FLOATS = 11
+LOCAL_X, LOCAL_Y, ORIENTATION, COS_ORIENTATION, SIN_ORIENTATION = range(5)
+RANGE_MIN, RANGE_MAX, HALF_ANGLE, COS_HALF, SIN_HALF = range(5, 10)
+SCALE_MIN, SCALE_MAX, FALLOFF, EMPTY_VALUE = range(10, 14)
+SENSOR_FLOATS = 14
 # Columns of the per-sensor integer table:
 BODY, KIND, AVERAGE = range(3)
 SENSOR_INTS = 3
 # Columns of the per-shape integer table:
 SHAPE_KIND, SHAPE_BODY, SHAPE_WALL = range(3)
 SHAPE_INTS = 3
+#: Sensors per block of a chunk (see :func:`read_sensors`).
+SENSOR_BLOCK = 64
 
 
 #: The small functions the kernel is made of are inlined into it (numba's IR inlining): they
@@ -102,20 +125,24 @@ def _nearest_on_wall(px, py, side, width, height):
 
 
 @inline
-def _nearest_on_shape(px, py, j, kind, centre, radius, vertices, wall, width, height):
-    """Distance from a point to shape row ``j`` (0 inside) and the nearest point, world frame.
+def _nearest_on_shape(px, py, shape, vertices, j, width, height):
+    """Distance from a point to a shape (0 inside) and the nearest point, world frame.
 
     The same arithmetic, in the same order, as :mod:`vehicles.sensing.geometry`.
+
+    Args:
+        shape: ``(kind, centre x, centre y, bounding radius, wall number)`` of shape row
+            ``j``, whose world-frame polygon vertices (if a polygon) are ``vertices[j]``.
     """
+    kind, cx, cy, r, side = shape
     if kind == CIRCLE:
-        cx, cy = centre[j, 0], centre[j, 1]
         ox, oy = px - cx, py - cy
         length = math.hypot(ox, oy)
-        distance = max(length - radius[j], 0.0)
+        distance = max(length - r, 0.0)
         if distance <= 0.0:
             return distance, px, py
         safe = length if length > 0 else 1.0
-        k = radius[j] / safe
+        k = r / safe
         return distance, cx + ox * k, cy + oy * k
     if kind == POLYGON:
         count = vertices.shape[1]
@@ -143,20 +170,22 @@ def _nearest_on_shape(px, py, j, kind, centre, radius, vertices, wall, width, he
         if inside:
             return 0.0, px, py
         return math.sqrt(best), qx, qy
-    return _nearest_on_wall(px, py, wall[j], width, height)
+    return _nearest_on_wall(px, py, side, width, height)
 
 
 @inline
-def _ray_span(px, py, ux, uy, j, kind, centre, radius, vertices, wall, width, height):
-    """Where a ray (origin, unit direction) enters and leaves shape row ``j``.
+def _ray_span(px, py, ux, uy, shape, vertices, j, width, height):
+    """Where a ray (origin, unit direction) enters and leaves a shape (``shape``,
+    ``vertices`` and ``j`` as for :func:`_nearest_on_shape`).
 
     Returns ``(enter, leave)``: ``enter`` is 0 when the origin is inside and ``inf`` when the
     ray misses; ``leave`` is ``inf`` for a wall's half plane and ``-inf`` on a miss.
     """
+    kind, cx, cy, r, side = shape
     if kind == CIRCLE:
-        mx, my = px - centre[j, 0], py - centre[j, 1]
+        mx, my = px - cx, py - cy
         b = mx * ux + my * uy
-        c = (mx * mx + my * my) - radius[j] * radius[j]
+        c = (mx * mx + my * my) - r * r
         disc = b * b - c
         root = math.sqrt(max(disc, 0.0))
         first, last = -b - root, -b + root
@@ -184,7 +213,6 @@ def _ray_span(px, py, ux, uy, j, kind, centre, radius, vertices, wall, width, he
         if first <= last and not parallel_out:
             return first, last
         return np.inf, -np.inf
-    side = wall[j]
     gap = _nearest_on_wall(px, py, side, width, height)[0]
     rate = ux * WALL_NORMALS[side, 0] + uy * WALL_NORMALS[side, 1]
     if gap <= 0:
@@ -202,9 +230,10 @@ def _in_cone(ox, oy, ca, sa, cos_half):
 
 
 @inline
-def _far_in_cone(px, py, j, kind, centre, radius, vertices, ca, sa, cos_half):
+def _far_in_cone(px, py, shape, vertices, j, ca, sa, cos_half):
     """The farthest polygon vertex or circle point lying in the cone (``-inf`` if none);
     walls reach without end."""
+    kind, cx, cy, r, _ = shape
     if kind == POLYGON:
         far = -np.inf
         for k in range(vertices.shape[1]):
@@ -213,41 +242,36 @@ def _far_in_cone(px, py, j, kind, centre, radius, vertices, ca, sa, cos_half):
                 far = max(far, math.hypot(ox, oy))
         return far
     if kind == CIRCLE:
-        ox, oy = centre[j, 0] - px, centre[j, 1] - py
+        ox, oy = cx - px, cy - py
         length = math.hypot(ox, oy)
         safe = length if length > 0 else 1.0
-        k = (length + radius[j]) / safe
+        k = (length + r) / safe
         if _in_cone(ox * k, oy * k, ca, sa, cos_half):
-            return length + radius[j]
+            return length + r
         return -np.inf
     return np.inf
 
 
 @inline
-def _sector_nearest(
-    px, py, j, kind, centre, radius, vertices, wall, rays, half_angle, cos_half, range_min, size
-):
-    """``near``, ``far`` and the unit direction (world frame) toward the nearest point of
-    shape row ``j`` inside a sensor's sector (see :mod:`vehicles.sensing`).
+def _sector_nearest(px, py, shape, vertices, j, cone, range_min, size):
+    """``near``, ``far`` and the unit direction (world frame) toward the nearest point of a
+    shape inside a sensor's sector (see :mod:`vehicles.sensing`).
 
     Args:
         px: the sensor's position, world frame (with ``py``).
-        j: the shape row, of shape kind ``kind``.
-        centre: the shape table's centres, bounding radii, world-frame vertices and wall
-            numbers (with ``radius``, ``vertices``, ``wall``).
-        rays: ``(3, 2)`` cosines and sines of the axis, of the axis plus the half-angle and of
-            the axis minus it, rows 0 to 2.
-        half_angle: radians; cos_half: its cosine; range_min: world units.
+        shape: the shape, with ``vertices`` and ``j``, as for :func:`_nearest_on_shape`.
+        cone: the unit vectors (world frame) of the sensor's axis, of the axis plus the
+            half-angle and of the axis minus it, then the half-angle (radians) and its cosine:
+            ``(ca, sa, c1, s1, c2, s2, half_angle, cos_half)``.
+        range_min: world units.
         size: the world's width and height (for the walls), world units.
     """
     width, height = size
-    ca, sa = rays[0, 0], rays[0, 1]
-    distance, qx, qy = _nearest_on_shape(
-        px, py, j, kind, centre, radius, vertices, wall, width, height
-    )
+    ca, sa, c1, s1, c2, s2, half_angle, cos_half = cone
+    distance, qx, qy = _nearest_on_shape(px, py, shape, vertices, j, width, height)
     touching = distance <= 0.0
     if touching:
-        tx, ty = centre[j, 0] - px, centre[j, 1] - py
+        tx, ty = shape[1] - px, shape[2] - py
     else:
         tx, ty = qx - px, qy - py
     norm = math.hypot(tx, ty)
@@ -258,17 +282,15 @@ def _sector_nearest(
     if half_angle < np.pi and (not inside or distance < range_min):
         # the nearest point overall is off the cone (try where its edge rays enter the
         # shape), or the shape starts below the minimum range (how far do the rays reach?)
-        for side in range(1, 3):
-            rx, ry = rays[side, 0], rays[side, 1]
-            enter, leave = _ray_span(
-                px, py, rx, ry, j, kind, centre, radius, vertices, wall, width, height
-            )
+        for edge in range(2):
+            rx, ry = (c1, s1) if edge == 0 else (c2, s2)
+            enter, leave = _ray_span(px, py, rx, ry, shape, vertices, j, width, height)
             if not inside and enter < near:
                 near, ux, uy = enter, rx, ry
             reach = max(reach, leave)
     far = np.inf
     if near < range_min and math.isfinite(near):  # does it reach past the minimum range?
-        far = max(reach, _far_in_cone(px, py, j, kind, centre, radius, vertices, ca, sa, cos_half))
+        far = max(reach, _far_in_cone(px, py, shape, vertices, j, ca, sa, cos_half))
     return near, far, ux, uy
 
 
@@ -331,9 +353,11 @@ def build_grid(
 
 
 @inline
-def _cell_index(value, origin, cell, count):
-    """The cell (0 to count - 1) a coordinate falls in, clamped."""
-    f = (value - origin) / cell
+def _cell_index(value, origin, per_cell, count):
+    """The cell (0 to count - 1) a coordinate falls in, clamped (``per_cell``: the inverse of
+    the cell width; a search only ever asks for cells with a margin, so its rounding never
+    matters)."""
+    f = (value - origin) * per_cell
     if not f >= 0.0:
         return 0
     if f >= count:
@@ -345,27 +369,28 @@ def _cell_index(value, origin, cell, count):
 
 
 @inline
-def _pair_reading(
-    i, j, px, py, params, kind, shape_kind, centre, radius, vertices, wall, rays, match, size
-):
-    """Whether sensor ``i`` (at ``px, py``) senses shape row ``j`` and, if so, the distance,
-    the reading, its weight in the average and the unit direction (world frame)."""
-    rmin, rmax = params[i, RANGE_MIN], params[i, RANGE_MAX]
-    half = params[i, HALF_ANGLE]
-    near, far, ux, uy = _sector_nearest(
-        px, py, j, shape_kind, centre, radius, vertices, wall, rays, half, params[i, COS_HALF],
-        rmin, size,
-    )  # fmt: skip
+def _pair_reading(px, py, sensor, kind, shape, vertices, j, cone, match, size):
+    """Whether a sensor (at ``px, py``) senses a shape and, if so, the distance, the reading,
+    its weight in the average and the unit direction (world frame).
+
+    Args:
+        sensor: the sensor's ``(range_min, range_max, scale_min, scale_max, falloff)``.
+        kind: the sensor's kind.
+        shape: the shape, with ``vertices`` and ``j``, as for :func:`_nearest_on_shape`.
+        cone: as for :func:`_sector_nearest`.
+        match: the shape's match with the sensor's channel.
+        size: the world's width and height.
+    """
+    rmin, rmax, smin, smax, falloff = sensor
+    near, far, ux, uy = _sector_nearest(px, py, shape, vertices, j, cone, rmin, size)
     if not (near <= rmax and far >= rmin and match > 0):
         return False, 0.0, 0.0, 0.0, 0.0, 0.0
     distance = max(near, rmin)
     t = (distance - rmin) / (rmax - rmin)
-    smin = params[i, SCALE_MIN]
-    scale = smin + (params[i, SCALE_MAX] - smin) * t
-    falloff = params[i, FALLOFF]
+    scale = smin + (smax - smin) * t
     off_axis = 1.0  # 1 - falloff * (bearing / half, at most 1) is exactly 1 without falloff
     if falloff != 0.0:
-        ca, sa = rays[0, 0], rays[0, 1]
+        ca, sa, half = cone[0], cone[1], cone[6]
         along = ux * ca + uy * sa
         across = -ux * sa + uy * ca
         bearing = abs(math.atan2(across, along))
@@ -408,6 +433,284 @@ def _sift_down(keys, root, end):
 
 
 @kernel
+def build_grids(
+    params: np.ndarray,
+    order: np.ndarray,
+    channel_start: np.ndarray,
+    centre: np.ndarray,
+    radius: np.ndarray,
+    shape_ints: np.ndarray,
+    match: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Every channel's two grids (:func:`build_grid`; fixed shapes, moving shapes) and its
+    walls, in one set of arrays, so the search never copies an array variable (in compiled code
+    each copy costs a reference count, more than the arithmetic of a cell).
+
+    Args:
+        params: ``(S, SENSOR_FLOATS)``; order, channel_start: as in :func:`read_sensors`.
+        centre: ``(N, 2)`` shape centres, world frame; radius: ``(N,)`` bounding radii.
+        shape_ints: ``(N, SHAPE_INTS)``; match: ``(C, N)``.
+
+    Returns:
+        ``(grid_box, grid_size, cell_base, cell_start, items, wall_start, walls)``: grid ``g``
+        (``2 c`` is channel ``c``'s fixed grid, ``2 c + 1`` its moving one) has the box
+        ``grid_box[g]`` and the size ``grid_size[g]`` of :func:`build_grid`, and its cells
+        start at ``cell_start[cell_base[g]]`` (the rows of a cell are ``items[cell_start[q]:
+        cell_start[q + 1]]``); channel ``c``'s walls are ``walls[wall_start[c]:wall_start[c +
+        1]]``.
+    """
+    channels = len(channel_start) - 1
+    count = centre.shape[0]
+    rows = np.empty((3, count), dtype=np.int64)  # a channel's fixed, moving and wall rows
+    grid_box = np.empty((2 * channels, 6))
+    grid_size = np.empty((2 * channels, 2), dtype=np.int64)
+    cell_base = np.empty(2 * channels, dtype=np.int64)
+    cell_start = np.empty(0, dtype=np.int64)
+    items = np.empty(0, dtype=np.int64)
+    wall_start = np.zeros(channels + 1, dtype=np.int64)
+    walls = np.empty(0, dtype=np.int64)
+    for ch in range(channels):
+        first, last = channel_start[ch], channel_start[ch + 1]
+        reach = np.inf  # the shortest range in the channel
+        for k in range(first, last):
+            reach = min(reach, params[order[k], RANGE_MAX])
+        held_by = np.zeros(3, dtype=np.int64)
+        for j in range(count if first < last else 0):
+            if not match[ch, j] > 0:
+                continue
+            if shape_ints[j, SHAPE_KIND] == WALL:
+                group = 2
+            elif math.isfinite(centre[j, 0]) and math.isfinite(centre[j, 1]):
+                group = 1 if shape_ints[j, SHAPE_BODY] >= 0 else 0
+            else:
+                continue  # a shape nowhere is never seen
+            rows[group, held_by[group]] = j
+            held_by[group] += 1
+        for group in range(2):
+            g = 2 * ch + group
+            box, size, starts, found = build_grid(
+                rows[group, : held_by[group]], centre, radius, reach
+            )
+            grid_box[g], grid_size[g], cell_base[g] = box, size, len(cell_start)
+            cell_start = np.concatenate((cell_start, starts + len(items)))
+            items = np.concatenate((items, found))
+        walls = np.concatenate((walls, rows[2, : held_by[2]]))
+        wall_start[ch + 1] = len(walls)
+    return grid_box, grid_size, cell_base, cell_start, items, wall_start, walls
+
+
+@kernel
+def _read_chunk(
+    chunk,
+    chunks,
+    params,
+    ints,
+    order,
+    channel_start,
+    body_position,
+    body_angle,
+    centre,
+    radius,
+    vertices,
+    shape_ints,
+    match,
+    width,
+    height,
+    grid_box,
+    grid_size,
+    cell_base,
+    cell_start,
+    items,
+    wall_start,
+    walls,
+    values,
+    directions,
+    world_position,
+    world_axis,
+):
+    """Read the sensors of chunk ``chunk`` of ``chunks``: the blocks of :data:`SENSOR_BLOCK`
+    rows of ``order`` numbered ``chunk``, ``chunk + chunks``, ... (so every chunk gets its
+    share of every channel). It writes only its own sensors' rows and has its own scratch."""
+    count = centre.shape[0]
+    shape_body = np.ascontiguousarray(shape_ints[:, SHAPE_BODY])
+    wall = np.ascontiguousarray(shape_ints[:, SHAPE_WALL])
+    found = np.empty(count, dtype=np.int64)  # one sensor's candidates
+    held_row = np.empty(count, dtype=np.int64)  # an average-mode sensor's objects
+    held = np.empty((count, 3))  # their readings and weighted directions, body frame
+    size = (width, height)
+    total_rows = len(order)
+    ch = 0
+    last_body, c, s = -1, 1.0, 0.0
+    for start in range(chunk * SENSOR_BLOCK, total_rows, chunks * SENSOR_BLOCK):
+        for k in range(start, min(start + SENSOR_BLOCK, total_rows)):
+            while k >= channel_start[ch + 1]:
+                ch += 1
+            i = order[k]
+            b = ints[i, BODY]
+            angle = body_angle[b]
+            if b != last_body:  # a body's sensors are neighbours within a channel
+                c, s = math.cos(angle), math.sin(angle)
+                last_body = b
+            lx, ly = params[i, LOCAL_X], params[i, LOCAL_Y]
+            px = body_position[b, 0] + (c * lx - s * ly)
+            py = body_position[b, 1] + (s * lx + c * ly)
+            world_position[i, 0], world_position[i, 1] = px, py
+            axis = angle + params[i, ORIENTATION]
+            world_axis[i] = axis
+            values[i] = params[i, EMPTY_VALUE]
+            directions[i, 0] = directions[i, 1] = 0.0
+            if not (math.isfinite(px) and math.isfinite(py)):
+                continue
+            rmax = params[i, RANGE_MAX]
+            slack = SEARCH_SLACK * (abs(px) + abs(py) + rmax)
+            n = 0
+            for g in range(
+                2 * ch, 2 * ch + 2
+            ):  # the shapes whose bounding circles come within rmax
+                base = cell_base[g]
+                columns, lines = grid_size[g, 0], grid_size[g, 1]
+                if cell_start[base + columns * lines] == cell_start[base]:
+                    continue  # an empty grid
+                x0, y0, x1, y1 = grid_box[g, 0], grid_box[g, 1], grid_box[g, 2], grid_box[g, 3]
+                cell, largest = grid_box[g, 4], grid_box[g, 5]
+                search = rmax + largest + slack + SEARCH_SLACK * cell
+                if px + search < x0 or px - search > x1 or py + search < y0 or py - search > y1:
+                    continue
+                per_cell = 1.0 / cell
+                row_lo = _cell_index(py - search, y0, per_cell, lines)
+                row_hi = _cell_index(py + search, y0, per_cell, lines)
+                for row in range(row_lo, row_hi + 1):
+                    gap = max(0.0, y0 + row * cell - py, py - (y0 + (row + 1) * cell))
+                    if gap > search:
+                        continue
+                    half_x = math.sqrt(search * search - gap * gap)  # the disc's half-width
+                    first_cell = base + row * columns
+                    lo = first_cell + _cell_index(px - half_x, x0, per_cell, columns)
+                    hi = first_cell + _cell_index(px + half_x, x0, per_cell, columns)
+                    for q in range(cell_start[lo], cell_start[hi + 1]):  # cells run by row
+                        j = items[q]
+                        dx, dy = centre[j, 0] - px, centre[j, 1] - py
+                        bound = rmax + radius[j] + slack
+                        if dx * dx + dy * dy <= bound * bound and shape_body[j] != b:
+                            found[n] = j
+                            n += 1
+            for q in range(wall_start[ch], wall_start[ch + 1]):
+                j = walls[q]
+                edge = (0.0, width, 0.0, height)[wall[j]]
+                if abs(px - edge if wall[j] < 2 else py - edge) <= rmax:
+                    found[n] = j
+                    n += 1
+            if n == 0:
+                continue
+            # The axis and the edge rays as unit vectors: the body's heading turned by the
+            # sensor's orientation, then by plus and minus its half-angle (no sine or cosine
+            # per sensor; the directions turn back into the body frame by the heading).
+            co, so = params[i, COS_ORIENTATION], params[i, SIN_ORIENTATION]
+            ca, sa = c * co - s * so, s * co + c * so
+            half, cos_half = params[i, HALF_ANGLE], params[i, COS_HALF]
+            sin_half = params[i, SIN_HALF]
+            c1 = s1 = c2 = s2 = 0.0  # none for a full circle
+            if half < np.pi:
+                c1, s1 = ca * cos_half - sa * sin_half, sa * cos_half + ca * sin_half
+                c2, s2 = ca * cos_half + sa * sin_half, sa * cos_half - ca * sin_half
+            cone = (ca, sa, c1, s1, c2, s2, half, cos_half)
+            sensor = (
+                params[i, RANGE_MIN], rmax, params[i, SCALE_MIN], params[i, SCALE_MAX],
+                params[i, FALLOFF],
+            )  # fmt: skip
+            kind, average = ints[i, KIND], ints[i, AVERAGE] != 0
+            best, best_row = np.inf, -1
+            n_held = 0
+            for q in range(n):
+                j = found[q]
+                shape_kind = shape_ints[j, SHAPE_KIND]
+                if half < CONVEX_CONE and shape_kind != WALL:
+                    # A shape whose bounding circle lies wholly outside the (convex) cone, by
+                    # more than rounding, is never sensed: skip its exact geometry.
+                    ox, oy = centre[j, 0] - px, centre[j, 1] - py
+                    along = ox * ca + oy * sa
+                    across = abs(oy * ca - ox * sa)
+                    outside = across * cos_half - along * sin_half  # beyond the edge ray's line
+                    clear = radius[j] * (1.0 + SEARCH_SLACK) + slack
+                    if outside > clear and (
+                        along * cos_half + across * sin_half > 0.0
+                        or ox * ox + oy * oy > clear * clear
+                    ):
+                        continue
+                shape = (shape_kind, centre[j, 0], centre[j, 1], radius[j], wall[j])
+                seen, distance, reading, weight, ux, uy = _pair_reading(
+                    px, py, sensor, kind, shape, vertices, j, cone, match[ch, j], size
+                )
+                if not seen:
+                    continue
+                if average:
+                    held_row[n_held] = j
+                    held[n_held, 0] = reading
+                    held[n_held, 1] = weight * (ux * c + uy * s)
+                    held[n_held, 2] = weight * (-ux * s + uy * c)
+                    n_held += 1
+                elif distance < best or (distance == best and j < best_row):
+                    best, best_row = distance, j
+                    values[i] = reading
+                    directions[i, 0] = ux * c + uy * s
+                    directions[i, 1] = -ux * s + uy * c
+            if n_held:  # the mean, summed in shape-row order
+                for q in range(n_held):  # the row and the place in held, in one key
+                    held_row[q] = held_row[q] * count + q
+                _heap_sort(held_row, n_held)
+                total = dx = dy = 0.0
+                for r in range(n_held):
+                    q = held_row[r] % count
+                    total += held[q, 0]
+                    dx += held[q, 1]
+                    dy += held[q, 2]
+                values[i] = total / n_held
+                norm = math.hypot(dx, dy)
+                if norm > 0:
+                    directions[i, 0], directions[i, 1] = dx / norm, dy / norm
+
+
+@parallel_kernel
+def _read_chunks(
+    chunks,
+    params,
+    ints,
+    order,
+    channel_start,
+    body_position,
+    body_angle,
+    centre,
+    radius,
+    vertices,
+    shape_ints,
+    match,
+    width,
+    height,
+    grid_box,
+    grid_size,
+    cell_base,
+    cell_start,
+    items,
+    wall_start,
+    walls,
+    values,
+    directions,
+    world_position,
+    world_axis,
+):
+    """:func:`_read_chunk` for every chunk, shared among the cores (``numba.prange``; its
+    numbers are unsigned, so they are turned into the signed ones the serial path passes, and
+    :func:`_read_chunk` is compiled once)."""
+    for chunk in numba.prange(chunks):
+        _read_chunk(
+            np.int64(chunk), chunks, params, ints, order, channel_start, body_position,
+            body_angle, centre, radius, vertices, shape_ints, match, width, height, grid_box,
+            grid_size, cell_base, cell_start, items, wall_start, walls, values, directions,
+            world_position, world_axis,
+        )  # fmt: skip
+
+
+@kernel
 def read_sensors(
     params: np.ndarray,
     ints: np.ndarray,
@@ -422,6 +725,7 @@ def read_sensors(
     match: np.ndarray,
     width: float,
     height: float,
+    chunks: int,
     values: np.ndarray,
     directions: np.ndarray,
     world_position: np.ndarray,
@@ -444,159 +748,29 @@ def read_sensors(
         match: ``(C, N)`` each shape's match with each channel, 0 to 1.
         width: the world's width, world units.
         height: the world's height, world units.
+        chunks: how many chunks the sensors are split into, at least 1 (1: all on this
+            thread; more: the chunks are shared among the cores). The readings do not depend
+            on it.
         values: ``(S,)`` out: the readings.
         directions: ``(S, 2)`` out: unit directions toward the stimulus, body frame.
         world_position: ``(S, 2)`` out: the sensors' positions, world frame.
         world_axis: ``(S,)`` out: the sensors' axes, radians, world frame.
     """
-    for i in range(params.shape[0]):
-        b = ints[i, BODY]
-        angle = body_angle[b]
-        c, s = math.cos(angle), math.sin(angle)
-        lx, ly = params[i, LOCAL_X], params[i, LOCAL_Y]
-        world_position[i, 0] = body_position[b, 0] + (c * lx - s * ly)
-        world_position[i, 1] = body_position[b, 1] + (s * lx + c * ly)
-        world_axis[i] = angle + params[i, ORIENTATION]
-        values[i] = params[i, EMPTY_VALUE]
-        directions[i, 0] = directions[i, 1] = 0.0
-    count = centre.shape[0]
-    shape_body = np.ascontiguousarray(shape_ints[:, SHAPE_BODY])
-    wall = np.ascontiguousarray(shape_ints[:, SHAPE_WALL])
-    rows = np.empty((3, count), dtype=np.int64)  # a channel's fixed, moving and wall rows
-    found = np.empty(count, dtype=np.int64)  # one sensor's candidates
-    held_row = np.empty(count, dtype=np.int64)  # an average-mode sensor's objects
-    held = np.empty((count, 3))  # their readings and weighted directions, body frame
-    rays = np.empty((3, 2))
-    for ch in range(len(channel_start) - 1):
-        first, last = channel_start[ch], channel_start[ch + 1]
-        if first == last:
-            continue
-        reach = np.inf  # the shortest range in the channel
-        for k in range(first, last):
-            reach = min(reach, params[order[k], RANGE_MAX])
-        held_by = np.zeros(3, dtype=np.int64)
-        for j in range(count):
-            if not match[ch, j] > 0:
-                continue
-            if shape_ints[j, SHAPE_KIND] == WALL:
-                group = 2
-            elif math.isfinite(centre[j, 0]) and math.isfinite(centre[j, 1]):
-                group = 1 if shape_body[j] >= 0 else 0
-            else:
-                continue  # a shape nowhere is never seen
-            rows[group, held_by[group]] = j
-            held_by[group] += 1
-        # The fixed and the moving grid in one set of arrays (grid g's cells start at
-        # cell_base[g]), so the search below never copies an array variable: in compiled code
-        # each copy costs a reference count, more than the arithmetic of a cell.
-        fixed = build_grid(rows[0, : held_by[0]], centre, radius, reach)
-        moving = build_grid(rows[1, : held_by[1]], centre, radius, reach)
-        grid_box = np.empty((2, 6))
-        grid_box[0], grid_box[1] = fixed[0], moving[0]
-        grid_size = np.empty((2, 2), dtype=np.int64)
-        grid_size[0], grid_size[1] = fixed[1], moving[1]
-        cell_base = np.array([0, len(fixed[2])], dtype=np.int64)
-        cell_start = np.concatenate((fixed[2], moving[2] + len(fixed[3])))
-        items = np.concatenate((fixed[3], moving[3]))
-        for k in range(first, last):
-            i = order[k]
-            px, py = world_position[i, 0], world_position[i, 1]
-            if not (math.isfinite(px) and math.isfinite(py)):
-                continue
-            rmax, body = params[i, RANGE_MAX], ints[i, BODY]
-            slack = SEARCH_SLACK * (abs(px) + abs(py) + rmax)
-            n = 0
-            for g in range(2):  # the shapes whose bounding circles come within rmax
-                base = cell_base[g]
-                columns, lines = grid_size[g, 0], grid_size[g, 1]
-                if cell_start[base + columns * lines] == cell_start[base]:
-                    continue  # an empty grid
-                x0, y0, x1, y1 = grid_box[g, 0], grid_box[g, 1], grid_box[g, 2], grid_box[g, 3]
-                cell, largest = grid_box[g, 4], grid_box[g, 5]
-                search = rmax + largest + slack + SEARCH_SLACK * cell
-                if px + search < x0 or px - search > x1 or py + search < y0 or py - search > y1:
-                    continue
-                row_lo = _cell_index(py - search, y0, cell, lines)
-                row_hi = _cell_index(py + search, y0, cell, lines)
-                for row in range(row_lo, row_hi + 1):
-                    gap = max(0.0, y0 + row * cell - py, py - (y0 + (row + 1) * cell))
-                    if gap > search:
-                        continue
-                    half_x = math.sqrt(search * search - gap * gap)  # the disc's half-width
-                    first_cell = base + row * columns
-                    lo = first_cell + _cell_index(px - half_x, x0, cell, columns)
-                    hi = first_cell + _cell_index(px + half_x, x0, cell, columns)
-                    for q in range(cell_start[lo], cell_start[hi + 1]):  # cells run by row
-                        j = items[q]
-                        dx, dy = centre[j, 0] - px, centre[j, 1] - py
-                        bound = rmax + radius[j] + slack
-                        if dx * dx + dy * dy <= bound * bound and shape_body[j] != body:
-                            found[n] = j
-                            n += 1
-            for q in range(held_by[2]):
-                j = rows[2, q]
-                edge = (0.0, width, 0.0, height)[wall[j]]
-                if abs(px - edge if wall[j] < 2 else py - edge) <= rmax:
-                    found[n] = j
-                    n += 1
-            if n == 0:
-                continue
-            axis = world_axis[i]
-            half = params[i, HALF_ANGLE]
-            rays[0, 0], rays[0, 1] = math.cos(axis), math.sin(axis)
-            if half < np.pi:
-                rays[1, 0], rays[1, 1] = math.cos(axis + half), math.sin(axis + half)
-                rays[2, 0], rays[2, 1] = math.cos(axis - half), math.sin(axis - half)
-            heading = axis - params[i, ORIENTATION]  # body-frame directions: turn by -heading
-            ch_, sh_ = math.cos(heading), math.sin(heading)
-            kind, average = ints[i, KIND], ints[i, AVERAGE] != 0
-            best, best_row = np.inf, -1
-            n_held = 0
-            ca, sa = rays[0, 0], rays[0, 1]
-            cos_half, sin_half = params[i, COS_HALF], math.sin(half)
-            for q in range(n):
-                j = found[q]
-                if half < CONVEX_CONE and shape_ints[j, SHAPE_KIND] != WALL:
-                    # A shape whose bounding circle lies wholly outside the (convex) cone, by
-                    # more than rounding, is never sensed: skip its exact geometry.
-                    ox, oy = centre[j, 0] - px, centre[j, 1] - py
-                    along = ox * ca + oy * sa
-                    across = abs(oy * ca - ox * sa)
-                    outside = across * cos_half - along * sin_half  # beyond the edge ray's line
-                    clear = radius[j] * (1.0 + SEARCH_SLACK) + slack
-                    if outside > clear and (
-                        along * cos_half + across * sin_half > 0.0
-                        or ox * ox + oy * oy > clear * clear
-                    ):
-                        continue
-                seen, distance, reading, weight, ux, uy = _pair_reading(
-                    i, j, px, py, params, kind, shape_ints[j, SHAPE_KIND], centre, radius,
-                    vertices, wall, rays, match[ch, j], (width, height),
-                )  # fmt: skip
-                if not seen:
-                    continue
-                if average:
-                    held_row[n_held] = j
-                    held[n_held, 0] = reading
-                    held[n_held, 1] = weight * (ux * ch_ + uy * sh_)
-                    held[n_held, 2] = weight * (-ux * sh_ + uy * ch_)
-                    n_held += 1
-                elif distance < best or (distance == best and j < best_row):
-                    best, best_row = distance, j
-                    values[i] = reading
-                    directions[i, 0] = ux * ch_ + uy * sh_
-                    directions[i, 1] = -ux * sh_ + uy * ch_
-            if n_held:  # the mean, summed in shape-row order
-                for q in range(n_held):  # the row and the place in held, in one key
-                    held_row[q] = held_row[q] * count + q
-                _heap_sort(held_row, n_held)
-                total = dx = dy = 0.0
-                for r in range(n_held):
-                    q = held_row[r] % count
-                    total += held[q, 0]
-                    dx += held[q, 1]
-                    dy += held[q, 2]
-                values[i] = total / n_held
-                norm = math.hypot(dx, dy)
-                if norm > 0:
-                    directions[i, 0], directions[i, 1] = dx / norm, dy / norm
+    grid_box, grid_size, cell_base, cell_start, items, wall_start, walls = build_grids(
+        params, order, channel_start, centre, radius, shape_ints, match
+    )
+    if chunks <= 1:  # (a loop, so that the chunk's number is typed as in the parallel one)
+        for chunk in range(chunks):
+            _read_chunk(
+                chunk, chunks, params, ints, order, channel_start, body_position, body_angle,
+                centre, radius, vertices, shape_ints, match, width, height, grid_box,
+                grid_size, cell_base, cell_start, items, wall_start, walls, values, directions,
+                world_position, world_axis,
+            )  # fmt: skip
+    else:
+        _read_chunks(
+            chunks, params, ints, order, channel_start, body_position, body_angle, centre,
+            radius, vertices, shape_ints, match, width, height, grid_box, grid_size,
+            cell_base, cell_start, items, wall_start, walls, values, directions,
+            world_position, world_axis,
+        )  # fmt: skip
