@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from benchmarks.sensing_reference import reference_read
+from vehicles.cores import ONE, SHARED, CoreShare
 from vehicles.level.schema import QualityFilter, SensorSpec, ShapeSpec
 from vehicles.sensing.bank import SensorBank
 from vehicles.sensing.shapes import ShapeEntry, ShapeTable
@@ -264,10 +265,10 @@ def test_readings_are_the_same_to_the_last_bit_on_any_number_of_threads_and_chun
     most = numba.config.NUMBA_NUM_THREADS
     threads = numba.get_num_threads()
     try:
-        bank.parallel_from = bank.count + 1  # one chunk
+        bank.cores = CoreShare(0, always=ONE)  # one chunk
         expected = _readings(bank, position, angle)
         assert np.any(expected[0] != bank.empty_value)
-        bank.parallel_from = 0  # a chunk per thread
+        bank.cores = CoreShare(0, always=SHARED)  # a chunk per thread
         for count in sorted({1, 2, most}):
             if count > most:
                 continue
@@ -285,7 +286,7 @@ def test_the_kernel_gives_the_same_readings_however_the_sensors_are_chunked(chun
 
     bank, position, angle = random_world(22, bodies=150, fixed=30, sensors=3)
     bank.shapes.update(position, angle)
-    bank.parallel_from = bank.count + 1
+    bank.cores = CoreShare(0, always=ONE)
     expected = _readings(bank, position, angle)
     shapes = bank.shapes
     out = (np.empty(bank.count), np.empty((bank.count, 2)), np.empty((bank.count, 2)))

@@ -6,17 +6,20 @@ works and what it costs is said there). Sensors are split into *channels*: all d
 proximity sensors share one, quality sensors share one per distinct filter; each channel's
 match with every shape (1 for solid shapes in the distance and proximity channel) is computed
 here with numpy, again only when the shape table changed. A bank of at least
-``PARALLEL_SENSORS`` sensors has the kernel share its sensors among numba's threads.
+``PARALLEL_SENSORS`` sensors may have the kernel share its sensors among numba's threads; a
+:class:`~vehicles.cores.CoreShare` decides, read by read, by timing both ways (sharing is
+slower on a machine whose cores are all busy; see :mod:`vehicles.cores`).
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from typing import Any
 
-import numba
 import numpy as np
 
+from vehicles.cores import CoreShare
 from vehicles.level.schema import QualityFilter, SensorSpec
 from vehicles.sensing import kernels
 from vehicles.sensing.kernels import DISTANCE, PROXIMITY, PROXIMITY_UNIT, QUALITY
@@ -123,8 +126,8 @@ class SensorBank:
     ) -> None:
         self.shapes = shapes
         self.world_size = world_size
-        #: From this many sensors on, a read is shared among the cores (see PARALLEL_SENSORS).
-        self.parallel_from = PARALLEL_SENSORS
+        #: Whether a read is shared among the cores (from PARALLEL_SENSORS sensors on).
+        self.cores = CoreShare(PARALLEL_SENSORS)
         self._set_rows(_rows_from_specs(sensors))
         self.values = self.empty_value.copy()
         self.directions = np.zeros((self.count, 2))
@@ -259,6 +262,8 @@ class SensorBank:
         directions = np.empty((self.count, 2))
         position = np.empty((self.count, 2))
         axis = np.empty(self.count)
+        chunks = self.cores.chunks(self.count)
+        start = time.perf_counter()
         kernels.read_sensors(
             self._floats,
             self._ints,
@@ -273,12 +278,13 @@ class SensorBank:
             self._matches(),
             float(width),
             float(height),
-            numba.get_num_threads() if self.count >= self.parallel_from else 1,
+            chunks,
             values,
             directions,
             position,
             axis,
         )
+        self.cores.took(time.perf_counter() - start)
         self.values, self.directions = values, directions
         self.world_position, self.world_axis = position, axis
 
