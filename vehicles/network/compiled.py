@@ -139,6 +139,20 @@ class CompiledNetwork:
         self.draw_count = draws
         order = self.order if self.order is not None else range(len(self.nodes))
         self.order_rows = np.asarray(list(order), dtype=np.int64)
+        #: The tables above packed for the kernel (:func:`~vehicles.network.kernels.pack_tables`).
+        self.packed_ints, self.packed_floats = kernels.pack_tables(
+            table,
+            self.order_rows,
+            self.in_ptr,
+            self.in_src,
+            self.in_scale,
+            self.node_offset,
+            self.eff_ptr,
+            self.eff_src,
+            self.eff_scale,
+            self.effector_offset,
+            self.params,
+        )
 
 
 def _rows(scale: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -254,20 +254,11 @@ class Evaluator:
             draws = rng.random((net.draw_count, count)) if net.draw_count else NO_DRAWS
             in_order = net.order is not None and self.max_pulses >= net.depth
             pulses = kernels.tick(
-                net.node_table,
-                net.order_rows,
-                net.in_ptr,
-                net.in_src,
-                net.in_scale,
-                net.node_offset,
-                net.eff_ptr,
-                net.eff_src,
-                net.eff_scale,
-                net.effector_offset,
-                net.params,
-                in_order,
+                net.packed_ints,
+                net.packed_floats,
+                int(in_order),  # ints, not bools: cheaper to pass to a kernel
                 self.max_pulses,
-                net.uses_directions,
+                int(net.uses_directions),
                 sensor_values,
                 sensor_directions,
                 group.sensor_index,

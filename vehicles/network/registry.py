@@ -14,8 +14,11 @@ Each node type declares, on the class:
   ``(V, k)``; ``draws`` ``(V,)`` uniform numbers in [0, 1) from the world's generator (for a type
   with ``draws``); it writes ``out`` ``(V, n_outputs)`` and ``out_directions``. The arrays may be
   wider than the node's ports (they are scratch rows shared by the nodes of a network), so a law
-  takes its port counts from ``params``. ``phase`` says what to do, as a sum of :data:`BEGIN`
-  (advance the state at the start of a tick), :data:`PULSE` (the outputs from the inputs) and
+  takes its port counts from ``params``. A law never calls a helper that takes arrays once
+  per vehicle: numba counts a reference to every array handed to an inlined function, atomic
+  operations that would cost more than the law; the loop over the vehicles goes inside the
+  helper. ``phase`` says what to do, as a sum of :data:`BEGIN` (advance the state at the start
+  of a tick), :data:`PULSE` (the outputs from the inputs) and
   :data:`END` (update the state from the tick's settled inputs): a tick asks for BEGIN once,
   PULSE until the outputs settle and END once, so pulsing never advances the state twice. The
   network kernel (:mod:`vehicles.network.kernels`) runs every node of a group in one call,

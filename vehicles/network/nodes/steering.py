@@ -109,52 +109,59 @@ def relay(error: float, previous: float, threshold: float) -> float:
 @inlined
 def steer(p, values, directions, state, draws, out, out_directions, phase):
     """Love, hate and avoid for every vehicle (row) of a group (see the module docstring and
-    :mod:`vehicles.network.nodes.avoid`). State: ``[turn of the last tick, this tick's]``."""
-    for v in range(values.shape[0]):
-        if phase & PULSE:
-            _steer_pulse(p, values, directions, state, out, out_directions, v)
-        if phase & END:
+    :mod:`vehicles.network.nodes.avoid`). State: ``[turn of the last tick, this tick's]``.
+
+    The loops over vehicles are inside the helpers called here, never around a call: numba
+    counts a reference to every array handed to an inlined function, so a call per vehicle
+    would cost a dozen atomic operations per vehicle."""
+    if phase & PULSE:
+        _steer_pulse(p, values, directions, state, out, out_directions)
+    if phase & END:
+        for v in range(values.shape[0]):
             state[v, 0] = state[v, 1]
 
 
 @inlined
-def _steer_pulse(p, values, directions, state, out, out_directions, v):
+def _steer_pulse(p, values, directions, state, out, out_directions):
     n = int(p[P_PORTS])
     low, high = p[P_LOW], p[P_HIGH]
     avoid = p[P_AVOID] > 0
-    sx = 0.0
-    sy = 0.0
-    urgency = 0.0
-    for i in range(n):
-        x = values[v, i]
-        if avoid:
-            growth = math.expm1(p[P_STEEPNESS] * (1.0 - x / high))
-            strength = growth if (x >= low and x < high) else 0.0
-            urgency = max(urgency, strength)
-        else:
-            strength = abs(x) if (x >= low and x <= high and x != 0) else 0.0
-            if strength > 0:
-                urgency = 1.0
-        if i == 0:
-            sx = strength * directions[v, i, 0]
-            sy = strength * directions[v, i, 1]
-        else:
-            sx += strength * directions[v, i, 0]
-            sy += strength * directions[v, i, 1]
-    bearing = math.atan2(sy, sx)
-    if p[P_AWAY] > 0:
-        bearing = bearing - math.pi if bearing > 0 else bearing + math.pi
-    sensed = urgency > 0 and math.hypot(sx, sy) > 0
-    turn = relay(bearing, state[v, 0], p[P_THRESHOLD]) if sensed else NOT_TURNING
-    state[v, 1] = turn
-    forward = urgency if avoid else 1.0
-    on = 1.0 if sensed else 0.0
-    for i in range(n):
-        helps = 1.0 if turn * p[P_SIGNS + n + i] > 0 else 0.0
-        value = p[P_FORWARD] * p[P_SIGNS + i] * forward + p[P_REVOLUTE] * urgency * helps
-        out[v, i] = value * on
-        out_directions[v, i, 0] = directions[v, i, 0]
-        out_directions[v, i, 1] = directions[v, i, 1]
+    for v in range(values.shape[0]):
+        sx = 0.0
+        sy = 0.0
+        urgency = 0.0
+        for i in range(n):
+            x = values[v, i]
+            if avoid:
+                counts = x >= low and x < high  # the growth out of range is not needed
+                strength = math.expm1(p[P_STEEPNESS] * (1.0 - x / high)) if counts else 0.0
+                urgency = max(urgency, strength)
+            else:
+                strength = abs(x) if (x >= low and x <= high and x != 0) else 0.0
+                if strength > 0:
+                    urgency = 1.0
+            if i == 0:
+                sx = strength * directions[v, i, 0]
+                sy = strength * directions[v, i, 1]
+            else:
+                sx += strength * directions[v, i, 0]
+                sy += strength * directions[v, i, 1]
+        sensed = urgency > 0 and math.hypot(sx, sy) > 0
+        turn = NOT_TURNING
+        if sensed:  # the bearing only matters then (and atan2 is dear)
+            bearing = math.atan2(sy, sx)
+            if p[P_AWAY] > 0:
+                bearing = bearing - math.pi if bearing > 0 else bearing + math.pi
+            turn = relay(bearing, state[v, 0], p[P_THRESHOLD])
+        state[v, 1] = turn
+        forward = urgency if avoid else 1.0
+        on = 1.0 if sensed else 0.0
+        for i in range(n):
+            helps = 1.0 if turn * p[P_SIGNS + n + i] > 0 else 0.0
+            value = p[P_FORWARD] * p[P_SIGNS + i] * forward + p[P_REVOLUTE] * urgency * helps
+            out[v, i] = value * on
+            out_directions[v, i, 0] = directions[v, i, 0]
+            out_directions[v, i, 1] = directions[v, i, 1]
 
 
 class SteeringNode(NodeType):

@@ -47,26 +47,31 @@ class TransferParams(Spec):
 
 
 @inlined
-def transfer(points: np.ndarray, n: int, value: float) -> float:
-    """The piecewise-linear function through ``n`` points, x values ``points[1 : n + 1]`` (never
-    decreasing, steps allowed) and y values ``points[n + 1 : 2n + 1]``, at ``value``, clamped at
-    the ends; at a step, the value right of it."""
-    low, high = 0, n  # binary search: how many x are at or left of the value
-    while low < high:
-        middle = (low + high) // 2
-        if points[1 + middle] <= value:
-            low = middle + 1
-        else:
-            high = middle
-    right = low
-    if right == 0:
-        return points[1 + n]
-    k = min(max(right - 1, 0), n - 1)
-    after = min(k + 1, n - 1)
-    span = points[1 + after] - points[1 + k]
-    fraction = (value - points[1 + k]) / span if span > 0 else 0.0
-    y_k = points[1 + n + k]
-    return y_k + (points[1 + n + after] - y_k) * min(max(fraction, 0.0), 1.0)
+def transfer(points: np.ndarray, n: int, values: np.ndarray, out: np.ndarray) -> None:
+    """``out[v, 0]``: the piecewise-linear function through ``n`` points, x values
+    ``points[1 : n + 1]`` (never decreasing, steps allowed) and y values ``points[n + 1 : 2n +
+    1]``, at ``values[v, 0]``, clamped at the ends; at a step, the value right of it. The loop
+    over the rows is inside: numba counts a reference to every array handed to an inlined
+    function, a pair of atomic operations per call that would cost more than the search."""
+    for v in range(values.shape[0]):
+        value = values[v, 0]
+        low, high = 0, n  # binary search: how many x are at or left of the value
+        while low < high:
+            middle = (low + high) // 2
+            if points[1 + middle] <= value:
+                low = middle + 1
+            else:
+                high = middle
+        right = low
+        if right == 0:
+            out[v, 0] = points[1 + n]
+            continue
+        k = min(max(right - 1, 0), n - 1)
+        after = min(k + 1, n - 1)
+        span = points[1 + after] - points[1 + k]
+        fraction = (value - points[1 + k]) / span if span > 0 else 0.0
+        y_k = points[1 + n + k]
+        out[v, 0] = y_k + (points[1 + n + after] - y_k) * min(max(fraction, 0.0), 1.0)
 
 
 @inlined
@@ -74,8 +79,8 @@ def transfer_kernel(p, values, directions, state, draws, out, out_directions, ph
     """A transfer node for every vehicle (row). ``p``: ``[n, x0..., y0...]``."""
     if not phase & PULSE:
         return
+    transfer(p, int(p[0]), values, out)
     for v in range(values.shape[0]):
-        out[v, 0] = transfer(p, int(p[0]), values[v, 0])
         out_directions[v, 0, 0] = directions[v, 0, 0]
         out_directions[v, 0, 1] = directions[v, 0, 1]
 
