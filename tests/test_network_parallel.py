@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from tests.test_kernels_agree import EFFECTORS, PUSH, SENSORS, random_network
+from vehicles.cores import SHARED, CoreShare
 from vehicles.network import kernels
 from vehicles.network.evaluator import Controller, Evaluator
 from vehicles.network.nodes import NODE_TYPES
@@ -51,6 +52,7 @@ def _run(seed: int, threads: int) -> list[np.ndarray]:
     evaluator = _evaluator(seed)
     group = evaluator.groups[0]
     assert len(group.members) == VEHICLES and group.compiled.order is not None
+    group.cores = CoreShare(0, always=SHARED)  # shared on every tick, whatever the load
     readings, draws = np.random.default_rng(seed + 100), np.random.default_rng(seed)
     out = np.zeros(VEHICLES * len(EFFECTORS))
     before = numba.get_num_threads()
@@ -76,9 +78,8 @@ def test_a_tick_is_the_same_on_one_thread_and_on_all(seed):
 
 @pytest.mark.parametrize("seed", [1, 2])
 def test_a_large_group_gives_what_its_vehicles_give_in_small_groups(seed):
-    """The whole group in one call (shared among the cores) against the same vehicles in
-    slices below ``PARALLEL_FROM`` (each one chunk, one thread), fed the same readings and
-    draws."""
+    """The whole group in one call shared among the cores against the same vehicles in
+    slices (each one chunk, on this thread), fed the same readings and draws."""
     whole, sliced = _evaluator(seed), _evaluator(seed)
     net = whole.groups[0].compiled
     readings, draws = np.random.default_rng(seed + 100), np.random.default_rng(seed)
@@ -86,13 +87,13 @@ def test_a_large_group_gives_what_its_vehicles_give_in_small_groups(seed):
     out_sliced = np.zeros(VEHICLES * len(EFFECTORS))
     g, h = whole.groups[0], sliced.groups[0]
     slices = [(lo, min(lo + 100, VEHICLES)) for lo in range(0, VEHICLES, 100)]
-    assert max(hi - lo for lo, hi in slices) < kernels.PARALLEL_FROM
     for _ in range(TICKS):
         values, directions = _readings(readings)
         drawn = draws.random((net.draw_count, VEHICLES))
         tables = (net.packed_ints, net.packed_floats, 1, MAX_PULSES, int(net.uses_directions))
         kernels.tick(
             *tables,
+            1,  # shared among the cores
             values,
             directions,
             g.sensor_index,
@@ -110,6 +111,7 @@ def test_a_large_group_gives_what_its_vehicles_give_in_small_groups(seed):
             effector_rows = h.effector_inputs[lo:hi]
             kernels.tick(
                 *tables,
+                0,  # one chunk on this thread
                 values,
                 directions,
                 h.sensor_index[lo:hi],

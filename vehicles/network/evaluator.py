@@ -26,11 +26,13 @@ kernel), in node order.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from vehicles.cores import CoreShare
 from vehicles.network import kernels
 from vehicles.network.compiled import CompiledNetwork
 from vehicles.network.model import Network
@@ -110,6 +112,8 @@ class Group:
     state: np.ndarray  # (V, state columns): every node's state side by side
     key: tuple[str, str, bytes] = ("", "", b"")  # what its vehicles share (see _group_key)
     pulses: int = 0  # pulses run in the last tick
+    #: Whether a tick shares the vehicles among the cores (measured; see vehicles.cores).
+    cores: CoreShare = field(default_factory=lambda: CoreShare(kernels.PARALLEL_FROM))
 
     @property
     def states(self) -> list[np.ndarray | None]:
@@ -253,12 +257,15 @@ class Evaluator:
             count = len(group.members)
             draws = rng.random((net.draw_count, count)) if net.draw_count else NO_DRAWS
             in_order = net.order is not None and self.max_pulses >= net.depth
+            shared = in_order and group.cores.chunks(count) > 1
+            start = time.perf_counter()
             pulses = kernels.tick(
                 net.packed_ints,
                 net.packed_floats,
                 int(in_order),  # ints, not bools: cheaper to pass to a kernel
                 self.max_pulses,
                 int(net.uses_directions),
+                int(shared),
                 sensor_values,
                 sensor_directions,
                 group.sensor_index,
@@ -272,6 +279,7 @@ class Evaluator:
                 group.effector_inputs,
             )
             if in_order:
+                group.cores.took(time.perf_counter() - start)
                 pulses = min(net.depth + 1, self.max_pulses) if net.nodes else 0
             group.pulses = pulses
 

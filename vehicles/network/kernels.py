@@ -29,12 +29,14 @@ Two ways to settle, as before:
   (:data:`synchronous`).
 
 How the work is shared among the cores: settling in order, every vehicle's tick reads and
-writes only its own rows, so :func:`tick` cuts a group of at least :data:`PARALLEL_FROM`
-vehicles into chunks of :data:`CHUNK` and runs them with ``numba.prange``
+writes only its own rows, so :func:`tick` can cut a group into chunks of :data:`CHUNK`
+vehicles and run them with ``numba.prange``
 (:func:`vehicles.jit.parallel_kernel`), each chunk one call of :data:`in_order` on scratch rows
 of its own, in exactly the arithmetic of one chunk: nothing is summed across vehicles, so the
-results are the same bit for bit whatever the number of threads. A smaller group runs as one
-chunk on the calling thread (starting the threads costs a few microseconds, about what ten
+results are the same bit for bit whatever the number of threads. Whether it does is the
+evaluator's choice, measured tick by tick (:class:`vehicles.cores.CoreShare`: sharing is slower
+on a machine whose cores are busy); a group smaller than :data:`PARALLEL_FROM` always runs as
+one chunk on the calling thread (starting the threads costs a few microseconds, about what ten
 vehicles' ticks cost). Synchronous pulses stay on one thread: when to stop is decided over all
 the group's vehicles at once. The settling kernels are compiled apart from :func:`tick` (which
 only calls them): numba's parallel passes over the inlined laws would take minutes.
@@ -513,6 +515,7 @@ def _tick_kernel(fingerprint: str) -> Callable[..., int]:
         settle_in_order,  # int: 1 to settle in order (see the module docstring; returns 0 pulses)
         max_pulses,  # int: pulses per tick at most
         with_dirs,  # int: 1 when some node reads directions
+        shared,  # int: 1 to share the vehicles among the cores (settling in order only)
         sensor_values,  # (world sensors,) this tick's readings
         sensor_dirs,  # (world sensors, 2) their directions, body frame
         sensor_index,  # (V, S) int64: each vehicle's sensors in the world's arrays
@@ -575,7 +578,7 @@ def _tick_kernel(fingerprint: str) -> Callable[..., int]:
                 effector_inputs,
                 group_effector_inputs,
             )
-        chunks = (vehicles + CHUNK - 1) // CHUNK if vehicles >= PARALLEL_FROM else 1
+        chunks = (vehicles + CHUNK - 1) // CHUNK if shared != 0 else 1
         if chunks == 1:
             in_order(
                 0,
