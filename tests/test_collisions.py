@@ -1,8 +1,11 @@
 """Collision response through pymunk (paper 2.4): inelastic, elastic, counted, no tunnelling."""
 
+import numpy as np
 import pytest
 
+from benchmarks.scenes import crowd_level
 from tests.conftest import make_world, vehicle
+from vehicles.world import World
 
 BALL = {"shape": {"circle": 10}, "mass": 1.0}
 
@@ -85,3 +88,47 @@ def test_nothing_tunnels_through_a_thin_obstacle_or_a_wall_at_the_top_speed():
             assert w.pose("v")[0][0] < 700 - 5, collision  # stays left of the sheet
             assert w.pose("u")[0][0] < 1000, collision  # stays inside the right wall
         assert w.collisions.total >= 2
+
+
+def _touching_by_pymunk(w):
+    """Each moving body's shape is in a contact with a solid shape, by pymunk's own arbiters."""
+    touching = np.zeros(len(w.moving), dtype=bool)
+    for o in w.moving:
+        found: list = []
+        o.pm_body.each_arbiter(lambda arbiter, found=found: found.append(arbiter.shapes))
+        touching[o.body_index] = any(not (a.sensor or b.sensor) for a, b in found)
+    return touching
+
+
+def test_the_bodies_touching_something_follow_pymunks_contacts_as_objects_come_and_go():
+    w = World(crowd_level(150, seed=3))
+    checked = 0
+    for step in range(120):
+        w.step()
+        if step == 40:  # take out a body that is in a contact, then add one
+            touching = [o for o in w.moving if w.collisions.body_contacts[o.body_index] > 0]
+            w.remove_object(touching[0].name)
+        assert np.array_equal(w.collisions.body_contacts > 0, _touching_by_pymunk(w))
+        checked += int((w.collisions.body_contacts > 0).sum())
+    assert checked > 0  # the crowd did touch
+
+
+def test_a_body_passes_through_a_region_with_no_collision_and_no_contact():
+    w = make_world(
+        world={"dynamics": "newtonian", "linear_damping": 0.0},
+        regions=[{"name": "pool", "shape": {"circle": 30}, "position": [950, 500]}],
+        blueprints={"ball": BALL},
+        vehicles=[vehicle("v", "ball", (900, 500))],
+    )
+    w.by_name["v"].pm_body.velocity = (100.0, 0.0)
+    w.bodies.read()
+    overlapped = 0
+    while w.bodies.position[0][0] < 975:  # the wall's contact begins at x = 990
+        w.step()
+        overlapped += abs(w.bodies.position[0][0] - 950) < 40
+        assert w.collisions.total == 0
+        assert w.collisions.body_contacts[0] == 0
+        assert w.bodies.velocity[0][0] == pytest.approx(100.0)
+    assert overlapped > 10
+    w.step(100)
+    assert w.collisions.total == 1  # the wall

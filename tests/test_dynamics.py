@@ -161,3 +161,54 @@ def test_a_prop_with_a_constant_effector_cycles_without_sensors():
     radii = np.linalg.norm(positions - centre, axis=1)
     assert np.linalg.norm(positions - start, axis=1).max() > 50  # it moves
     assert radii.std() < 0.05 * radii.mean()  # round and round a circle
+
+
+def _held_reference(vx, vy, spin, max_speed, max_spin):
+    """The speed rule computed the plain way: the length (C's hypot, as numpy's and the
+    kernels'; Python's own math.hypot rounds differently) of every velocity."""
+    speed = np.hypot(vx, vy)
+    if speed > max_speed:
+        scale = max_speed / speed
+        vx, vy = vx * scale, vy * scale
+    return vx, vy, min(max(spin, -max_spin), max_spin)
+
+
+@pytest.mark.parametrize("law", ["first_order", "newtonian"])
+def test_velocities_are_held_to_the_top_speed_exactly_as_the_plain_rule_holds_them(law):
+    from vehicles.level.schema import WorldSpec
+    from vehicles.world.dynamics import Dynamics
+
+    rng = np.random.default_rng(7)
+    count = 4000
+    spec = WorldSpec.model_validate(
+        {"size": [1000, 1000], "dynamics": law, "max_speed": 200.0, "linear_damping": 0.5}
+    )
+    mass, moment = rng.uniform(0.5, 3, count), rng.uniform(5, 50, count)
+    d = Dynamics(spec, mass, moment)
+    # speeds a few rounding steps either side of the top speed, and far from it
+    ulps = rng.integers(-8, 9, count)
+    speed = np.where(
+        rng.random(count) < 0.5, 200.0 * (1 + ulps * 2.0**-52), rng.uniform(0, 400, count)
+    )
+    heading = rng.uniform(-7, 7, count)
+    push = np.column_stack((speed * mass, np.zeros(count)))  # body frame: straight ahead
+    turn = rng.normal(0, 100, count)
+    old = rng.normal(0, 150, (count, 2))
+    spin_before = rng.normal(0, 3, count)
+    d.contact_velocity = rng.normal(0, 1, (count, 2)) * (rng.random((count, 1)) < 0.3)
+    velocity, spin = d.velocities(push, turn, heading, old, spin_before)
+    for b in range(count):
+        c, s = math.cos(heading[b]), math.sin(heading[b])
+        fx = c * push[b, 0] - s * push[b, 1]
+        fy = s * push[b, 0] + c * push[b, 1]
+        if law == "first_order":
+            vx, vy, w = _held_reference(
+                fx / mass[b], fy / mass[b], turn[b] / moment[b], d.max_speed, d.max_spin
+            )
+            vx, vy, w = vx + d.contact_velocity[b, 0], vy + d.contact_velocity[b, 1], w
+        else:
+            vx = old[b, 0] * d.linear_keep + fx * d.dt / mass[b]
+            vy = old[b, 1] * d.linear_keep + fy * d.dt / mass[b]
+            w = spin_before[b] * d.angular_keep + turn[b] * d.dt / moment[b]
+        expected = _held_reference(vx, vy, w, d.max_speed, d.max_spin)
+        assert (velocity[b, 0], velocity[b, 1], spin[b]) == expected

@@ -4,6 +4,10 @@ One row per object: vehicles and props (moving with their bodies), obstacles and
 (fixed), and the four border walls. Rows hold the shape kind, world-frame geometry, the body the
 shape belongs to (``-1`` for fixed ones), whether it is solid, and its qualities: colour (RGB in
 [0, 1]) and tag values (NaN where an object lacks a tag).
+
+Each step the moving rows follow their bodies in one compiled kernel (:func:`follow`), with
+the arithmetic of the numpy expressions it replaced; the cosines and sines of the polygons'
+headings stay numpy's (``np.cos``, ``np.sin``), which need not match the C library's bit for bit.
 """
 
 from __future__ import annotations
@@ -13,11 +17,46 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vehicles.jit import kernel
 from vehicles.level.schema import QualityFilter, ShapeSpec
 from vehicles.schema_types import colour_rgb
 
 CIRCLE, POLYGON, WALL = 0, 1, 2
 COLOUR_SPAN = float(np.sqrt(3.0))  # RGB distance from black to white
+_NONE = np.zeros(0)  # the cosines and sines of no polygons
+
+
+@kernel
+def follow(rows, body, position, heading, polygons, c, s, local, centre, angle, vertices):
+    """Move the shapes ``rows`` to their bodies' poses and place the vertices of the polygon
+    rows ``polygons`` (whose headings have cosines ``c`` and sines ``s``), in place.
+
+    Args:
+        rows: the moving rows.
+        body: ``(n,)`` each row's body.
+        position: ``(B, 2)`` body positions, world frame.
+        heading: ``(B,)`` body headings, radians.
+        polygons: the moving polygon rows.
+        c: ``(P,)`` cosines of the polygons' headings.
+        s: ``(P,)`` sines of them.
+        local: ``(n, k, 2)`` body-frame vertices.
+        centre: ``(n, 2)`` world-frame centres (written).
+        angle: ``(n,)`` world-frame headings, radians (written).
+        vertices: ``(n, k, 2)`` world-frame vertices (written).
+    """
+    for k in range(rows.shape[0]):
+        j = rows[k]
+        b = body[j]
+        centre[j, 0] = position[b, 0]
+        centre[j, 1] = position[b, 1]
+        angle[j] = heading[b]
+    for k in range(polygons.shape[0]):
+        j = polygons[k]
+        for v in range(local.shape[1]):
+            x = local[j, v, 0]
+            y = local[j, v, 1]
+            vertices[j, v, 0] = centre[j, 0] + c[k] * x - s[k] * y
+            vertices[j, v, 1] = centre[j, 1] + s[k] * x + c[k] * y
 
 
 @dataclass(frozen=True)
@@ -72,6 +111,7 @@ class ShapeTable:
         self.moving = self.body >= 0
         self.vertices = np.zeros_like(self.local_vertices)
         self._place(np.arange(n))
+        self._index_moving()
         #: Counts changes to which shapes there are and to their qualities (not their poses).
         self.revision = 0
 
@@ -104,14 +144,36 @@ class ShapeTable:
         self.moving = self.body >= 0
         self.vertices = np.zeros_like(self.local_vertices)
         self._place(np.arange(len(self.names)))
+        self._index_moving()
         self.revision += 1
+
+    def _index_moving(self) -> None:
+        """The moving rows, and the moving polygon rows and their bodies (for :meth:`update`)."""
+        self._moving_rows = np.flatnonzero(self.moving)
+        self._moving_polygons = self._moving_rows[self.kind[self._moving_rows] == POLYGON]
+        self._polygon_bodies = self.body[self._moving_polygons]
 
     def update(self, body_position: np.ndarray, body_angle: np.ndarray) -> None:
         """Move the shapes of moving bodies to the bodies' poses (world frame, radians)."""
-        rows = np.flatnonzero(self.moving)
-        self.centre[rows] = body_position[self.body[rows]]
-        self.angle[rows] = body_angle[self.body[rows]]
-        self._place(rows[self.kind[rows] == POLYGON])
+        polygons = self._moving_polygons
+        if len(polygons):
+            heading = body_angle[self._polygon_bodies]
+            c, s = np.cos(heading), np.sin(heading)
+        else:
+            c = s = _NONE
+        follow(
+            self._moving_rows,
+            self.body,
+            body_position,
+            body_angle,
+            polygons,
+            c,
+            s,
+            self.local_vertices,
+            self.centre,
+            self.angle,
+            self.vertices,
+        )
 
     def _place(self, rows: np.ndarray) -> None:
         c, s = np.cos(self.angle[rows]), np.sin(self.angle[rows])

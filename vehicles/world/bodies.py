@@ -6,7 +6,10 @@ own iteration order (dynamic bodies first, in the order they were added, then th
 :class:`BodyIO` maps that order to the world's body indices once, by body id. The records are
 unpacked into the world's arrays by a compiled kernel, and velocities go out through one record
 array and buffer kept for the space's lifetime, so a step costs two calls into pymunk and one
-kernel each way.
+kernel each way. Those two calls go straight to the C loop ``batch.get_space_bodies`` and
+``set_space_bodies`` run (``cpSpaceEachBody`` with pymunk's batched iterators), with their
+argument records built once: the wrappers' own Python (a new record, an enum's value, a new
+buffer view each read) cost more than the loop itself in a world of a few bodies.
 
 pymunk 7.4's ``batch.Buffer()`` allocates two C arrays that nothing ever frees (about 160
 bytes each time; a buffer made per step grew the soak's memory by about 160 KiB per 1,000
@@ -23,13 +26,13 @@ from typing import Any
 import numpy as np
 import pymunk
 import pymunk.batch as batch
-from pymunk._chipmunk import lib
+from pymunk._chipmunk import ffi, lib
 
 from vehicles.jit import kernel
 
+# What a step reads: no ids (each field costs about 7 ns a body), since the order is mapped once
 _STATE = (
-    batch.BodyFields.BODY_ID
-    | batch.BodyFields.POSITION
+    batch.BodyFields.POSITION
     | batch.BodyFields.ANGLE
     | batch.BodyFields.VELOCITY
     | batch.BodyFields.ANGULAR_VELOCITY
@@ -51,6 +54,20 @@ def _buffer(records: np.ndarray | None = None) -> batch.Buffer:
         buffer.set_float_buf(records)
     weakref.finalize(buffer, _free_arrays, buffer._float_arr, own_floats, buffer._int_arr)
     return buffer
+
+
+_GET_EACH = ffi.addressof(lib, "pmSpaceBodyGetIteratorFuncBatched")
+_SET_EACH = ffi.addressof(lib, "pmSpaceBodySetIteratorFuncBatched")
+
+
+def _batched(fields: batch.BodyFields, buffer: batch.Buffer) -> Any:
+    """The argument record ``batch.get_space_bodies`` and ``set_space_bodies`` build at each
+    call, built once (their Python wrapper costs more than the C loop over a few bodies)."""
+    data = ffi.new("pmBatchedData *")
+    data.fields = fields.value
+    data.floatArray = buffer._float_arr
+    data.intArray = buffer._int_arr
+    return data
 
 
 def _free_arrays(float_array: Any, own_floats: Any, int_array: Any) -> None:
@@ -95,11 +112,11 @@ class BodyIO:
     def __init__(self, space: pymunk.Space, bodies: Sequence[pymunk.Body] | np.ndarray) -> None:
         self.space = space
         self.count = len(bodies)
-        self._buffer = _buffer()
+        ids_buffer = _buffer()
         self._layout = batch.get_body_layout(_STATE)
         self._motion_layout = batch.get_body_layout(_MOTION)
-        batch.get_space_bodies(space, _STATE, self._buffer)
-        ids = np.frombuffer(self._buffer.int_buf(), dtype=np.uintp).copy()
+        batch.get_space_bodies(space, batch.BodyFields.BODY_ID, ids_buffer)
+        ids = np.frombuffer(ids_buffer.int_buf(), dtype=np.uintp).copy()
         order = np.argsort(ids, kind="stable")
         if isinstance(bodies, np.ndarray):
             wanted = bodies.astype(np.uintp)
@@ -127,28 +144,44 @@ class BodyIO:
         )
         # the static body's record stays at rest
         self._records = np.zeros(self._total * motion.float_stride)
-        self._motion_buffer = self._new_motion_buffer()
+        self._native()
 
-    def _new_motion_buffer(self) -> batch.Buffer:
-        return _buffer(self._records)
+    def _native(self) -> None:
+        """The buffers and the calls' argument records (cffi objects, made anew by a copy)."""
+        self._buffer = _buffer()
+        self._motion_buffer = _buffer(self._records)
+        self._get = _batched(_STATE, self._buffer)
+        self._set = _batched(_MOTION, self._motion_buffer)
+        self._data: np.ndarray | None = None  # a view of the read buffer's floats
+        self._data_at: Any = None  # the address that view is of
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        del state["_buffer"]  # cffi buffers: made anew by a copy
-        del state["_motion_buffer"]
+        for name in ("_buffer", "_motion_buffer", "_get", "_set", "_data", "_data_at"):
+            del state[name]
         return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        self._buffer = _buffer()
-        self._motion_buffer = self._new_motion_buffer()
+        self._native()
+
+    def _read_records(self) -> np.ndarray:
+        """Every body's float record, as one flat view of the read buffer (made again only
+        when pymunk moved or resized that buffer)."""
+        floats = self._buffer._float_arr
+        floats.num = 0  # Buffer.clear() of the floats (the ids are not read)
+        lib.cpSpaceEachBody(self.space._space, _GET_EACH, self._get)
+        at, count = floats.arr, floats.num
+        data = self._data
+        if data is None or at != self._data_at or len(data) != count:
+            data = np.frombuffer(ffi.buffer(at, ffi.sizeof("cpFloat") * count), np.float64)
+            self._data, self._data_at = data, at
+        return data
 
     def read(self) -> None:
         """Copy every moving body's position, angle (radians), velocity and angular velocity
         (into new arrays: a readout taken before keeps its values)."""
-        self._buffer.clear()
-        batch.get_space_bodies(self.space, _STATE, self._buffer)
-        data = np.frombuffer(self._buffer.float_buf(), dtype=np.float64)
+        data = self._read_records()
         stride, p, a, v, w = self._fields
         count = self.count
         self.position = np.empty((count, 2))
@@ -174,4 +207,7 @@ class BodyIO:
         (radians/s) for the next step; the static body's record stays at rest."""
         stride, v, w = self._motion_fields
         _pack(self._records, stride, self._rows, v, w, velocity, angular_velocity)
-        batch.set_space_bodies(self.space, _MOTION, self._motion_buffer)
+        floats = self._motion_buffer._float_arr
+        floats.num = 0  # the records are read from the start (as set_space_bodies does)
+        lib.cpSpaceEachBody(self.space._space, _SET_EACH, self._set)
+        floats.num = len(self._records)

@@ -23,17 +23,30 @@ spatial index: about 0.4 MiB, for a level of 10 vehicles as for one of 80). That
 scheduled by counts of Python objects, not bytes, so a process that runs world after world
 (the soak benchmark, a campaign check, a sweep's worker) piled up dead spaces. The world calls
 :func:`release` when it goes, which breaks the cycle, so its space is freed there and then.
+
+Which contacts call into Python: pymunk calls every handler that matches a pair (the pair's
+own, each type's wildcard, the default), so the log watches the pairs of solid types only
+(:data:`SOLID`, :data:`OWN_RESPONSE`) and a region's shape carries :data:`REGION`, which no
+begin or separate handler names: a vehicle crossing a region (a sensor shape, passed through)
+costs no Python call. The log keeps, beside each shape's count of solid contacts, the count of
+each moving body's shape (by body row, set by the world), so the bodies touching something
+solid are an array read, not a list made per step.
 """
 
 from __future__ import annotations
 
+from array import array
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
+import numpy as np
 import pymunk
+from pymunk._chipmunk import ffi, lib
 
+SOLID = 0  # pymunk collision type of solid shapes that follow the world (pymunk's default)
 OWN_RESPONSE = 1  # pymunk collision type of shapes that set their own collision response
+REGION = 2  # pymunk collision type of regions' sensor shapes: no begin or separate handler
+SOLID_PAIRS = ((SOLID, SOLID), (SOLID, OWN_RESPONSE), (OWN_RESPONSE, OWN_RESPONSE))
 
 
 def release(space: pymunk.Space) -> None:
@@ -49,9 +62,9 @@ def release(space: pymunk.Space) -> None:
         handler._space = None  # type: ignore[assignment]
 
 
-@dataclass(frozen=True)
-class CollisionEvent:
-    """Two objects that started touching during a step (``step`` counts from 1)."""
+class CollisionEvent(NamedTuple):
+    """Two objects that started touching during a step (``step`` counts from 1), ``a`` before
+    ``b`` in name order. (A named tuple: one is made per contact, inside pymunk's step.)"""
 
     step: int
     a: str
@@ -63,7 +76,8 @@ class CollisionLog:
     shapes are touching something solid now.
 
     Args:
-        space: the space to watch (pymunk 7's ``Space.on_collision``, all collision types).
+        space: the space to watch (pymunk 7's ``Space.on_collision``, the pairs of
+            :data:`SOLID_PAIRS`; shapes of other types, such as regions, are not watched).
         names: the object name of every shape.
     """
 
@@ -74,18 +88,57 @@ class CollisionLog:
         self.total = 0
         #: How many solid contacts each shape is in, for the shapes in at least one.
         self.contacts: dict[pymunk.Shape, int] = {}
-        space.on_collision(begin=self._begin, separate=self._separate)
+        self._rows: dict[pymunk.Shape, int] = {}
+        # How many solid contacts each moving body's shape is in, by body row (an array of
+        # Python ints: a callback's increment costs a third of a numpy element's).
+        self._body_contacts = array("q")
+        #: ``(B,)`` the same counts, as a numpy view of them (by :meth:`number_bodies` rows).
+        self.body_contacts = np.frombuffer(self._body_contacts, dtype=np.int64)
+        self._pair = ffi.new("cpShape *[2]")
+        self._by_pointer: dict[Any, tuple[pymunk.Shape, str, int]] = {}
+        for a, b in SOLID_PAIRS:
+            space.on_collision(a, b, begin=self._begin, separate=self._separate)
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_pair"], state["_by_pointer"]  # cffi objects: made anew by a copy
+        del state["body_contacts"]  # a view of _body_contacts
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self.body_contacts = np.frombuffer(self._body_contacts, dtype=np.int64)  # a view again
+        self._pair = ffi.new("cpShape *[2]")
+        self._by_pointer = {}  # indexed at the first callback, once the shapes are whole
 
     def name_shapes(self, names: Mapping[pymunk.Shape, str]) -> None:
         """The object name of every shape, after objects were added or removed."""
         self._names = dict(names)
+        self._by_pointer = {}
 
     def name_shape(self, shape: pymunk.Shape, name: str) -> None:
         self._names[shape] = name
+        self._by_pointer = {}
 
     def forget(self, shape: pymunk.Shape) -> None:
         self._names.pop(shape, None)
         self.contacts.pop(shape, None)
+        self._rows.pop(shape, None)
+        self._by_pointer = {}
+
+    def number_bodies(self, rows: Mapping[pymunk.Shape, int], count: int) -> None:
+        """The body row of each moving body's shape, after bodies were added or removed.
+
+        Args:
+            rows: body row (0 to ``count - 1``) by shape.
+            count: how many moving bodies there are.
+        """
+        self._rows = dict(rows)
+        self._body_contacts = array("q", bytes(8 * count))
+        for shape, row in self._rows.items():
+            self._body_contacts[row] = self.contacts.get(shape, 0)
+        self.body_contacts = np.frombuffer(self._body_contacts, dtype=np.int64)
+        self._by_pointer = {}
 
     def name_of(self, shape: pymunk.Shape) -> str:
         return self._names.get(shape, "a wall")
@@ -98,26 +151,56 @@ class CollisionLog:
         """Names of the objects touching something solid now."""
         return [self._names[s] for s in self.contacts if s in self._names]
 
+    def _shapes(self, arbiter: pymunk.Arbiter) -> tuple[tuple[pymunk.Shape, str, int], ...]:
+        """``(shape, name, body row or -1)`` of the arbiter's two shapes.
+
+        ``Arbiter.shapes`` makes two cffi arrays and looks each shape up through its handle
+        (about 8 us a contact, most of a callback); this reads the two shape pointers into one
+        array kept for the log and looks them up in a table by pointer (pymunk 7's
+        ``Arbiter._arbiter`` and ``Shape._shape``, pinned by the bounds in pyproject.toml).
+        """
+        table = self._by_pointer
+        if not table:
+            rows = self._rows
+            for shape in list(self._names) + [s for s in rows if s not in self._names]:
+                table[shape._shape] = (shape, self.name_of(shape), rows.get(shape, -1))
+        pair = self._pair
+        lib.cpArbiterGetShapes(arbiter._arbiter, pair, pair + 1)
+        first, second = pair[0], pair[1]
+        return (
+            table.get(first) or self._unnamed(first, arbiter, 0),
+            table.get(second) or self._unnamed(second, arbiter, 1),
+        )
+
+    @staticmethod
+    def _unnamed(pointer: Any, arbiter: pymunk.Arbiter, k: int) -> tuple[pymunk.Shape, str, int]:
+        """A shape the log was not told of (counted, named "a wall", as before)."""
+        return (arbiter.shapes[k], "a wall", -1)
+
     def _begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        first, second = arbiter.shapes
-        if first.sensor or second.sensor:
-            return
-        a, b = sorted((self.name_of(first), self.name_of(second)))
-        self.events.append(CollisionEvent(self.step, a, b))
+        (first, a, row_a), (second, b, row_b) = self._shapes(arbiter)
+        self.events.append(
+            CollisionEvent(self.step, a, b) if a <= b else CollisionEvent(self.step, b, a)
+        )
         self.total += 1
-        for shape in (first, second):
-            self.contacts[shape] = self.contacts.get(shape, 0) + 1
+        contacts = self.contacts
+        contacts[first] = contacts.get(first, 0) + 1
+        contacts[second] = contacts.get(second, 0) + 1
+        if row_a >= 0:
+            self._body_contacts[row_a] += 1
+        if row_b >= 0:
+            self._body_contacts[row_b] += 1
 
     def _separate(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        first, second = arbiter.shapes
-        if first.sensor or second.sensor:
-            return
-        for shape in (first, second):
-            left = self.contacts.get(shape, 0) - 1
+        contacts, counts = self.contacts, self._body_contacts
+        for shape, _, row in self._shapes(arbiter):
+            left = contacts.get(shape, 0) - 1
             if left > 0:
-                self.contacts[shape] = left
+                contacts[shape] = left
             else:
-                self.contacts.pop(shape, None)
+                contacts.pop(shape, None)
+            if row >= 0:
+                counts[row] = left if left > 0 else 0
 
 
 class ContactResponse:

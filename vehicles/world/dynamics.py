@@ -36,14 +36,32 @@ from vehicles.level.schema import WorldSpec
 SPACE_DAMPING = 1.0  # pymunk keeps v * damping**dt: 1 keeps the velocity the step was given
 
 
+#: Below this fraction of the squared top speed, a velocity's squared length (rounded in two
+#: products and a sum) proves its ``math.hypot`` (rounded once) is under the top speed.
+SLOW_FRACTION = 1.0 - 1e-9
+SLOW_SPEED_FLOOR = 1e-100  # below it a squared speed could be subnormal: no shortcut
+
+
+def slow_square(max_speed: float) -> float:
+    """The squared speed under which a velocity surely needs no holding to ``max_speed`` (0,
+    so no shortcut, for a top speed so small its square loses precision)."""
+    return max_speed * max_speed * SLOW_FRACTION if max_speed > SLOW_SPEED_FLOOR else 0.0
+
+
 @inlined
-def _held(vx: float, vy: float, spin: float, max_speed: float, max_spin: float):
-    """A velocity held to ``max_speed`` and a spin to ``max_spin`` (``np.clip``'s rule)."""
-    speed = math.hypot(vx, vy)
-    if speed > max_speed:
-        scale = max_speed / speed
-        vx *= scale
-        vy *= scale
+def _held(vx: float, vy: float, spin: float, max_speed: float, max_spin: float, slow: float):
+    """A velocity held to ``max_speed`` and a spin to ``max_spin`` (``np.clip``'s rule).
+
+    ``math.hypot`` is computed only when the cheap squared length does not already prove the
+    velocity slower than ``max_speed`` (``slow``: :func:`slow_square`), which gives the same
+    result: such a velocity is never scaled. NaN and overflowing values take the full test.
+    """
+    if not vx * vx + vy * vy < slow:
+        speed = math.hypot(vx, vy)
+        if speed > max_speed:
+            scale = max_speed / speed
+            vx *= scale
+            vy *= scale
     spin = spin if (spin > -max_spin or spin != spin) else -max_spin
     spin = spin if (spin < max_spin or spin != spin) else max_spin
     return vx, vy, spin
@@ -57,6 +75,7 @@ def velocities(
     moment,
     max_speed,
     max_spin,
+    slow,
     linear_keep,
     angular_keep,
     body_force,
@@ -79,7 +98,7 @@ def velocities(
         if first_order:
             # the motors' velocity is held to the maximum before the contacts act on it
             vx, vy, w = _held(
-                fx / mass[b], fy / mass[b], body_torque[b] / moment[b], max_speed, max_spin
+                fx / mass[b], fy / mass[b], body_torque[b] / moment[b], max_speed, max_spin, slow
             )
             vx = vx + contact_velocity[b, 0]
             vy = vy + contact_velocity[b, 1]
@@ -88,7 +107,7 @@ def velocities(
             vx = velocity[b, 0] * linear_keep + fx * dt / mass[b]
             vy = velocity[b, 1] * linear_keep + fy * dt / mass[b]
             w = angular_velocity[b] * angular_keep + body_torque[b] * dt / moment[b]
-        vx, vy, w = _held(vx, vy, w, max_speed, max_spin)
+        vx, vy, w = _held(vx, vy, w, max_speed, max_spin, slow)
         set_velocity[b, 0] = vx
         set_velocity[b, 1] = vy
         set_spin[b] = w
@@ -129,6 +148,7 @@ class Dynamics:
         self.moment = moment
         self.max_speed = float(world.max_speed)
         self.max_spin = math.radians(world.max_angular_speed)
+        self.slow = slow_square(self.max_speed)
         self.linear_keep = math.exp(-world.linear_damping * self.dt)
         self.angular_keep = math.exp(-world.angular_damping * self.dt)
         # First-order law: what the contact solver changed in the last step (world frame).
@@ -174,6 +194,7 @@ class Dynamics:
             self.moment,
             self.max_speed,
             self.max_spin,
+            self.slow,
             self.linear_keep,
             self.angular_keep,
             body_force,
@@ -197,12 +218,13 @@ class Dynamics:
         Args:
             velocity: ``(B, 2)`` velocities after the pymunk step, world frame.
             angular_velocity: ``(B,)`` angular velocities after it, radians/s.
-            touching: ``(B,)`` whether each body touches something solid after the step.
+            touching: ``(B,)`` whether each body touches something solid after the step (or
+                how many solid contacts it is in: any nonzero count is touching).
         """
         contact_memory(
             velocity,
             angular_velocity,
-            np.asarray(touching, dtype=bool),
+            touching,
             self._set_velocity,
             self._set_spin,
             self.contact_velocity,

@@ -90,6 +90,8 @@ class EffectorBank:
         self.values = np.zeros(self.count)
         #: False for the effectors of a body off behavioural control: their value stays 0.
         self.enabled = np.ones(self.count, dtype=bool)
+        #: Whether any effector is a colour effector (else :meth:`colour_changes` is empty).
+        self.has_colour = not self.motor.all()
 
     def splice(
         self,
@@ -110,12 +112,14 @@ class EffectorBank:
             setattr(self, name, np.concatenate((kept[:where], getattr(extra, name), kept[where:])))
         self.count = len(self.body)
         self.body_count = body_count
+        self.has_colour = not self.motor.all()
 
     def replace(self, rows: np.ndarray, spec: EffectorSpec) -> None:
         """Give the effectors at ``rows`` a new spec (one blueprint's effector)."""
         extra = EffectorBank([(0, spec)], 1)
         for name in ("motor", "local_position", "local_direction", "gain", "limit", "colours"):
             getattr(self, name)[rows] = getattr(extra, name)[0]
+        self.has_colour = not self.motor.all()
 
     def act(self) -> tuple[np.ndarray, np.ndarray]:
         """Values from the summed ``inputs`` (see the module docstring; 0 where disabled), and
@@ -140,7 +144,7 @@ class EffectorBank:
 
     def colour_changes(self) -> list[tuple[int, np.ndarray]]:
         """``(body, rgb)`` for each enabled colour effector, from its current value."""
-        if self.motor.all():
+        if not self.has_colour:
             return []
         rows = np.flatnonzero(~self.motor & self.enabled)
         t = self.values[rows, None]

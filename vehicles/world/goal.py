@@ -45,6 +45,7 @@ class GoalMonitor:
     ) -> None:
         self.spec = spec
         self.names = [n for n, _ in vehicles]
+        self._counted = set(self.names)
         self.bodies = np.array([b for _, b in vehicles], dtype=np.intp)
         self.region_row = region_row
         self.reached = np.zeros(len(vehicles), dtype=bool)
@@ -70,9 +71,8 @@ class GoalMonitor:
             return self.status
         spec = self.spec
         allowed = 0 if not spec.allow_collisions else spec.max_collisions
-        counted = set(self.names)
         for event in collisions:
-            mine = _counted_side(event, counted, solid)
+            mine = _counted_side(event, self._counted, solid)
             if mine is None:
                 continue
             self.collisions += 1

@@ -34,6 +34,7 @@ from vehicles.level.schema import (
     WorldSpec,
 )
 from vehicles.network.model import Network
+from vehicles.world.collisions import REGION
 
 Role = Literal["wall", "obstacle", "region", "prop", "vehicle"]
 WALL_NAMES = ("wall_left", "wall_right", "wall_bottom", "wall_top")
@@ -209,6 +210,7 @@ def build_obstacle(world: WorldSpec, obstacle: ObstacleSpec, space: pymunk.Space
 def build_region(region: RegionSpec, space: pymunk.Space) -> WorldObject:
     area = _add_fixed(space, region)
     area.sensor = True  # passed through, seen only by quality sensors
+    area.collision_type = REGION  # no collision handler calls into Python for its pairs
     return _fixed_object(region, "region", area)
 
 

@@ -197,6 +197,7 @@ class World:
         self.collisions.name_shapes(
             {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
         )
+        self._number_bodies()
         for o in self.objects:
             if o.pm_shape is not None:
                 self.contact_response.set_own(o.pm_shape, o.own_restitution)
@@ -298,6 +299,7 @@ class World:
     def _after_change(self) -> None:
         """What follows any change to which objects there are."""
         self.bodies = BodyIO(self.space, np.array([o.body_id for o in self.moving], np.uintp))
+        self._number_bodies()
         self._note_keyframed()
         self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
         self.goal = self._goal_monitor(self.goal)
@@ -330,36 +332,37 @@ class World:
                 self.sensors.values, self.sensors.directions, self.effectors.inputs, self.rng
             )
         clock.lap("think")
-        push, turn = self.effectors.act()
-        for body, rgb in self.effectors.colour_changes():
-            self.shapes.set_colour(body, rgb)
-            self.moving[body].colour = rgb_colour(tuple(rgb))
+        effectors = self.effectors
+        push, turn = effectors.act()
+        if effectors.has_colour:
+            for body, rgb in effectors.colour_changes():
+                self.shapes.set_colour(body, rgb)
+                self.moving[body].colour = rgb_colour(tuple(rgb))
         velocity, spin = self.dynamics.velocities(
             push, turn, bodies.angle, bodies.velocity, bodies.angular_velocity
         )
         bodies.set_velocities(velocity, spin)
-        self._drive_keyframed()  # keyframed bodies: the velocity that lands on the keyframe
+        if self._may_keyframe:  # keyframed bodies: the velocity that lands on the keyframe
+            self._drive_keyframed()
         clock.lap("act")
         self.collisions.begin_step(self.step_count + 1)
         self.space.step(self.spec.time_step)
         clock.lap("move")
         self.step_count += 1
         self._observe()
-        self.dynamics.after_step(bodies.velocity, bodies.angular_velocity, self._touching())
+        self.dynamics.after_step(
+            bodies.velocity, bodies.angular_velocity, self.collisions.body_contacts
+        )
         if self.goal is not None:
             self.goal.update(
                 self.shapes, bodies.position, self.time, self.collisions.events, self.solid_names
             )
         clock.lap("observe")
 
-    def _touching(self) -> np.ndarray:
-        """``(B,)`` whether each moving body touches something solid after the step."""
-        touching = np.zeros(len(self.moving), dtype=bool)
-        body_of = self._body_of_name
-        rows = [body_of[name] for name in self.collisions.touching() if name in body_of]
-        if rows:
-            touching[rows] = True
-        return touching
+    def _number_bodies(self) -> None:
+        """Tell the collision log each moving body's row (after bodies came or went)."""
+        rows = {o.pm_shape: o.body_index for o in self.moving if o.pm_shape is not None}
+        self.collisions.number_bodies(rows, len(self.moving))
 
     @property
     def present_time(self) -> float:
@@ -374,9 +377,8 @@ class World:
     def _note_keyframed(self) -> None:
         """Index the moving objects for the per-step bookkeeping: which are under keyframe
         control (so each step looks only at those, and at any put under it later, see
-        :meth:`set_control`) and each one's body row by name (for :meth:`_touching`)."""
+        :meth:`set_control`)."""
         self._may_keyframe = [o for o in self.moving if o.control == "keyframes"]
-        self._body_of_name = {o.name: o.body_index for o in self.moving if o.body_index >= 0}
 
     def _drive_keyframed(self) -> None:
         """Set each keyframed body's velocity so this step ends on its keyframed pose."""
