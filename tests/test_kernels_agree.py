@@ -136,6 +136,26 @@ def random_network(seed, feedback):
     return Network.model_validate({"nodes": nodes, "connections": connections})
 
 
+def probe_evaluator(network, vehicles, max_pulses):
+    """An evaluator of ``vehicles`` probes sharing ``network``, each with its own sensor and
+    effector rows in the world's arrays."""
+    s, e = len(SENSORS), len(EFFECTORS)
+    controllers = [
+        Controller(
+            "probe",
+            SENSORS,
+            EFFECTORS,
+            np.arange(v * s, (v + 1) * s),
+            np.arange(v * e, (v + 1) * e),
+            network,
+            PUSH,
+            "probe",
+        )
+        for v in range(vehicles)
+    ]
+    return Evaluator(controllers, NODE_TYPES, max_pulses)
+
+
 def readings(rng):
     """Sensor values (intensities, and distances for the near and far sensors; some zero) and
     unit directions (some zero) for every vehicle."""
@@ -153,21 +173,8 @@ def readings(rng):
 @pytest.mark.parametrize("seed", [1, 2, 3, 4])
 def test_the_kernel_matches_the_reference_on_random_networks(seed, feedback, max_pulses):
     network = random_network(seed, feedback)
-    s, e = len(SENSORS), len(EFFECTORS)
-    controllers = [
-        Controller(
-            "probe",
-            SENSORS,
-            EFFECTORS,
-            np.arange(v * s, (v + 1) * s),
-            np.arange(v * e, (v + 1) * e),
-            network,
-            PUSH,
-            "probe",
-        )
-        for v in range(VEHICLES)
-    ]
-    evaluator = Evaluator(controllers, NODE_TYPES, max_pulses)
+    e = len(EFFECTORS)
+    evaluator = probe_evaluator(network, VEHICLES, max_pulses)
     reference = ReferenceEvaluator(network, SENSORS, EFFECTORS, PUSH, NODE_TYPES, max_pulses, 6)
     inputs = np.random.default_rng(seed + 100)
     kernel_rng, reference_rng = np.random.default_rng(seed), np.random.default_rng(seed)

@@ -6,10 +6,10 @@ import numba
 import numpy as np
 import pytest
 
-from tests.test_kernels_agree import EFFECTORS, PUSH, SENSORS, random_network
+from tests.test_kernels_agree import EFFECTORS, SENSORS, probe_evaluator, random_network
 from vehicles.cores import SHARED, CoreShare
 from vehicles.network import kernels
-from vehicles.network.evaluator import Controller, Evaluator
+from vehicles.network.evaluator import Evaluator
 from vehicles.network.nodes import NODE_TYPES
 
 VEHICLES = 3 * kernels.PARALLEL_FROM + 37  # several chunks, the last one short
@@ -18,22 +18,7 @@ MAX_PULSES = 8  # deep enough for the random acyclic networks to settle in order
 
 
 def _evaluator(seed: int) -> Evaluator:
-    network = random_network(seed, feedback=False)
-    s, e = len(SENSORS), len(EFFECTORS)
-    controllers = [
-        Controller(
-            "probe",
-            SENSORS,
-            EFFECTORS,
-            np.arange(v * s, (v + 1) * s),
-            np.arange(v * e, (v + 1) * e),
-            network,
-            PUSH,
-            "probe",
-        )
-        for v in range(VEHICLES)
-    ]
-    return Evaluator(controllers, NODE_TYPES, MAX_PULSES)
+    return probe_evaluator(random_network(seed, feedback=False), VEHICLES, MAX_PULSES)
 
 
 def _readings(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
