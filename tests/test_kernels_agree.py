@@ -156,10 +156,10 @@ def probe_evaluator(network, vehicles, max_pulses):
     return Evaluator(controllers, NODE_TYPES, max_pulses)
 
 
-def readings(rng):
+def readings(rng, vehicles=VEHICLES):
     """Sensor values (intensities, and distances for the near and far sensors; some zero) and
-    unit directions (some zero) for every vehicle."""
-    values = rng.uniform(0, 1, (VEHICLES, len(SENSORS)))
+    unit directions (some zero) for every vehicle: ``(V, S)`` and ``(V, S, 2)``."""
+    values = rng.uniform(0, 1, (vehicles, len(SENSORS)))
     values[:, 2:] *= 100.0
     values[rng.random(values.shape) < 0.2] = 0.0
     angle = rng.uniform(-np.pi, np.pi, values.shape)

@@ -6,7 +6,12 @@ import numba
 import numpy as np
 import pytest
 
-from tests.test_kernels_agree import EFFECTORS, SENSORS, probe_evaluator, random_network
+from tests.test_kernels_agree import (
+    EFFECTORS,
+    probe_evaluator,
+    random_network,
+    readings,
+)
 from vehicles.cores import SHARED, CoreShare
 from vehicles.network import kernels
 from vehicles.network.evaluator import Evaluator
@@ -22,13 +27,8 @@ def _evaluator(seed: int) -> Evaluator:
 
 
 def _readings(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Sensor values (intensities and distances, some zero) and unit directions (some zero)."""
-    values = rng.uniform(0, 1, (VEHICLES, len(SENSORS)))
-    values[:, 2:] *= 100.0
-    values[rng.random(values.shape) < 0.2] = 0.0
-    angle = rng.uniform(-np.pi, np.pi, values.shape)
-    directions = np.stack((np.cos(angle), np.sin(angle)), axis=2)
-    directions[rng.random(values.shape) < 0.1] = 0.0
+    """Sensor values and directions of every vehicle, flat, as the world's arrays are."""
+    values, directions = readings(rng, VEHICLES)
     return values.reshape(-1), directions.reshape(-1, 2)
 
 
