@@ -1,6 +1,9 @@
 """The choice between a kernel's one-chunk and shared splits follows measured call times."""
 
 import itertools
+import os
+import subprocess
+import sys
 
 from vehicles.cores import BURST, FIRST_PROBE, LAST_PROBE, ONE, SHARED, CoreShare
 
@@ -86,3 +89,48 @@ def test_small_calls_one_thread_and_a_fixed_split():
     assert run(share_of(always=SHARED), 10, busy) == [THREADS] * 10
     assert run(share_of(always=ONE), 10, idle) == [1] * 10
     assert probes([1, 2, 2, 1, 2], THREADS) == 2
+
+
+SPIN_SCRIPT = """
+import time
+import numba
+import numpy as np
+from vehicles.jit import parallel_kernel
+
+
+@parallel_kernel
+def fill(out):
+    for i in numba.prange(out.shape[0]):
+        out[i] = i * 0.5
+
+
+out = np.zeros(10_000)
+fill(out)  # compile and start the threads
+pause = 0.002  # seconds between calls, as between two kernels of a step
+start, mine = time.process_time(), time.thread_time()
+for _ in range(100):
+    fill(out)
+    time.sleep(pause)
+others = (time.process_time() - start) - (time.thread_time() - mine)
+print(others / (100 * pause))  # the workers' CPU time as a share of the pauses
+"""
+
+
+def workers_busy_share(tmp_path, **extra_env):
+    """The worker threads' CPU time over the pauses between parallel calls, in a fresh process."""
+    script = tmp_path / "spin.py"
+    script.write_text(SPIN_SCRIPT)
+    env = {k: v for k, v in os.environ.items() if k not in ("GOMP_SPINCOUNT", "OMP_WAIT_POLICY")}
+    env.update(extra_env)
+    env["NUMBA_NUM_THREADS"] = "2"
+    env["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")
+    done = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, env=env, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    return float(done.stdout.split()[-1])
+
+
+def test_idle_worker_threads_sleep_instead_of_spinning(tmp_path):
+    # GNU OpenMP's own default (GOMP_SPINCOUNT=300000) gives about 1: a core spinning
+    assert workers_busy_share(tmp_path) < 0.3

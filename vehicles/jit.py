@@ -8,7 +8,8 @@ disk so later processes load it instead of compiling again.
 Where the cache lives: numba writes beside the source file (``__pycache__``) when the package
 folder is writable; when it is not (a wheel installed system-wide), numba falls back by itself to
 a folder in the user's cache directory (``~/.cache/numba`` on Linux, or ``NUMBA_CACHE_DIR`` when
-set). Nothing here sets global state but numba's CFFI and BLAS support (off; see below).
+set). Nothing here sets global state but numba's CFFI and BLAS support (off; see below) and,
+unless already set, ``GOMP_SPINCOUNT`` (see :data:`OPENMP_SPIN`).
 
 Kernels see only validated worlds (see ``vehicles.reading``), so they do no input checking of
 their own; they must stay deterministic: no parallel reductions, no ``fastmath`` (which would let
@@ -44,6 +45,7 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.util
+import os
 import sys
 from collections.abc import Callable
 from types import ModuleType
@@ -83,6 +85,15 @@ def _import_numba() -> ModuleType:
     return numba
 
 
+#: How long (busy-waiting iterations) an idle OpenMP worker keeps spinning after a parallel
+#: region before it sleeps, unless the environment says otherwise. GNU OpenMP's default
+#: (300,000) keeps the second core spinning between the sensor read and the network tick and
+#: on through the rest of the step: a whole core burnt for no gain (measured on the 2-core test
+#: machine: a soak of 80 vehicles used 2.0 s of CPU per second of wall time, and 1.0 with this
+#: bound, equally fast; the 1,000-vehicle step took the same time either way).
+OPENMP_SPIN = "10000"
+
+os.environ.setdefault("GOMP_SPINCOUNT", OPENMP_SPIN)  # read when numba first starts threads
 numba = _import_numba()
 
 #: How every kernel is compiled (see the module docstring).
