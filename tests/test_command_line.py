@@ -67,3 +67,13 @@ def test_an_install_finds_the_shipped_folders_in_its_data_folder(tmp_path, monke
     monkeypatch.setattr(resources, "PROJECT_ROOT", tmp_path / "site-packages")
     monkeypatch.setattr(resources.sysconfig, "get_path", lambda name: str(tmp_path / "env"))
     assert resources.shipped_root() == share
+
+
+def test_usage_lines_name_the_command_as_it_was_started():
+    for args, name in ((["main.py"], "main.py"), (["-m", "vehicles"], "python -m vehicles")):
+        out = command(*args, "--help")
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.startswith(f"usage: {name} ")
+        refused = command(*args, "run")  # no level: argparse's own refusal
+        assert refused.returncode == EXIT_BAD_INPUT
+        assert f"{name} run: error:" in refused.stderr

@@ -44,8 +44,17 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
+def program_name(argv0: str) -> str:
+    """How the player started the command line, for its usage lines: ``main.py``, ``vehicles``
+    or ``python -m vehicles`` (whose ``sys.argv[0]`` is the package's ``__main__.py``)."""
+    name = os.path.basename(argv0) or "vehicles"
+    return "python -m vehicles" if name == "__main__.py" else name
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="main.py", description="Vehicles: behaviour-controlled machines.")
+    parser = _Parser(
+        prog=program_name(sys.argv[0]), description="Vehicles: behaviour-controlled machines."
+    )
     commands = parser.add_subparsers(dest="command", parser_class=_Parser)
     run = commands.add_parser("run", help="run a level headless and print its outcome")
     run.add_argument("level", help="a level file (TOML)")
