@@ -15,11 +15,15 @@ shapes, no comparison sort). A grid spans the box around its shapes' centres; it
 are as wide as the channel's smallest sensor range plus the grid's largest shape radius, but
 never narrower than the mean spacing of the shapes (the square root of the box's area per
 shape), so a grid has at most about three cells per shape, and at least one. A sensor of range
-``r`` then visits only the cells that the disc of radius ``r + R`` around it reaches (``R`` the
-largest bounding radius in the grid), row by row, and computes the exact sector geometry only
-for shapes whose own bounding circle comes within ``r``; of those, when the sensor's cone is
-convex (half-angle below 90 degrees), a shape whose bounding circle lies wholly outside the cone
-(by more than rounding) is dropped with a few products, before any square root. The four border
+``r`` then visits the cells around the disc of radius ``r + R`` (``R`` the largest bounding
+radius in the grid), row by row: a disc spanning at most :data:`SQUARE_ROWS` + 1 rows (the
+common case, as cells are sized by the shortest range) visits the whole square of cells around
+it, which costs less than trimming each row to the disc (a square root per row; measured on the
+1,000-vehicle benchmark scene, one thread, interleaved runs: 0.36 ms a read before, 0.29
+after); a wider one trims each row to the disc. It computes the exact sector geometry only for
+shapes whose own bounding circle comes within ``r``; of those, when the sensor's cone is convex
+(half-angle below 90 degrees), a shape whose bounding circle lies wholly outside the cone (by
+more than rounding) is dropped with a few products, before any square root. The four border
 walls are tested directly: a sensor is paired with a wall when the wall is within its range.
 
 Sharing the read among the cores: the grids are built first, all channels' at once, on the
@@ -98,6 +102,10 @@ SENSOR_INTS = 3
 # Columns of the per-shape integer table:
 SHAPE_KIND, SHAPE_BODY, SHAPE_WALL = range(3)
 SHAPE_INTS = 3
+GRID_BOX, INVERSE_CELL = 7, 6  # numbers in a grid's box (see build_grid), and where 1 / cell is
+#: A search spanning at most this many rows more than one visits the whole square of cells
+#: around its disc; a wider one trims each row to the disc (a square root per row).
+SQUARE_ROWS = 2
 #: Sensors per block of a chunk (see :func:`read_sensors`).
 SENSOR_BLOCK = 64
 
@@ -312,11 +320,11 @@ def build_grid(
 
     Returns:
         ``(box, size, cell_start, items)``: ``box`` = ``(x0, y0, x1, y1, cell width, largest
-        radius)``; ``size`` = ``(columns, rows)``; the rows in cell ``c`` are
+        radius, 1 / cell width)``; ``size`` = ``(columns, rows)``; the rows in cell ``c`` are
         ``items[cell_start[c]:cell_start[c + 1]]``, cells numbered row by row.
     """
     m = len(rows)
-    box = np.zeros(6)
+    box = np.zeros(GRID_BOX)
     size = np.ones(2, dtype=np.int64)
     if m == 0:
         return box, size, np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
@@ -333,6 +341,7 @@ def build_grid(
     columns = int(width / cell) + 1
     lines = int(height / cell) + 1
     box[0], box[1], box[2], box[3], box[4], box[5] = x0, y0, x1, y1, cell, largest
+    box[INVERSE_CELL] = 1.0 / cell
     size[0], size[1] = columns, lines
     where = np.empty(m, dtype=np.int64)
     cell_start = np.zeros(columns * lines + 1, dtype=np.int64)
@@ -462,7 +471,7 @@ def build_grids(
     channels = len(channel_start) - 1
     count = centre.shape[0]
     rows = np.empty((3, count), dtype=np.int64)  # a channel's fixed, moving and wall rows
-    grid_box = np.empty((2 * channels, 6))
+    grid_box = np.empty((2 * channels, GRID_BOX))
     grid_size = np.empty((2 * channels, 2), dtype=np.int64)
     cell_base = np.empty(2 * channels, dtype=np.int64)
     cell_start = np.empty(0, dtype=np.int64)
@@ -576,17 +585,22 @@ def _read_chunk(
                 search = rmax + largest + slack + SEARCH_SLACK * cell
                 if px + search < x0 or px - search > x1 or py + search < y0 or py - search > y1:
                     continue
-                per_cell = 1.0 / cell
+                per_cell = grid_box[g, INVERSE_CELL]
                 row_lo = _cell_index(py - search, y0, per_cell, lines)
                 row_hi = _cell_index(py + search, y0, per_cell, lines)
+                col_lo = _cell_index(px - search, x0, per_cell, columns)
+                col_hi = _cell_index(px + search, x0, per_cell, columns)
+                disc = row_hi - row_lo > SQUARE_ROWS  # trim each row to the disc, or not
                 for row in range(row_lo, row_hi + 1):
-                    gap = max(0.0, y0 + row * cell - py, py - (y0 + (row + 1) * cell))
-                    if gap > search:
-                        continue
-                    half_x = math.sqrt(search * search - gap * gap)  # the disc's half-width
                     first_cell = base + row * columns
-                    lo = first_cell + _cell_index(px - half_x, x0, per_cell, columns)
-                    hi = first_cell + _cell_index(px + half_x, x0, per_cell, columns)
+                    lo, hi = first_cell + col_lo, first_cell + col_hi
+                    if disc:
+                        gap = max(0.0, y0 + row * cell - py, py - (y0 + (row + 1) * cell))
+                        if gap > search:
+                            continue
+                        half_x = math.sqrt(search * search - gap * gap)  # the disc's half-width
+                        lo = first_cell + _cell_index(px - half_x, x0, per_cell, columns)
+                        hi = first_cell + _cell_index(px + half_x, x0, per_cell, columns)
                     for q in range(cell_start[lo], cell_start[hi + 1]):  # cells run by row
                         j = items[q]
                         dx, dy = centre[j, 0] - px, centre[j, 1] - py
