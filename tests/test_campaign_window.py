@@ -351,3 +351,20 @@ def test_a_campaign_level_opened_by_its_path_is_played_as_that_campaign_level(ap
     assert score.met and screen.loop.card.by_name["next"].is_enabled
     progress = app.progress.load()[0].of(entry.key)  # kept as the campaign's own progress
     assert progress.solved and progress.best["time"].value == pytest.approx(score.time)
+
+
+def test_n_after_look_first_opens_the_editor_on_the_vehicle_to_wire(app):
+    app.open_campaign(0)
+    screen = app.screen
+    screen.loop.answer("look")
+    assert screen.view.selected is None
+    key(app, pygame.K_n, "n")
+    assert screen.editor is not None and screen.editor.vehicle == screen.loop.wired_vehicle()
+
+
+def test_ctrl_s_in_a_puzzle_says_it_is_not_saved_as_a_level(app):
+    app.open_campaign(0)
+    screen = app.screen
+    screen.loop.answer("look")
+    key(app, pygame.K_s, "\x13", pygame.KMOD_LCTRL)
+    assert "not saved as a level" in screen.control.message.text

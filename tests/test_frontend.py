@@ -353,3 +353,39 @@ def test_declining_the_restore_offer_is_remembered(app):
     assert "obstacle1" not in declined.world.by_name
     app.open_level(LEVELS / "sandbox.toml", sandbox=True)
     assert app.screen.restore_dialog is None  # not offered again
+
+
+def test_ctrl_s_saves_the_world_and_leaves_the_sensor_lines_alone(app, tmp_path):
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    screen = app.screen
+    path = tmp_path / "mine.toml"
+    screen.control.save_path.set_text(str(path))
+    lines = screen.view.options.sensor_lines
+    key(app, pygame.K_s, "\x13", pygame.KMOD_LCTRL)
+    assert "Saved" in screen.control.message.text
+    assert load_level(path) == screen.world.level
+    assert screen.view.options.sensor_lines == lines
+    key(app, pygame.K_t, "\x14", pygame.KMOD_LCTRL)  # Ctrl+T is no shortcut: not T either
+    assert screen.view.options.trails
+
+
+def test_n_opens_the_network_editor_on_the_only_vehicle_when_none_is_active(app):
+    screen = play(app, "braitenberg-2a.toml")  # no goal: no briefing card to answer N
+    assert screen.loop is None and screen.view.selected is None
+    key(app, pygame.K_n, "n")
+    assert screen.editor is not None and screen.editor.vehicle == "vehicle"
+
+
+def test_while_the_help_is_open_other_keys_wait(app):
+    screen = play(app)
+    key(app, pygame.K_F1)
+    key(app, pygame.K_SPACE, " ")
+    assert screen.clock.paused and "Close the help first" in screen.control.message.text
+    key(app, pygame.K_t, "t")
+    assert screen.view.options.trails
+    key(app, pygame.K_ESCAPE)
+    assert screen.help is None and isinstance(app.screen, PlayScreen)
+    screen.toggle_help()
+    screen.help.kill()  # closed by its own title bar button
+    key(app, pygame.K_SPACE, " ")
+    assert not screen.clock.paused

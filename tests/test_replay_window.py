@@ -6,6 +6,7 @@ import sys
 
 import pygame
 import pytest
+from pygame_gui.elements import UITextBox
 
 from tests.conftest import LEVELS, ROOT
 from tests.frontend_util import click, frame, key, press, type_into
@@ -240,3 +241,28 @@ def test_the_replay_screens_keys_and_buttons(app):
     assert not screen.clock.paused and not screen.idle()
     key(app, pygame.K_ESCAPE)
     assert isinstance(app.screen, TitleScreen)
+
+
+def test_watch_with_nothing_chosen_says_so_and_back_returns_to_the_list(app):
+    played(app)
+    key(app, pygame.K_F5)
+    key(app, pygame.K_ESCAPE)
+    press(app, app.screen.replays)
+    listing = app.screen
+    press(app, listing.watch)
+    assert app.screen is listing and "Choose a replay" in listing.note.text
+    press(app, listing.list.item_list[0]["button_element"])
+    press(app, listing.watch)
+    assert isinstance(app.screen, ReplayScreen)
+    key(app, pygame.K_F1)
+    help_text = help_shown(app.screen.help)
+    assert "Take over" in help_text and "Ctrl+S" not in help_text  # what applies here only
+    key(app, pygame.K_ESCAPE)  # closes the help
+    key(app, pygame.K_ESCAPE)
+    assert isinstance(app.screen, ReplayListScreen)
+
+
+def help_shown(window) -> str:
+    """The text of a help window."""
+    [box] = [e for e in window.get_container().elements if isinstance(e, UITextBox)]
+    return box.html_text

@@ -12,6 +12,7 @@ rarely waits for it.
 from __future__ import annotations
 
 import gc
+from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
@@ -117,8 +118,9 @@ class App:
         screen.offer_autosave()
         return True
 
-    def open_replay(self, path: Path | str) -> None:
-        """Play a replay file back, or show what is wrong with it."""
+    def open_replay(self, path: Path | str, back: Callable[[], None] | None = None) -> None:
+        """Play a replay file back, or show what is wrong with it; ``back`` opens the screen
+        its Back (and Esc) returns to (default: the title screen)."""
         from vehicles.frontend.screens.error import ErrorScreen
         from vehicles.frontend.screens.replay import ReplayScreen
         from vehicles.replay.format import load_replay
@@ -126,7 +128,7 @@ class App:
 
         try:
             replay = load_replay(path)
-            screen = ReplayScreen(self, replay, str(path))
+            screen = ReplayScreen(self, replay, str(path), back=back)
         except InputError as exc:
             self.switch(ErrorScreen(self, exc, "This replay cannot be played"))
             return

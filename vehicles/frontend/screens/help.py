@@ -1,4 +1,4 @@
-"""The help window: every keyboard and mouse shortcut."""
+"""The help window: every keyboard and mouse shortcut of the screen it is opened on."""
 
 from __future__ import annotations
 
@@ -21,32 +21,54 @@ SHORTCUTS = (
     ("Delete", "delete the active object (where editing is allowed)"),
     ("N or double-click", "open the active vehicle's network editor"),
     ("In the editor", "drag boxes; drag output to input to wire; Delete removes"),
-    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo a network edit (also Ctrl+Y)"),
+    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo any change, Reset included (also Ctrl+Y)"),
     ("Ctrl+C / Ctrl+V", "copy / paste nodes with their inner wires"),
-    ("Ctrl+S", "save the world as a level"),
+    ("Ctrl+S", "save the world as a level (where editing is allowed)"),
+    ("F5", "keep this run's replay now (see Replays on the title screen)"),
     ("On a briefing card", "Space starts the run, N opens the network editor"),
     ("On a result card", "R retries with your network"),
     ("Editor's View button", "cover the world, see it through, or dock beside it"),
     ("F1 or ?", "this help"),
     ("Esc", "close this help; otherwise back to level select"),
 )
+#: The replay screen's: watching, not changing.
+REPLAY_SHORTCUTS = (
+    ("Space", "play or pause the replay"),
+    (".", "one motion step"),
+    ("+ / -", "faster / slower"),
+    ("Scrub bar", "click or drag to jump to a moment"),
+    ("Home", "fit the world in the view"),
+    ("Mouse wheel", "zoom around the pointer"),
+    ("N", "show the active vehicle's network (read-only)"),
+    ("Take over", "play on from the moment shown, as a new run you can change"),
+    ("F1", "this help"),
+    ("Esc", "close this help; otherwise back"),
+)
 HELP_SIZE = (500, 560)  # pixels
 
 
-def help_window(manager: pygame_gui.UIManager, size: tuple[int, int]) -> UIWindow:
+def help_window(
+    manager: pygame_gui.UIManager,
+    size: tuple[int, int],
+    shortcuts: tuple[tuple[str, str], ...] = SHORTCUTS,
+) -> UIWindow:
     w, h = HELP_SIZE
     rect = pygame.Rect((size[0] - w) // 2, (size[1] - h) // 2, w, h)
     window = UIWindow(rect, manager, "Keyboard and mouse")
-    rows = "".join(f"<b>{key}</b>: {what}<br>" for key, what in SHORTCUTS)
+    rows = "".join(f"<b>{key}</b>: {what}<br>" for key, what in shortcuts)
     UITextBox(rows, pygame.Rect(0, 0, w - 32, h - 70), manager, container=window)
     return window
 
 
 def toggle_help(
-    current: UIWindow | None, manager: pygame_gui.UIManager, size: tuple[int, int]
+    current: UIWindow | None,
+    manager: pygame_gui.UIManager,
+    size: tuple[int, int],
+    shortcuts: tuple[tuple[str, str], ...] = SHORTCUTS,
 ) -> UIWindow | None:
-    """Close the help window if it is open, else open it; returns the one open now, if any."""
+    """Close the help window if it is open, else open it (listing ``shortcuts``); returns the
+    one open now, if any."""
     if current is not None and current.alive():
         current.kill()
         return None
-    return help_window(manager, size)
+    return help_window(manager, size, shortcuts)

@@ -77,6 +77,8 @@ ACTIONS = {  # events that start something new: older messages are cleared
     pygame_gui.UI_CHECK_BOX_CHECKED,
     pygame_gui.UI_CHECK_BOX_UNCHECKED,
 }
+NOT_SAVED = "This level is not editable, so it is not saved as a level (your network is kept)"
+HELP_KEYS = (pygame.K_ESCAPE, pygame.K_F1)  # close the help (as does "?"); other keys wait
 TOGGLE_KEYS = {
     pygame.K_t: "trails",
     pygame.K_s: "sensor_lines",
@@ -230,7 +232,9 @@ class PlayScreen(Screen):
     # -- the network editor and autosaves --------------------------------------------------
 
     def open_editor(self, name: str | None = None) -> None:
-        name = name or self.view.selected
+        """Open the network editor on vehicle ``name``, else on the active object, else on the
+        level's only vehicle, or on the one a puzzle has the player wire."""
+        name = name or self.view.selected or self._vehicle_to_wire()
         obj = self.world.by_name.get(name or "")
         if obj is None or obj.controller < 0:
             self.control.say("Make a vehicle active first (click it), then press N", refused=True)
@@ -253,6 +257,13 @@ class PlayScreen(Screen):
             self._network_refusals if self.rules_apply else None,
             self.editor_mode,
         )
+
+    def _vehicle_to_wire(self) -> str | None:
+        """The vehicle N opens when none is active: a puzzle's wired one, or the only one."""
+        if self.loop is not None:
+            return self.loop.wired_vehicle()
+        vehicles = [obj.name for obj in self.world.objects if obj.controller >= 0]
+        return vehicles[0] if len(vehicles) == 1 else None
 
     @property
     def rules_apply(self) -> bool:
@@ -471,9 +482,22 @@ class PlayScreen(Screen):
 
     def _key(self, event: pygame.event.Event) -> None:
         key, mods = event.key, event.mod
-        if mods & pygame.KMOD_CTRL and key in (pygame.K_z, pygame.K_y):
+        ctrl = bool(mods & pygame.KMOD_CTRL)
+        help_open = self.help is not None and self.help.alive()
+        if help_open and (key in HELP_KEYS or event.unicode == "?"):
+            self.toggle_help()
+        elif help_open:
+            self.control.say("Close the help first (Esc or F1)", refused=True)
+        elif ctrl and key in (pygame.K_z, pygame.K_y):
             redo = key == pygame.K_y or bool(mods & pygame.KMOD_SHIFT)
             self.step_history(redo)
+        elif ctrl and key == pygame.K_s:
+            if self.editable:
+                self.tool("save")
+            else:
+                self.control.say(NOT_SAVED, refused=True)
+        elif ctrl:
+            return  # no other shortcut has a Ctrl form: Ctrl+T is not T
         elif key == pygame.K_SPACE:
             self.toggle_run()
         elif key == pygame.K_PERIOD:
@@ -501,12 +525,8 @@ class PlayScreen(Screen):
             self.open_editor()
         elif key == pygame.K_DELETE and self.editable:
             self.tool("delete")
-        elif key == pygame.K_s and mods & pygame.KMOD_CTRL and self.editable:
-            self.tool("save")
         elif key == pygame.K_ESCAPE:
-            if self.help is not None:
-                self.toggle_help()
-            elif self.placing is not None:
+            if self.placing is not None:
                 self.stop_placing()
             else:
                 self.back_to_menu()

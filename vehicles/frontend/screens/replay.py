@@ -11,6 +11,7 @@ recording starts with the replay's commands up to there.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -23,7 +24,7 @@ from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
 from vehicles.frontend.screens.base import Screen
-from vehicles.frontend.screens.help import toggle_help
+from vehicles.frontend.screens.help import REPLAY_SHORTCUTS, toggle_help
 from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row
 from vehicles.replay.format import Replay
@@ -88,12 +89,20 @@ class ReplayScreen(Screen):
         app: the application.
         replay: the recorded run.
         source: the replay file.
+        back: opens the screen Back returns to (default: the title screen).
     """
 
-    def __init__(self, app: App, replay: Replay, source: str = "") -> None:
+    def __init__(
+        self,
+        app: App,
+        replay: Replay,
+        source: str = "",
+        back: Callable[[], None] | None = None,
+    ) -> None:
         super().__init__(app)
         self.replay = replay
         self.source = source
+        self._back = back or app.show_title
         self.playback = Playback(replay)
         self.camera = Camera()
         self.view = WorldView(self.world, self.camera)
@@ -339,10 +348,10 @@ class ReplayScreen(Screen):
         if self.help is not None:
             self.toggle_help()
             return
-        self.app.show_title()
+        self._back()
 
     def toggle_help(self) -> None:
-        self.help = toggle_help(self.help, self.app.manager, self._size)
+        self.help = toggle_help(self.help, self.app.manager, self._size, REPLAY_SHORTCUTS)
 
     def toggle_editor(self) -> None:
         if self.editor is not None:

@@ -47,7 +47,7 @@ class ReplayListScreen(Screen):
         where = f"Every run is kept in {replay_folder()}"
         if not self.paths:
             where = f"No replays yet: play a level (F5 keeps one). Folder: {replay_folder()}"
-        note = UILabel(pygame.Rect(MARGIN, MARGIN + 50, w - 2 * MARGIN, 24), where, m)
+        self.note = UILabel(pygame.Rect(MARGIN, MARGIN + 50, w - 2 * MARGIN, 24), where, m)
         list_height = h - 2 * MARGIN - 150
         self.list = UISelectionList(
             pygame.Rect(MARGIN, MARGIN + 90, w - 2 * MARGIN, list_height),
@@ -59,7 +59,7 @@ class ReplayListScreen(Screen):
             pygame.Rect(MARGIN, y, 160, 40), "Watch", m, tool_tip_text="Play the chosen replay"
         )
         self.back = UIButton(pygame.Rect(w - MARGIN - 120, y, 120, 40), "Back", m)
-        self.widgets = [heading, note, self.list, self.watch, self.back]
+        self.widgets = [heading, self.note, self.list, self.watch, self.back]
 
     def chosen(self) -> Path | None:
         title = self.list.get_single_selection()
@@ -71,7 +71,9 @@ class ReplayListScreen(Screen):
         ) or event.type == pygame_gui.UI_SELECTION_LIST_DOUBLE_CLICKED_SELECTION
         chosen = self.chosen() if watch else None
         if chosen is not None:
-            self.app.open_replay(chosen)
+            self.app.open_replay(chosen, back=self.app.show_replays)
+        elif watch:
+            self.note.set_text("Choose a replay in the list first, then Watch (or double-click it)")
         elif (event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.back) or (
             event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE
         ):
