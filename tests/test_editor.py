@@ -13,7 +13,7 @@ from tests.conftest import LEVELS, ROOT
 from tests.frontend_util import click, drag, frame, key, press, type_into
 from vehicles.autosave import Autosaves
 from vehicles.frontend.app import App
-from vehicles.frontend.editor.diagram import diagram
+from vehicles.frontend.editor.diagram import BOX_WIDTH, diagram
 from vehicles.network.files import save_network
 
 LEVEL = LEVELS / "braitenberg-2a.toml"
@@ -68,10 +68,12 @@ def wire_up_love(app, editor):
 
 
 def test_n_or_a_double_click_opens_the_editor_and_a_lone_n_asks_for_a_vehicle(app):
+    app.open_level(LEVELS / "paper-attraction.toml")  # several vehicles: which one?
+    key(app, pygame.K_n, "n")
+    assert app.screen.editor is None
+    assert "Make a vehicle active" in app.screen.control.message.text
     app.open_level(LEVEL)
     screen = app.screen
-    key(app, pygame.K_n, "n")
-    assert screen.editor is None and "Make a vehicle active" in screen.control.message.text
     where = screen.camera.point_to_screen(screen.world.pose("vehicle")[0])
     click(app, where)
     click(app, where)
@@ -135,6 +137,25 @@ def test_a_selected_wire_gets_a_new_scale_and_offset(app):
     press(app, editor.apply_button)
     wire = editor.network().connections[0]
     assert (wire.scale, wire.offset) == (2.5, -0.5)
+    assert "Wire set" in editor.message.text
+    type_into(app, editor.param_fields["scale"][0], "3")  # Enter applies too
+    assert editor.network().connections[0].scale == 3
+
+
+def test_nodes_added_one_after_another_do_not_hide_each_other(app):
+    _screen, editor = open_editor(app)
+    button = next(b for b, t in editor.palette.items() if t == "transfer")
+    for _ in range(3):
+        press(app, button)
+    added = [b for b in boxes(editor).values() if b.name.startswith("transfer")]
+    assert len(added) == 3
+    for a in added:
+        for b in added:
+            if a is not b:
+                apart = (
+                    abs(a.x - b.x) >= BOX_WIDTH or a.y + a.height <= b.y or b.y + b.height <= a.y
+                )
+                assert apart, (a, b)
 
 
 def test_the_transfer_graph_adds_and_removes_points(app):

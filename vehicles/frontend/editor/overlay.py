@@ -48,7 +48,15 @@ from vehicles.autosave import data_folder, in_folder
 from vehicles.commands import CommandError, EditNetwork, Fork, Session, SetNetwork
 from vehicles.commands.networks import Scope
 from vehicles.errors import InputError
-from vehicles.frontend.editor.diagram import BOX_WIDTH, PORT_RADIUS, Box, diagram
+from vehicles.frontend.editor.diagram import (
+    BOX_WIDTH,
+    HEADER,
+    PORT_RADIUS,
+    PORT_SPACING,
+    ROW_GAP,
+    Box,
+    diagram,
+)
 from vehicles.frontend.editor.transfer_graph import TransferGraph
 from vehicles.frontend.widgets import (
     GAP,
@@ -744,6 +752,11 @@ class NetworkEditor:
         ):
             self._menu_pick(event.ui_element, event.text)
             return True
+        if event.type == pygame_gui.UI_TEXT_ENTRY_FINISHED and any(
+            entry is event.ui_element for entry, _ in self.param_fields.values()
+        ):
+            self._apply_fields()  # Enter in a value field applies, as the Apply button does
+            return True
         if event.type == pygame_gui.UI_HORIZONTAL_SLIDER_MOVED:
             for entry, slider in self.param_fields.values():
                 if slider is event.ui_element:
@@ -832,9 +845,22 @@ class NetworkEditor:
         self.more_menu = self._rebuild_menu(menu)
 
     def _add_node(self, node_type: str) -> bool:
-        """A new node of that type in the middle of the diagram's view."""
+        """A new node of that type in the middle of the diagram's view, or below it when a
+        box already stands there (so nodes added one after another do not hide each other)."""
         x, y = self.to_editor(self.area().center)
-        return self.apply(AddNode(node_type, at=(x - BOX_WIDTH / 2, y)))
+        x -= BOX_WIDTH / 2
+        boxes = list(self._boxes().values())
+        for _ in range(len(boxes)):
+            covering = [
+                b
+                for b in boxes
+                if abs(b.x - x) < BOX_WIDTH
+                and b.y - (HEADER + PORT_SPACING) < y < b.y + b.height + ROW_GAP
+            ]
+            if not covering:
+                break
+            y = max(b.y + b.height for b in covering) + ROW_GAP
+        return self.apply(AddNode(node_type, at=(x, y)))
 
     def _switch_scope(self) -> None:
         self.scope = "blueprint" if self.scope == "vehicle" else "vehicle"
@@ -1063,7 +1089,8 @@ class NetworkEditor:
             if not isinstance(scale, int | float) or not isinstance(offset, int | float):
                 self.say("Refused: scale and offset are numbers", refused=True)
                 return
-            self.apply(SetWire(self.selected_wire, scale, offset))
+            if self.apply(SetWire(self.selected_wire, scale, offset)):
+                self.say(f"Wire set: scale {scale:g}, offset {offset:g}")
             return
         node = self._single_node()
         if node is not None:
@@ -1073,8 +1100,10 @@ class NetworkEditor:
                 for k, v in values.items()
                 if _text(current.model_dump(mode="json").get(k)) != _text(v)
             }
-            if changed:
-                self.apply(SetParams(node.id, changed))
+            if not changed:
+                self.say(f"Nothing changed: {node.id} already has these values")
+            elif self.apply(SetParams(node.id, changed)):
+                self.say(f"{node.id}: {', '.join(sorted(changed))} set")
 
     def _path(self) -> Path:
         """The network file named; a bare name is in the player's networks folder."""
