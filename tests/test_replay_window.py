@@ -89,6 +89,14 @@ def test_a_reset_starts_a_new_recording_and_leaving_keeps_both(app):
     assert "seeker3" not in [v.name for v in short.level.vehicles]
 
 
+def test_a_run_that_never_stepped_is_not_kept(app):
+    played(app)
+    key(app, pygame.K_r, "r")  # a new run, edited and left before its first step
+    app.screen.do(RemoveObject("seeker2"))
+    key(app, pygame.K_ESCAPE)
+    assert [load_replay(p).end_step > 0 for p in saved_replays()] == [True]
+
+
 def test_the_level_end_keeps_the_replay(app):
     app.open_level(LEVELS / "braitenberg-2b.toml")
     screen = app.screen

@@ -58,8 +58,9 @@ class Recorder:
 
     @property
     def eventful(self) -> bool:
-        """Whether there is anything to keep: a step run or a command given."""
-        return self.world.step_count > 0 or bool(self.world.journal)
+        """Whether there is anything to watch: a step run (edits made before the first step
+        are in the next run that steps; a run of none would replay as one still frame)."""
+        return self.world.step_count > 0
 
     def replay(self, outcome: dict[str, Any] | None = None) -> Replay:
         """The run so far as a replay (its end is the world as it is now)."""
