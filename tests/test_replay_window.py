@@ -255,11 +255,17 @@ def test_watch_with_nothing_chosen_says_so_and_back_returns_to_the_list(app):
     played(app)
     key(app, pygame.K_F5)
     key(app, pygame.K_ESCAPE)
+    [path] = saved_replays()
+    seconds = load_replay(path).end_step * 0.02  # the level's time step
+    (replay_folder() / "broken.replay.json.gz").write_bytes(b"not a replay")
     press(app, app.screen.replays)
     listing = app.screen
+    kept = next(t for t in listing.titles if "broken" not in t)
+    assert f"Path finding: left at {seconds:.2f} s, goal not decided" in kept
+    assert any("cannot be read" in t for t in listing.titles if "broken" in t)
     press(app, listing.watch)
     assert app.screen is listing and "Choose a replay" in listing.note.text
-    press(app, listing.list.item_list[0]["button_element"])
+    press(app, listing.list.item_list[listing.titles.index(kept)]["button_element"])
     press(app, listing.watch)
     assert isinstance(app.screen, ReplayScreen)
     key(app, pygame.K_F1)

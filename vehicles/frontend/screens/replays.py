@@ -9,29 +9,56 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UIButton, UILabel, UISelectionList
 
+from vehicles.errors import InputError
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.widgets import item_list
+from vehicles.replay.format import Replay, load_replay
 from vehicles.replay.store import REPLAY_SUFFIX, replay_folder, saved_replays
 
 if TYPE_CHECKING:
     from vehicles.frontend.app import App
 
 MARGIN = 40  # pixels
+DETAILED = 100  # newest replays whose title says the level and the result (1-5 ms each)
 
 
-def replay_title(path: Path) -> str:
-    """What the list shows for a replay file: its name and when it was kept."""
+def replay_title(path: Path, detailed: bool = True) -> str:
+    """What the list shows for a replay file: when it was kept (local time), with
+    ``detailed`` the level's title and how the run ended, and the file's name (which makes
+    each title unique)."""
     import datetime
 
     when = datetime.datetime.fromtimestamp(path.stat().st_mtime).strftime("%Y-%m-%d %H:%M")
-    return f"{path.name.removesuffix(REPLAY_SUFFIX)}  -  {when}"
+    name = path.name.removesuffix(REPLAY_SUFFIX)
+    if not detailed:
+        return f"{when}  -  {name}"
+    try:
+        replay = load_replay(path)
+    except InputError:
+        return f"{when}  -  cannot be read  -  {name}"
+    return f"{when}  -  {replay.level.name}: {_result(replay)}  -  {name}"
+
+
+def _result(replay: Replay) -> str:
+    """How a recorded run ended, in a few words."""
+    outcome = replay.outcome or {}
+    seconds = f"{replay.end_step * replay.level.world.time_step:.2f} s"
+    goal = outcome.get("goal")
+    if goal == "met":
+        return f"goal met in {seconds}"
+    if goal == "failed":
+        return f"goal failed at {seconds}"
+    if goal == "running":
+        return f"left at {seconds}, goal not decided"
+    return f"{seconds}, no goal"
 
 
 class ReplayListScreen(Screen):
     def __init__(self, app: App) -> None:
         super().__init__(app)
         self.paths = saved_replays()
-        self.titles = [replay_title(p) for p in self.paths]
+        # the newest in full (each is read); older ones by name and time only
+        self.titles = [replay_title(p, k < DETAILED) for k, p in enumerate(self.paths)]
         self.widgets: list = []
 
     def layout(self, size: tuple[int, int]) -> None:
