@@ -8,10 +8,11 @@ import pygame
 import pytest
 from frontend_util import click, drag, frame, key, press
 
-from vehicles.campaign.attempt import attempt
+from vehicles.campaign.attempt import Score, attempt
 from vehicles.campaign.entries import load_campaign, par
 from vehicles.campaign.progress import ProgressStore
 from vehicles.frontend.app import App
+from vehicles.frontend.cards import result_blocks
 from vehicles.frontend.editor.diagram import diagram
 from vehicles.frontend.screens.title import SANDBOX_LEVEL, TitleScreen
 from vehicles.frontend.view import EFFECTOR_COLOUR, SENSOR_COLOUR
@@ -117,8 +118,12 @@ def test_the_result_card_when_time_runs_out_says_why_and_next_stays_shut(app):
     key(app, pygame.K_SPACE, " ")  # start with the empty network: the vehicle sits still
     score = run_until_decided(app, screen)
     limit = screen.puzzle.level.goal.time_limit
-    assert not score.met and "time limit" in score.reason
+    assert not score.met
+    assert score.reason == f"the time limit of {limit:g} s passed and vehicle did not reach light"
     assert score.time == pytest.approx(limit, abs=screen.world.spec.time_step)
+    par_score = Score(True, "reached light", 5.0, score.parts + 4, score.collisions + 1)
+    said = [block.text for block in result_blocks("One eye", score, par_score, 6)]
+    assert not any("under" in line or "over" in line for line in said)  # no verdict on par
     assert screen.world.goal_status.state == "failed"
     assert not screen.loop.card.by_name["next"].is_enabled
     progress = app.progress.load()[0].of(screen.puzzle.key)

@@ -147,16 +147,24 @@ def result_blocks(title: str, score: Score, par: Score | None, budget: int | Non
         )
     else:
         timing = f"Decided at: {score.time:.2f} s" + (f"   (par {par.time:.2f} s)" if par else "")
+    against = _against if score.met else _par_only  # a failed run is not "under par"
     lines = [
         timing,
-        f"Parts used: {parts}" + _against(score.parts, par.parts if par else None, ""),
+        f"Parts used: {parts}" + against(score.parts, par.parts if par else None, ""),
         f"Collisions: {score.collisions}"
-        + _against(score.collisions, par.collisions if par else None, ""),
+        + against(score.collisions, par.collisions if par else None, ""),
     ]
     blocks += [Block(line) for line in lines]
     if par is None:
         blocks.append(Block("This level has no par (no reference solution).", SMALL_SIZE))
     return blocks
+
+
+def _par_only(value: float, par: float | None, unit: str) -> str:
+    """`` (par 7)`` beside a figure of a run that failed: par for reference, no verdict."""
+    if par is None:
+        return ""
+    return f"   (par {f'{par:.2f}' if unit else f'{par:g}'}{' ' + unit if unit else ''})"
 
 
 def _against(value: float, par: float | None, unit: str) -> str:

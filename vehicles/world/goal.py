@@ -89,7 +89,8 @@ class GoalMonitor:
             missing = [n for n, r in zip(self.names, self.reached, strict=True) if not r]
             self.status = self._decided(
                 "failed",
-                f"time limit {spec.time_limit:g} s passed; not reached: {', '.join(missing)}",
+                f"the time limit of {spec.time_limit:g} s passed and {', '.join(missing)}"
+                f" did not reach {spec.region}",
                 time,
             )
         elif self.collisions != self.status.collisions:
