@@ -12,11 +12,15 @@ import pytest
 from tests.conftest import LEVELS, ROOT
 from tests.frontend_util import click, drag, frame, key, press, type_into
 from vehicles.autosave import Autosaves
+from vehicles.campaign.entries import load_campaign
 from vehicles.frontend.app import App
 from vehicles.frontend.editor.diagram import BOX_WIDTH, diagram
+from vehicles.frontend.editor.overlay import LOCKED
 from vehicles.network.files import save_network
+from vehicles.resources import CAMPAIGN_FILE
 
 LEVEL = LEVELS / "braitenberg-2a.toml"
+SPRINGY = next(i for i, e in enumerate(load_campaign(CAMPAIGN_FILE)) if "springy" in e.key)
 
 
 @pytest.fixture
@@ -341,3 +345,18 @@ def test_the_transfer_graph_fits_points_typed_far_outside_it_and_shows_their_sca
     x0, x1, _, _ = graph._view
     grid = ticks(x0, x1)  # a readable grid, its values written along the edge
     assert 3 <= len(grid) <= 10 and min(grid) <= 0 and max(grid) >= 150
+
+
+def test_the_full_toolbar_has_buttons_for_allowed_types_only_and_says_which(app):
+    app.open_campaign(SPRINGY)  # transfer nodes only
+    screen = app.screen
+    screen.loop.answer("look")
+    screen.open_editor(screen.loop.wired_vehicle())
+    editor = screen.editor
+    assert editor.view_mode != "docked" and editor.add_menu is None  # the wide toolbar
+    assert sorted(editor.palette.values()) == ["transfer"]
+    assert editor.locked_button is not None and editor.locked_button.text == LOCKED
+    before = editor.network()
+    press(app, editor.locked_button)
+    assert editor.network() == before
+    assert editor.message.text == "This level allows these node types only: transfer"

@@ -389,3 +389,16 @@ def test_while_the_help_is_open_other_keys_wait(app):
     screen.help.kill()  # closed by its own title bar button
     key(app, pygame.K_SPACE, " ")
     assert not screen.clock.paused
+
+
+def test_a_message_outlives_a_new_layout_and_the_same_size_changes_nothing(app):
+    screen = play(app, "paper-attraction.toml")
+    key(app, pygame.K_n, "n")  # several vehicles, none active: refused with the reason
+    said = screen.control.message.text
+    assert "Make a vehicle active" in said
+    panel = screen.control
+    size = app.window.get_size()
+    frame(app, pygame.event.Event(pygame.WINDOWSIZECHANGED, x=size[0], y=size[1]))
+    assert screen.control is panel  # nothing to lay out again
+    frame(app, pygame.event.Event(pygame.VIDEORESIZE, size=(1000, 640), w=1000, h=640))
+    assert screen.control is not panel and screen.control.message.text == said

@@ -231,7 +231,12 @@ class App:
         return True
 
     def resize(self, size: tuple[int, int]) -> None:
+        """Fit the window and the screen to a new size (the window's own events say when); a
+        size the screen is already laid out for changes nothing (SDL also reports a window
+        made at its size, and a new layout rebuilds every panel)."""
         size = (max(size[0], MIN_WINDOW[0]), max(size[1], MIN_WINDOW[1]))
+        if size == self.window.get_size() and tuple(self.manager.window_resolution) == size:
+            return
         if size != self.window.get_size():
             self.window = pygame.display.set_mode(size, pygame.RESIZABLE)
         self.manager.set_window_resolution(size)

@@ -272,6 +272,22 @@ class Status:
         self.image.kill()
 
 
+#: What a :class:`Status` is saying: its text, whether it is a refusal, seconds left.
+Said = tuple[str, bool, float]
+
+
+def saying(status: Status) -> Said:
+    """What ``status`` says now, to say again on a new one (a panel rebuilt by a new layout)."""
+    return status.text, status.refused, status.left
+
+
+def say_again(status: Status, said: Said) -> None:
+    """Go on saying what another status said, for the time it had left (nothing if empty)."""
+    text, refused, left = said
+    if text:
+        status.say(text, refused, hold=left)
+
+
 def file_dialog(
     manager: pygame_gui.UIManager, window: tuple[int, int], title: str, initial: Path
 ) -> UIFileDialog:

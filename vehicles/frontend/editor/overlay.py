@@ -120,6 +120,7 @@ CLOSE_BUTTON = 30  # pixels
 MORE_BUTTON = 116  # pixels: its open list is as wide, less the arrow, for the options
 ADD_NODE = "+ node"  # the compact toolbar's menu of node types
 LOCKED = "Others?"  # the "+ node" menu's last entry when the level's rules refuse some types
+LOCKED_TIP = "Which node types this level allows (its rules keep the others out)"
 MORE = "More"  # ... and of the less used actions:
 FORK_OPTION = "Fork vehicle"
 SCOPE_OPTION: dict[str, str] = {  # the option switches to the other scope
@@ -289,6 +290,7 @@ class NetworkEditor:
         )
         self.widgets.append(self.toolbar)
         self.palette: dict[UIButton, str] = {}
+        self.locked_button: UIButton | None = None
         self.add_menu: UIDropDownMenu | None = None
         self.more_menu: UIDropDownMenu | None = None
         self.menus: UIContainer | None = None
@@ -306,8 +308,11 @@ class NetworkEditor:
         """The toolbar with a button for everything (a wide editor); the lines it takes."""
         m = self.manager
         row = Flow(m, self.toolbar, GAP, GAP, self.rect.width - 2 * GAP)
-        for name in self.world.registry:
+        allowed = self._allowed_types()  # only these have buttons; Others? says why
+        for name in allowed:
             self.palette[row.button(f"+ {name}", 78, self._type_tip(name))] = name
+        if len(allowed) < len(self.world.registry):
+            self.locked_button = row.button(LOCKED, 78, LOCKED_TIP)
         row.new_line()
         self.view_button = row.button(VIEW_MODE_TEXT[self.view_mode], 130, VIEW_TIP)
         self.scope_button = row.button(SCOPE_TEXT[self.scope], 160, SCOPE_TIP)
@@ -789,6 +794,9 @@ class NetworkEditor:
     def _button(self, element: object) -> bool:
         if element in self.palette:
             return self._add_node(self.palette[element])
+        if element is self.locked_button and element is not None:
+            self._say_allowed()
+            return True
         if element is self.scope_button and self.scope_button is not None:
             self._switch_scope()
             self.scope_button.set_text(SCOPE_TEXT[self.scope])
@@ -830,8 +838,7 @@ class NetworkEditor:
             if option in self.world.registry:
                 self._add_node(option)
             elif option == LOCKED:
-                allowed = ", ".join(self._allowed_types()) or "none"
-                self.say(f"This level allows these node types only: {allowed}", refused=True)
+                self._say_allowed()
             return
         if option == FORK_OPTION:
             self._fork()
@@ -843,6 +850,10 @@ class NetworkEditor:
         elif option == FIT_OPTION:
             self.fit()
         self.more_menu = self._rebuild_menu(menu)
+
+    def _say_allowed(self) -> None:
+        allowed = ", ".join(self._allowed_types()) or "none"
+        self.say(f"This level allows these node types only: {allowed}", refused=True)
 
     def _add_node(self, node_type: str) -> bool:
         """A new node of that type in the middle of the diagram's view, or below it when a

@@ -48,7 +48,15 @@ from vehicles.frontend.puzzle_maker import GOAL_REGION, PuzzleMaker
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
-from vehicles.frontend.widgets import GAP, chosen_option, file_dialog, parse_number
+from vehicles.frontend.widgets import (
+    GAP,
+    Said,
+    chosen_option,
+    file_dialog,
+    parse_number,
+    say_again,
+    saying,
+)
 from vehicles.level.constraints import check_part_edit
 from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import ControlMode, EffectorSpec, LevelSpec, SensorSpec
@@ -173,7 +181,10 @@ class PlayScreen(Screen):
             self.camera.fit(self.world.spec.size)
             self._fitted = True
         if self.editor is not None:
+            what = saying(self.editor.message)
             self.open_editor(self.editor.vehicle)
+            if self.editor is not None:
+                say_again(self.editor.message, what)
         if self.loop is not None:
             self.loop.layout()
 
@@ -196,13 +207,19 @@ class PlayScreen(Screen):
 
     def _build_panels(self) -> None:
         w, h = self._size
+        said: list[Said] = []  # what the panels say goes on being said
         if hasattr(self, "control"):
+            said = [saying(self.control.message), saying(self.inspector.message)]
             self.control.kill()
             self.inspector.kill()
         self.control = ControlPanel(self, pygame.Rect(0, h - CONTROL_HEIGHT, w, CONTROL_HEIGHT))
         top = self._control_top()
         self.inspector = Inspector(self, pygame.Rect(w - INSPECTOR_WIDTH, 0, INSPECTOR_WIDTH, top))
         self.inspector.show(self.view.selected)
+        for message, what in zip(
+            (self.control.message, self.inspector.message), said, strict=False
+        ):
+            say_again(message, what)
 
     def close(self) -> None:
         # Leaving (or quitting) keeps every run's replay; if that fails there is no one left
