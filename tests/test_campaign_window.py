@@ -130,18 +130,18 @@ def test_the_result_card_when_time_runs_out_says_why_and_next_stays_shut(app):
     assert not progress.solved and len(progress.attempts) == 1
 
 
-def test_the_editor_refuses_a_forbidden_node_type_and_going_over_budget_with_the_reason(app):
+def test_the_editor_offers_only_allowed_node_types_and_refuses_going_over_budget(app):
     app.open_campaign(FIRST)
     screen = app.screen
     frame(app)
     press(app, screen.loop.card.by_name["wire"])
     editor = screen.editor
     allowed = screen.puzzle.level.constraints.node_types
-    forbidden = next(b for b, name in editor.palette.items() if name not in allowed)
+    assert set(editor.palette.values()) == set(allowed)  # no button for a forbidden type
     before = editor.network()
-    press(app, forbidden)
+    press(app, editor.locked_button)
     assert editor.network() == before
-    assert "Refused" in editor.message.text and "not allowed in this level" in editor.message.text
+    assert "allows these node types only: transfer" in editor.message.text
     budget = screen.puzzle.level.constraints.parts
     press(app, next(b for b, name in editor.palette.items() if name == "transfer"))
     node = editor.network().nodes[0].id
@@ -373,3 +373,23 @@ def test_ctrl_s_in_a_puzzle_says_it_is_not_saved_as_a_level(app):
     screen.loop.answer("look")
     key(app, pygame.K_s, "\x13", pygame.KMOD_LCTRL)
     assert "not saved as a level" in screen.control.message.text
+
+
+def test_taking_over_a_replay_of_a_campaign_level_plays_on_as_that_puzzle(app):
+    from vehicles.replay.store import saved_replays
+
+    app.open_campaign(FIRST)
+    screen = app.screen
+    frame(app)
+    wire_eye_to_motor(app, screen)
+    key(app, pygame.K_n, "n")  # close the editor
+    key(app, pygame.K_PERIOD, ".")
+    key(app, pygame.K_F5)  # keep the run's replay, one step in
+    [path] = saved_replays()
+    app.open_replay(path)
+    press(app, app.screen.take)
+    taken = app.screen
+    assert taken.puzzle is not None and taken.puzzle.key == screen.puzzle.key
+    assert taken.loop.showing is None and taken.loop.card is None  # no briefing again
+    assert not taken.editable  # the level's rules still hold
+    assert run_until_decided(app, taken).met

@@ -24,9 +24,10 @@ from vehicles.campaign.attempt import Score
 from vehicles.campaign.entries import Entry, index_of_level, load_campaign, par
 from vehicles.campaign.progress import ProgressStore
 from vehicles.errors import InputError, Problem
-from vehicles.frontend.puzzle import puzzle_for
+from vehicles.frontend.puzzle import Puzzle, puzzle_for
 from vehicles.frontend.screens.base import Screen
 from vehicles.level import load_level
+from vehicles.level.schema import LevelSpec
 from vehicles.resources import ASSETS_DIR, CAMPAIGN_FILE
 
 WINDOW_SIZE = (1280, 720)  # pixels, at start
@@ -97,26 +98,32 @@ class App:
 
         try:
             level = load_level(path)
-            campaign = self.campaign() if campaign_index is not None else None
+            if campaign_index is not None:
+                self.campaign()
         except InputError as exc:
             self.switch(ErrorScreen(self, exc))
             return False
-        if campaign_index is None and not sandbox:
-            campaign_index = self._campaign_index(path)
-            campaign = self._campaign if campaign_index is not None else None
         if sandbox:
             level = level.model_copy(update={"editable": True})
-        puzzle = (
-            None
-            if sandbox
-            else puzzle_for(level, str(path), self.progress, campaign, campaign_index)
-        )
-        if puzzle is not None and campaign is not None and campaign_index is not None:
-            puzzle.par_future = self._par_of(campaign[campaign_index])
+        puzzle = None if sandbox else self.puzzle_of(level, path, campaign_index)
         screen = PlayScreen(self, level, str(path), puzzle=puzzle)
         self.switch(screen)
         screen.offer_autosave()
         return True
+
+    def puzzle_of(
+        self, level: LevelSpec, path: Path | str, campaign_index: int | None = None
+    ) -> Puzzle | None:
+        """The puzzle a level from ``path`` is played as (None: it has no goal): the campaign's
+        level ``campaign_index``, or the campaign's level of that file if it names it (its par,
+        progress and Next), else a puzzle of its own."""
+        if campaign_index is None:
+            campaign_index = self._campaign_index(path)
+        campaign = self._campaign if campaign_index is not None else None
+        puzzle = puzzle_for(level, str(path), self.progress, campaign, campaign_index)
+        if puzzle is not None and campaign is not None and campaign_index is not None:
+            puzzle.par_future = self._par_of(campaign[campaign_index])
+        return puzzle
 
     def open_replay(self, path: Path | str, back: Callable[[], None] | None = None) -> None:
         """Play a replay file back, or show what is wrong with it; ``back`` opens the screen

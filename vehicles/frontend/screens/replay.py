@@ -392,8 +392,17 @@ class ReplayScreen(Screen):
 
         session = self.playback.take_over()
         source = self.replay.source
+        # a puzzle's run goes on as that puzzle (goal, rules, progress), without its briefing
+        puzzle = self.app.puzzle_of(self.replay.level, source) if source else None
         screen = PlayScreen(
-            self.app, self.replay.level, source, session=session, earlier=self.replay.hashes
+            self.app,
+            self.replay.level,
+            source,
+            session=session,
+            earlier=self.replay.hashes,
+            puzzle=puzzle,
         )
+        if screen.loop is not None:
+            screen.loop.showing = None
         self.app.switch(screen)
         screen.control.say(f"Taken over at step {session.world.step_count}: a new run")
