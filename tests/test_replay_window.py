@@ -138,6 +138,9 @@ def test_the_replays_list_plays_one_back_and_the_scrub_bar_seeks(app):
         if screen.clock.paused:
             break
     assert screen.playback.step == end  # and it stops at the end
+    assert screen.label.text.startswith("The end of the replay")
+    click(app, (bar.x + bar.width // 2, bar.centery))  # scrubbed back: no longer the end
+    assert screen.playback.step < end and screen.label.text == ""
 
 
 def test_the_network_is_read_only_and_take_over_records_a_new_run(app):

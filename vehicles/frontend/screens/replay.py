@@ -45,6 +45,7 @@ SCRUB_BACK = (40, 44, 58)
 SCRUB_INDEXED = (70, 76, 100)
 SCRUB_DONE = (120, 170, 255)
 MARKER = (255, 190, 60)
+END_MESSAGE = "The end of the replay: Take over to play on"
 READ_ONLY = "a replay is read-only: press Take over to change it from here"
 KEY_ACTIONS = {
     pygame.K_SPACE: "toggle_run",
@@ -175,7 +176,7 @@ class ReplayScreen(Screen):
         for _ in range(self.clock.advance(seconds)):
             if self.playback.at_end:
                 self.clock.paused = True
-                self.say("The end of the replay: Take over to play on")
+                self.say(END_MESSAGE)
                 break
             self.view.before_step()
             self._advance()
@@ -210,6 +211,9 @@ class ReplayScreen(Screen):
             self.playback.seek(step)
         except DivergenceError as exc:
             self.say(f"The replay cannot go on: {exc}")
+        else:
+            if self.message == END_MESSAGE and not self.playback.at_end:
+                self.say("")  # scrubbed back from the end: no longer true
         self._follow_world(force=True)
 
     def _follow_world(self, force: bool = False) -> None:
