@@ -283,3 +283,26 @@ def help_shown(window) -> str:
     """The text of a help window."""
     [box] = [e for e in window.get_container().elements if isinstance(e, UITextBox)]
     return box.html_text
+
+
+def test_the_replay_marks_the_goal_region_as_play_does(app):
+    from vehicles.frontend.hud import GOAL_COLOUR
+
+    played(app)
+    key(app, pygame.K_F5)
+    [path] = saved_replays()
+    app.open_replay(path)
+    screen = app.screen
+    frame(app)
+    goal = screen.world.by_name[screen.replay.level.goal.region]
+    cx, cy = screen.camera.point_to_screen(goal.position)
+    reach = round(goal.shape.bounding_radius() * screen.camera.zoom) + 30
+    window = app.window
+    w, h = window.get_size()
+    ring = [
+        (x, y)
+        for x in range(max(round(cx) - reach, 0), min(round(cx) + reach, w))
+        for y in range(max(round(cy) - reach, 0), min(round(cy) + reach, h))
+        if window.get_at((x, y))[:3] == GOAL_COLOUR
+    ]
+    assert len(ring) > 50  # the goal's halo, in the goal's colour, around the region

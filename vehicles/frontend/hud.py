@@ -16,6 +16,7 @@ import pygame
 from vehicles.frontend.camera import Camera
 from vehicles.frontend.puzzle import Puzzle
 from vehicles.frontend.widgets import STATUS_FONT
+from vehicles.level.schema import GoalSpec
 from vehicles.world.world import World
 
 HUD_FONT_SIZE = 15  # points
@@ -42,11 +43,11 @@ class Hud:
         self.font = pygame.font.Font(STATUS_FONT, HUD_FONT_SIZE)
 
     def draw_goal(
-        self, surface: pygame.Surface, world: World, camera: Camera, puzzle: Puzzle
+        self, surface: pygame.Surface, world: World, camera: Camera, goal: GoalSpec | None
     ) -> None:
-        """Mark the goal region in the world view."""
+        """Mark the goal region in the world view (nothing without a goal)."""
         surface.set_clip(pygame.Rect(camera.viewport))
-        self._draw_goal(surface, world, camera, puzzle)
+        self._draw_goal(surface, world, camera, goal)
         surface.set_clip(None)
 
     def draw_strip(
@@ -65,10 +66,9 @@ class Hud:
         return surface.blit(strip, (x, y))
 
     def _draw_goal(
-        self, surface: pygame.Surface, world: World, camera: Camera, puzzle: Puzzle
+        self, surface: pygame.Surface, world: World, camera: Camera, goal: GoalSpec | None
     ) -> None:
         """A dashed halo and a label around the goal region (its outline is the view's)."""
-        goal = puzzle.level.goal
         obj = world.by_name.get(goal.region) if goal is not None else None
         if obj is None or obj.shape is None:
             return

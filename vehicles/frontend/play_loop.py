@@ -145,7 +145,7 @@ class PlayLoop:
 
     def draw_world(self, surface: pygame.Surface) -> None:
         """Over the world view: the goal region marked."""
-        self.hud.draw_goal(surface, self.screen.world, self.screen.camera, self.puzzle)
+        self.hud.draw_goal(surface, self.screen.world, self.screen.camera, self.puzzle.level.goal)
 
     def draw_figures(self, surface: pygame.Surface) -> pygame.Rect:
         """The figures' strip: over the world view, or over the bottom of a network editor

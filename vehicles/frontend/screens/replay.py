@@ -23,6 +23,7 @@ from vehicles.commands import Command, CommandError
 from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
+from vehicles.frontend.hud import Hud
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import REPLAY_SHORTCUTS, toggle_help
 from vehicles.frontend.view import WorldView
@@ -105,6 +106,7 @@ class ReplayScreen(Screen):
         self.source = source
         self._back = back or app.show_title
         self.playback = Playback(replay)
+        self.hud = Hud()  # marks the goal region, as in play
         self.camera = Camera()
         self.view = WorldView(self.world, self.camera)
         self._shown = (id(self.world), self.world.revision)
@@ -233,6 +235,7 @@ class ReplayScreen(Screen):
     def draw(self, surface: pygame.Surface) -> None:
         surface.fill((18, 20, 28))
         self.view.draw(surface, self.clock.fraction)
+        self.hud.draw_goal(surface, self.world, self.camera, self.replay.level.goal)
         if self.editor is not None:
             self.editor.draw(surface)
         self._draw_scrub(surface)
