@@ -402,3 +402,10 @@ def test_a_message_outlives_a_new_layout_and_the_same_size_changes_nothing(app):
     assert screen.control is panel  # nothing to lay out again
     frame(app, pygame.event.Event(pygame.VIDEORESIZE, size=(1000, 640), w=1000, h=640))
     assert screen.control is not panel and screen.control.message.text == said
+
+
+def test_tooltips_are_wide_enough_for_a_sentence(app):
+    text = "Start the run again from t = 0, keeping your edits (R)"
+    tip = app.manager.create_tool_tip(text, (100, 100), (0, 0), None, None)
+    assert tip.rect.width >= 260  # pygame_gui's own 170 px wraps this over four lines
+    tip.kill()
