@@ -409,3 +409,17 @@ def test_tooltips_are_wide_enough_for_a_sentence(app):
     tip = app.manager.create_tool_tip(text, (100, 100), (0, 0), None, None)
     assert tip.rect.width >= 260  # pygame_gui's own 170 px wraps this over four lines
     tip.kill()
+
+
+def test_the_active_object_panel_shows_fields_only_for_an_object_and_behaviour_for_vehicles(
+    app,
+):
+    screen = play(app)  # path finding: blocks and seekers
+    panel = screen.inspector
+    assert not panel.x.visible and not panel.apply.visible and not panel.part.visible
+    screen.select("block1")
+    assert panel.x.visible and panel.apply.visible and not panel.behaviour.visible
+    screen.select("seeker1")
+    assert panel.behaviour.visible and panel.part.visible
+    screen.select(None)
+    assert not panel.x.visible and not panel.behaviour.visible

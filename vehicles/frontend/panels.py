@@ -256,6 +256,13 @@ class ControlPanel:
         return False
 
 
+NOTHING_ACTIVE = (  # the panel's lines while no object is active
+    "Click an object in the world to see",
+    "what it senses and does, and to",
+    "move, turn, recolour or tune it.",
+)
+
+
 class Inspector:
     """The active object: what it is, where, how fast, what it senses and does, live; fields
     to change its pose, colour and its blueprint's sensor and effector parameters."""
@@ -281,6 +288,7 @@ class Inspector:
         self.font = pygame.font.Font(INFO_FONT, INFO_FONT_SIZE)
         self._lines: list[str] = []
         y = top + self.info_lines * INFO_LINE + GAP
+        before = len(list(self.panel))  # the fields from here on, hidden while none is active
         row = Row(m, self.panel, GAP, y)
         row.label("x", 14)
         self.x = row.entry("", 70)
@@ -312,6 +320,8 @@ class Inspector:
         row = Row(m, self.panel, GAP, y + 4 * (ROW_HEIGHT + GAP))
         self.value = row.entry("", width - 76)
         self.set = row.button("Set", 70, "Change this parameter for the whole blueprint")
+        fields = list(self.panel)[before:]
+        self._fields = [f for f in fields if f not in (self.part, self.field)]  # menus: rebuilt
         self.message = Status(m, GAP, y + 5 * (ROW_HEIGHT + GAP), width, container=self.panel)
         self._shown: str | None = None
         self._since = math.inf
@@ -331,13 +341,19 @@ class Inspector:
         if name is None or name not in world.by_name:
             self._shown = None
             self.title.set_text("Click an object")
-            self._set_lines([])
+            self._set_lines(list(NOTHING_ACTIVE))
             for entry in (self.x, self.y, self.heading, self.colour, self.value):
                 entry.set_text("")
             self._rebuild_menu("part", ["(none)"])
             self._rebuild_menu("field", ["(none)"])
+            for widget in (*self._fields, self.part, self.field):
+                widget.hide()
             return
         obj = world.by_name[name]
+        for widget in self._fields:
+            widget.show()
+        if obj.controller < 0:  # no network: behaviour means nothing for it
+            self.behaviour.hide()
         self.title.set_text(f"{obj.name}  ({obj.role})")
         if obj.behaviour != self.behaviour.is_checked:
             self.behaviour.set_state(obj.behaviour)
