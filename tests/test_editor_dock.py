@@ -151,3 +151,12 @@ def test_the_node_menu_lists_only_allowed_types_and_says_which_those_are(app):
     pick(app, editor.add_menu, LOCKED)
     assert editor.network() == before
     assert editor.message.text == "This level allows these node types only: transfer"
+
+
+def test_the_next_level_opens_the_editor_the_way_the_player_last_chose(app):
+    docked_springy(app)
+    app.open_campaign(0)
+    screen = app.screen
+    screen.loop.answer("look")
+    screen.open_editor(screen.loop.wired_vehicle())
+    assert screen.editor.view_mode == "docked"

@@ -58,6 +58,9 @@ class App:
         self.manager.preload_fonts(PRELOADED_FONTS)
         self.running = True
         self.progress = ProgressStore()
+        #: How the network editor stands over the world, as the player last chose (kept from
+        #: level to level for the session): "overlay", "translucent" or "docked".
+        self.editor_mode = "overlay"
         self._campaign: list[Entry] | None = None
         self._pars: dict[str, Future[Score]] = {}  # campaign level's key: its par
         self._background: ThreadPoolExecutor | None = None  # runs reference solutions

@@ -159,7 +159,7 @@ class PlayScreen(Screen):
         self._size = (0, 0)
         self.puzzle = puzzle
         self.maker: PuzzleMaker | None = None  # the sandbox's puzzle maker, when open
-        self.editor_mode = "overlay"  # how the network editor stands over the world
+        self.editor_mode = app.editor_mode  # how the network editor stands over the world
         self.loop = PlayLoop(self, puzzle) if puzzle is not None else None
 
     @property
@@ -462,7 +462,7 @@ class PlayScreen(Screen):
                 if self.editor.wants_close:
                     self.close_editor()
                 elif self.editor.wants_mode is not None:
-                    self.editor_mode = self.editor.wants_mode
+                    self.editor_mode = self.app.editor_mode = self.editor.wants_mode
                     self.open_editor(self.editor.vehicle)
                 return
         if event.type == pygame.KEYDOWN:
