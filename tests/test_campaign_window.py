@@ -393,3 +393,13 @@ def test_taking_over_a_replay_of_a_campaign_level_plays_on_as_that_puzzle(app):
     assert taken.loop.showing is None and taken.loop.card is None  # no briefing again
     assert not taken.editable  # the level's rules still hold
     assert run_until_decided(app, taken).met
+
+
+def test_the_puzzle_maker_proposes_the_blueprint_of_the_worlds_first_vehicle(app):
+    from tests.conftest import LEVELS
+
+    app.open_level(LEVELS / "paper-attraction.toml", sandbox=True)  # wanderer, then followers
+    screen = app.screen
+    frame(app)
+    press(app, screen.control.tools["puzzle"])
+    assert screen.maker.blueprint.selected_option[0] == "wanderer"  # not "follower", first by name

@@ -102,6 +102,9 @@ class PuzzleMaker:
         level = screen.world.level
         regions = [r.name for r in level.regions] or [NO_REGION]
         blueprints = sorted(level.blueprints) or ["(none)"]
+        # the blueprint of the world's vehicles, the first placed, else the first by name
+        placed = [v.blueprint for v in level.vehicles if v.blueprint in level.blueprints]
+        wired = placed[0] if placed else blueprints[0]
         room = pygame.Rect((0, 0), (w, h))  # the window's inside, roughly: menus open in it
         y = GAP
 
@@ -123,7 +126,7 @@ class PuzzleMaker:
         self.place = row.button("Place a goal", 120, "Click in the world to place a goal region")
         row = line()
         row.label("Wired blueprint", LABEL_WIDTH)
-        self.blueprint = dropdown(blueprints, blueprints[0], row.rect(200), m, room, self.window)
+        self.blueprint = dropdown(blueprints, wired, row.rect(200), m, room, self.window)
         row = line()
         row.label("Time limit (s)", LABEL_WIDTH)
         self.time_limit = row.entry(DEFAULT_TIME_LIMIT, 80)
