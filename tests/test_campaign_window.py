@@ -121,6 +121,7 @@ def test_the_result_card_when_time_runs_out_says_why_and_next_stays_shut(app):
     assert not score.met
     assert score.reason == f"the time limit of {limit:g} s passed and vehicle did not reach light"
     assert score.time == pytest.approx(limit, abs=screen.world.spec.time_step)
+    assert screen.world.time == score.time  # at 8x too, the world stops where it was decided
     par_score = Score(True, "reached light", 5.0, score.parts + 4, score.collisions + 1)
     said = [block.text for block in result_blocks("One eye", score, par_score, 6)]
     assert not any("under" in line or "over" in line for line in said)  # no verdict on par

@@ -339,11 +339,14 @@ class PlayScreen(Screen):
 
     def update(self, seconds: float) -> None:
         self._follow_world()
+        running = self._goal_running()
         for _ in range(self.clock.advance(seconds)):
             self.view.before_step()
             self.world.step()
             self.recordings.recorder(self.world).after_step()
             self.view.after_step()
+            if running and not self._goal_running() and self.loop is not None:
+                break  # a puzzle stops at the step its goal is decided (its card follows)
         self._keep_at_end()
         if self.loop is not None:
             self.loop.update()
@@ -354,6 +357,10 @@ class PlayScreen(Screen):
             self.editor.update(seconds)
         if self.maker is not None:
             self.maker.update(seconds)
+
+    def _goal_running(self) -> bool:
+        status = self.world.goal_status
+        return status is not None and status.state == "running"
 
     def keep_replay(self) -> None:
         """Keep the run's replay now (F5) and say where."""
