@@ -224,13 +224,18 @@ def test_the_control_panel_switches_keyframe_control_and_sets_the_present_time(a
     assert verify(load_replay(kept)).ok
 
 
-def test_the_replay_screens_keys_and_buttons(app):
+def replaying(app) -> ReplayScreen:
+    """The replay of :func:`played`'s run (kept by F5), opened and drawn once."""
     played(app)
     key(app, pygame.K_F5)
     [path] = saved_replays()
     app.open_replay(path)
-    screen = app.screen
     frame(app)
+    return app.screen
+
+
+def test_the_replay_screens_keys_and_buttons(app):
+    screen = replaying(app)
     key(app, pygame.K_PERIOD, ".")
     assert screen.playback.step == 1 and screen.clock.paused
     press(app, screen.step)
@@ -288,12 +293,7 @@ def help_shown(window) -> str:
 def test_the_replay_marks_the_goal_region_as_play_does(app):
     from vehicles.frontend.hud import GOAL_COLOUR
 
-    played(app)
-    key(app, pygame.K_F5)
-    [path] = saved_replays()
-    app.open_replay(path)
-    screen = app.screen
-    frame(app)
+    screen = replaying(app)
     goal = screen.world.by_name[screen.replay.level.goal.region]
     cx, cy = screen.camera.point_to_screen(goal.position)
     reach = round(goal.shape.bounding_radius() * screen.camera.zoom) + 30
