@@ -17,6 +17,7 @@ from vehicles.frontend.editor.diagram import diagram
 from vehicles.frontend.screens.title import SANDBOX_LEVEL, TitleScreen
 from vehicles.frontend.view import EFFECTOR_COLOUR, SENSOR_COLOUR
 from vehicles.network.model import Connection, Network
+from vehicles.replay.store import saved_replays
 from vehicles.resources import CAMPAIGN_FILE
 
 FIRST = 0  # the campaign's first level: one eye wired to one motor, parts budget 2
@@ -102,10 +103,12 @@ def test_the_result_card_when_the_goal_is_met_matches_the_headless_run_and_is_ke
     assert screen.world.network_of("vehicle") == network
     # Watch again: the same run, shown again, not recorded again
     screen.loop.show("result")
+    kept = saved_replays()
     press(app, screen.loop.card.by_name["watch"])
     again = run_until_decided(app, screen)
     assert again.time == pytest.approx(score.time)
     assert len(app.progress.load()[0].of(screen.puzzle.key).attempts) == 1
+    assert saved_replays() == kept  # nor kept as a replay again
     # Next: the campaign's second level
     press(app, screen.loop.card.by_name["next"])
     assert app.screen is not screen and app.screen.puzzle.index == FIRST + 1
@@ -377,8 +380,6 @@ def test_ctrl_s_in_a_puzzle_says_it_is_not_saved_as_a_level(app):
 
 
 def test_taking_over_a_replay_of_a_campaign_level_plays_on_as_that_puzzle(app):
-    from vehicles.replay.store import saved_replays
-
     app.open_campaign(FIRST)
     screen = app.screen
     frame(app)

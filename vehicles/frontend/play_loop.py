@@ -197,6 +197,7 @@ class PlayLoop:
         elif name == "watch":
             s.reset()
             self.watching = True
+            s.recordings.repeat(s.world)  # the same run again: kept only if changed
             s.clock.paused = False
         elif name == "next":
             following = self.puzzle.next_entry()

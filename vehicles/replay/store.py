@@ -48,6 +48,7 @@ class Recordings:
         self.folder = folder or replay_folder()
         self._runs: list[tuple[Recorder, Path]] = []
         self._ended: list[World] = []  # runs kept at their level's end
+        self._repeats: list[World] = []  # runs that replay an earlier one (Watch again)
 
     def recorder(self, world: World, earlier: dict[int, str] | None = None) -> Recorder:
         """The recorder of a run (a new one the first time a world is seen)."""
@@ -61,14 +62,20 @@ class Recordings:
         self._runs.append((recorder, path))
         return recorder
 
+    def repeat(self, world: World) -> None:
+        """Mark a run as the same run as an earlier one, shown again: it is not kept unless
+        the player changes something in it."""
+        self._repeats.append(world)
+
     def keep(self, world: World) -> Path | None:
-        """Write the replay of a run; returns the file, or None when nothing happened in it.
+        """Write the replay of a run; returns the file, or None when nothing happened in it
+        (or it repeats an earlier run unchanged).
 
         Raises:
             OSError: the file cannot be written.
         """
         recorder = self.recorder(world)
-        if not recorder.eventful:
+        if not recorder.eventful or (world in self._repeats and not world.journal):
             return None
         path = next(p for r, p in self._runs if r is recorder)
         path.parent.mkdir(parents=True, exist_ok=True)
