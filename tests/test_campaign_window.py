@@ -105,6 +105,7 @@ def test_the_result_card_when_the_goal_is_met_matches_the_headless_run_and_is_ke
     screen.loop.show("result")
     kept = saved_replays()
     press(app, screen.loop.card.by_name["watch"])
+    assert screen.control.message.text.startswith("Watching the same run again")
     again = run_until_decided(app, screen)
     assert again.time == pytest.approx(score.time)
     assert len(app.progress.load()[0].of(screen.puzzle.key).attempts) == 1

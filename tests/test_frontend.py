@@ -215,6 +215,7 @@ def test_sandbox_building_saves_a_level_that_loads_back_unchanged(app, tmp_path)
     press(app, screen.control.tools["vehicle"])
     click(app, screen.camera.point_to_screen((300, 400)))
     assert "coward1" in screen.world.by_name  # the first blueprint in the menu
+    assert "Esc or right click stops" in screen.control.message.text  # still placing
     press(app, screen.control.tools["obstacle"])
     click(app, screen.camera.point_to_screen((600, 400)))
     assert "obstacle1" in screen.world.by_name

@@ -195,7 +195,7 @@ class PlayLoop:
         elif name == "retry":
             s.reset()
         elif name == "watch":
-            s.reset()
+            s.reset("Watching the same run again, from t = 0 (not recorded again)")
             self.watching = True
             s.recordings.repeat(s.world)  # the same run again: kept only if changed
             s.clock.paused = False

@@ -641,10 +641,13 @@ class PlayScreen(Screen):
         self._follow_world()
         self.control.say(f"{'Redone' if redo else 'Undone'}: {what}")
 
-    def reset(self) -> None:
-        """Start the run again from t = 0 with the level as the player has edited it."""
+    def reset(
+        self, said: str = "Reset: the run starts again with your edits (Ctrl+Z undoes it)"
+    ) -> None:
+        """Start the run again from t = 0 with the level as the player has edited it, and say
+        ``said``."""
         self.session.reset()
-        self._after_new_run("Reset: the run starts again with your edits (Ctrl+Z undoes it)")
+        self._after_new_run(said)
 
     def restore_level(self) -> None:
         """Ask, then go back to the level as shipped."""
@@ -875,7 +878,8 @@ class PlayScreen(Screen):
             command = AddObject("vehicle", {**placed, "blueprint": base})
         if self.do(command):
             self.select(name)
-            self.control.say(f"Placed {name} (Ctrl+Z undoes it)")
+            more = "" if kind == "region" else "; click again for another, Esc or right click stops"
+            self.control.say(f"Placed {name} (Ctrl+Z undoes it{more})")
             if kind == "region":  # back to the puzzle maker, the new region chosen
                 self.placing = None
                 self.open_maker()
