@@ -420,6 +420,7 @@ def test_the_active_object_panel_shows_fields_only_for_an_object_and_behaviour_f
     assert not panel.x.visible and not panel.apply.visible and not panel.part.visible
     screen.select("block1")
     assert panel.x.visible and panel.apply.visible and not panel.behaviour.visible
+    assert not panel.part.visible and not panel.set.visible  # an obstacle has nothing to tune
     screen.select("seeker1")
     assert panel.behaviour.visible and panel.part.visible
     screen.select(None)

@@ -362,6 +362,9 @@ class Inspector:
         parts += [f"effector:{e.name}" for e in obj.effectors] if obj.blueprint else []
         self._rebuild_menu("part", parts or ["(none)"])
         self._choose_part(parts[0] if parts else "(none)")
+        if not parts:  # nothing to tune: no sensor or effector menus and fields
+            for widget in (self.part, self.field, self.value, self.set):
+                widget.hide()
 
     def _follow(self, force: bool = False) -> None:
         """Put the active object's pose and colour in the fields, except in a field the

@@ -301,7 +301,9 @@ class NetworkEditor:
         self.toolbar_height = lines * (ROW_HEIGHT + GAP) + GAP
         self.toolbar.set_dimensions((r.width, self.toolbar_height))
         area = self.area()
-        self.message = Status(m, area.x + GAP, area.y + GAP, area.width - 2 * GAP)
+        # at the diagram's foot, growing up: a fitted diagram starts at the top, so the
+        # messages (and the first-use tip) do not cover the first row of boxes
+        self.message = Status(m, area.x + GAP, area.bottom - GAP, area.width - 2 * GAP, grow="up")
         self.widgets.append(self.message)
 
     def _full_tools(self) -> int:
