@@ -406,3 +406,25 @@ def test_the_puzzle_maker_proposes_the_blueprint_of_the_worlds_first_vehicle(app
     frame(app)
     press(app, screen.control.tools["puzzle"])
     assert screen.maker.blueprint.selected_option[0] == "wanderer"  # not "follower", first by name
+
+
+def test_the_histogram_caption_names_only_the_marks_it_draws():
+    from vehicles.frontend.cards import histogram_caption
+
+    assert histogram_caption(1, True, True) == (
+        "Your earlier time to goal (bars), this one (gold), par (green)"
+    )
+    assert "par" not in histogram_caption(3, True, False)  # no par, no green mark
+    assert "3 earlier times" in histogram_caption(3, False, False)
+    assert "par" not in histogram_caption(0, True, False)
+
+
+def test_region_names_read_as_words_in_the_goal_and_the_result(app):
+    avoid = next(i for i, e in enumerate(load_campaign(CAMPAIGN_FILE)) if "avoid" in e.key)
+    app.open_campaign(avoid)
+    puzzle = app.screen.puzzle
+    assert puzzle.level.goal.region == "far_side"
+    assert "must reach the far side" in puzzle.goal_line()
+    score = Score(True, "reached far_side", 9.0, 8, 0)
+    said = [block.text for block in result_blocks("Avoid", score, None, None)]
+    assert "Why: reached far side." in said

@@ -19,6 +19,7 @@ from pygame_gui.elements import UIButton, UIImage, UIPanel
 
 from vehicles.campaign.attempt import Score
 from vehicles.campaign.progress import AttemptRecord
+from vehicles.frontend.puzzle import spoken
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, STATUS_FONT, wrap
 
 CARD_WIDTH = 600  # pixels
@@ -139,7 +140,10 @@ def result_blocks(title: str, score: Score, par: Score | None, budget: int | Non
     """What the result card says: met or failed and why, the figures, and par beside them."""
     verdict = "Goal met!" if score.met else "Goal failed"
     colour = MET_COLOUR if score.met else FAILED_COLOUR
-    blocks = [Block(f"{title}: {verdict}", TITLE_SIZE, colour), Block(f"Why: {score.reason}.")]
+    blocks = [
+        Block(f"{title}: {verdict}", TITLE_SIZE, colour),
+        Block(f"Why: {spoken(score.reason)}."),
+    ]
     parts = f"{score.parts}" + (f" of {budget}" if budget is not None else "")
     if score.met:
         timing = f"Time to goal: {score.time:.2f} s" + _against(
@@ -181,6 +185,20 @@ def _against(value: float, par: float | None, unit: str) -> str:
     return f"   (par {shown}{' ' + unit if unit else ''}: {where})"
 
 
+def histogram_caption(earlier: int, this: bool, par: bool) -> str:
+    """What the histogram shows, in words: ``earlier`` earlier times to goal (bars), whether
+    this attempt met the goal (a gold mark) and whether the level has a par (a green one)."""
+    with_par = ", par (green)" if par else ""
+    if earlier:
+        times = "earlier time" if earlier == 1 else f"{earlier} earlier times"
+        return f"Your {times} to goal (bars), this one (gold){with_par}"
+    if this:
+        return f"Your first time to goal (gold){with_par}: later ones add bars here"
+    if par:
+        return "Times to goal: par (green); yours will show here once you meet the goal"
+    return "Times to goal: yours will show here once you meet the goal"
+
+
 def histogram(
     attempts: Sequence[AttemptRecord],
     this: float | None,
@@ -200,12 +218,7 @@ def histogram(
     surface = pygame.Surface((w, h), pygame.SRCALPHA)
     font = pygame.font.Font(STATUS_FONT, font_size)
     times = np.array([a.time for a in attempts if a.met], dtype=float)
-    if len(times):
-        caption = f"Your {len(times)} earlier times to goal (bars), this one (gold), par (green)"
-    elif this is not None:
-        caption = "Your first time to goal (gold) and par (green): later ones add bars here"
-    else:
-        caption = "Times to goal: par (green); yours will show here once you meet the goal"
+    caption = histogram_caption(len(times), this is not None, par is not None)
     surface.blit(font.render(caption, True, DIM_COLOUR), (0, 0))
     top, bottom = font.get_linesize() + 2, h - font.get_linesize()
     marks = [v for v in (this, par) if v is not None]

@@ -73,7 +73,7 @@ class Puzzle:
             who = "every vehicle"
         if goal.require == "any":
             who = f"one of {who}" if goal.vehicles else who.replace("every", "one")
-        line = f"{who} must reach the {goal.region}"
+        line = f"{who} must reach the {spoken(goal.region)}"
         if goal.time_limit is not None:
             line += f" within {goal.time_limit:g} s"
         if not goal.allow_collisions:
@@ -170,6 +170,11 @@ class Puzzle:
         if self.index is None or self.index + 1 >= len(self.campaign):
             return None
         return self.index + 1
+
+
+def spoken(text: str) -> str:
+    """A level's names as a player reads them in a sentence: ``far_side`` is "far side"."""
+    return text.replace("_", " ")
 
 
 def puzzle_for(
