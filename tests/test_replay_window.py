@@ -306,3 +306,12 @@ def test_the_replay_marks_the_goal_region_as_play_does(app):
         if window.get_at((x, y))[:3] == GOAL_COLOUR
     ]
     assert len(ring) > 50  # the goal's halo, in the goal's colour, around the region
+
+
+def test_the_replays_long_file_name_wraps_inside_its_panel(app):
+    replaying(app)
+    frame(app)
+    window = app.window
+    w, _ = window.get_size()
+    edge = [window.get_at((x, y))[:3] for x in range(w - 4, w) for y in range(0, 60)]
+    assert set(edge) == {(26, 28, 38)}  # the panel's colour only: no text ran past its edge

@@ -27,7 +27,7 @@ from vehicles.frontend.hud import Hud
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import REPLAY_SHORTCUTS, toggle_help
 from vehicles.frontend.view import WorldView
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row
+from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, wrap
 from vehicles.replay.format import Replay
 from vehicles.replay.playback import DivergenceError, Playback
 from vehicles.world.world import World
@@ -272,6 +272,8 @@ class ReplayScreen(Screen):
             lines += [name, *PlayScreen.describe(self, name)]  # type: ignore[arg-type]
         area = pygame.Rect(w - PANEL_WIDTH, 0, PANEL_WIDTH, h - BAR_HEIGHT)
         surface.fill((26, 28, 38), area)
+        room = PANEL_WIDTH - 2 * GAP  # long names wrap instead of running off the window
+        lines = [part for text in lines for part in (wrap(self._font, text, room) or [""])]
         for k, text in enumerate(lines[: (h - BAR_HEIGHT) // INFO_LINE]):
             surface.blit(self._font.render(text, True, INFO_COLOUR), (x, GAP + k * INFO_LINE))
 
