@@ -92,7 +92,7 @@ class EditNetwork(Command):
         return SetNetwork(self.object, after, self.scope).apply(world)
 
     def describe(self) -> str:
-        return f"{type(self.edit).__name__} on {self.object}"
+        return f"{self.edit.label} ({self.object})"
 
 
 @dataclass(frozen=True)

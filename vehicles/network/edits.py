@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cache
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 from pydantic import ConfigDict, TypeAdapter, ValidationError
 
@@ -44,9 +44,11 @@ class Wiring:
 
 
 class Edit:
-    """Base of network edits: ``apply`` gives the edited network or raises EditError."""
+    """Base of network edits: ``apply`` gives the edited network or raises EditError;
+    ``label`` says what it does in the player's words (undo and redo messages)."""
 
     __pydantic_config__ = ConfigDict(extra="forbid")
+    label: ClassVar[str] = "edit the network"
 
     def apply(self, network: Network, wiring: Wiring) -> Network:
         return wiring.check(self.change(network, wiring))
@@ -75,6 +77,8 @@ def fresh_id(network: Network, wiring: Wiring, base: str) -> str:
 class AddNode(Edit):
     """A new node of a registered type, with default parameters unless given."""
 
+    label: ClassVar[str] = "add a node"
+
     type: str
     id: str = ""
     at: tuple[float, float] | None = None
@@ -94,6 +98,8 @@ class AddNode(Edit):
 class RemoveNode(Edit):
     """A node and every wire touching it."""
 
+    label: ClassVar[str] = "remove a node"
+
     id: str
 
     def change(self, network: Network, wiring: Wiring) -> Network:
@@ -105,6 +111,8 @@ class RemoveNode(Edit):
 @dataclass(frozen=True)
 class Connect(Edit):
     """A wire from an output (``name`` or ``name.port``) to an input."""
+
+    label: ClassVar[str] = "add a wire"
 
     source: str
     target: str
@@ -120,6 +128,7 @@ class Connect(Edit):
 
 @dataclass(frozen=True)
 class Disconnect(Edit):
+    label: ClassVar[str] = "remove a wire"
     index: int
 
     def change(self, network: Network, wiring: Wiring) -> Network:
@@ -129,6 +138,8 @@ class Disconnect(Edit):
 @dataclass(frozen=True)
 class SetWire(Edit):
     """A wire's scale and offset."""
+
+    label: ClassVar[str] = "set a wire's scale and offset"
 
     index: int
     scale: float
@@ -146,6 +157,8 @@ class SetWire(Edit):
 @dataclass(frozen=True)
 class SetParams(Edit):
     """Some of a node's parameters, checked against its type's bounds."""
+
+    label: ClassVar[str] = "set a node's parameters"
 
     id: str
     params: dict[str, Any]
@@ -167,6 +180,8 @@ class SetParams(Edit):
 class MoveIcon(Edit):
     """Where the editor draws a node, sensor or effector (editor units)."""
 
+    label: ClassVar[str] = "move a node"
+
     name: str
     at: tuple[float, float]
 
@@ -183,6 +198,8 @@ class MoveIcon(Edit):
 @dataclass(frozen=True)
 class Paste(Edit):
     """Copies of nodes and the wires among them, under fresh ids, shifted by ``offset``."""
+
+    label: ClassVar[str] = "paste nodes"
 
     nodes: tuple[Node, ...]
     connections: tuple[Connection, ...]
@@ -230,6 +247,8 @@ def copy_nodes(network: Network, ids: Sequence[str]) -> Paste:
 @dataclass(frozen=True)
 class Replace(Edit):
     """The whole network exchanged for another (a fork, a loaded file)."""
+
+    label: ClassVar[str] = "replace the network"
 
     network: Network
 
