@@ -160,6 +160,8 @@ def test_nodes_added_one_after_another_do_not_hide_each_other(app):
                     abs(a.x - b.x) >= BOX_WIDTH or a.y + a.height <= b.y or b.y + b.height <= a.y
                 )
                 assert apart, (a, b)
+    key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
+    assert editor.message.text == "Undone: add a node (vehicle)"  # in words, not class names
 
 
 def test_the_transfer_graph_adds_and_removes_points(app):
