@@ -428,3 +428,16 @@ def test_region_names_read_as_words_in_the_goal_and_the_result(app):
     score = Score(True, "reached far_side", 9.0, 8, 0)
     said = [block.text for block in result_blocks("Avoid", score, None, None)]
     assert "Why: reached far side." in said
+
+
+def test_the_restore_question_comes_before_the_briefing_card(app):
+    app.open_campaign(FIRST)
+    screen = app.screen
+    frame(app)
+    wire_eye_to_motor(app, screen)  # autosaved
+    app.open_campaign(FIRST)
+    again = app.screen
+    frame(app)
+    assert again.restore_dialog is not None and not again.loop.card.panel.visible
+    press(app, again.restore_dialog.cancel_button)  # declined
+    assert again.restore_dialog is None and again.loop.card.panel.visible

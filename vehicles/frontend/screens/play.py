@@ -320,6 +320,7 @@ class PlayScreen(Screen):
                 self.control.say(message, refused=True)
             return
         self.restorable = level
+        self._show_card(False)  # the question first; the briefing after it
         w, h = self._size
         self.restore_dialog = UIConfirmationDialog(
             pygame.Rect((w - 420) // 2, (h - 200) // 2, 420, 200),
@@ -328,6 +329,12 @@ class PlayScreen(Screen):
             window_title="Restore your work?",
             action_short_name="Restore",
         )
+
+    def _show_card(self, shown: bool) -> None:
+        """Show or hide a puzzle's card (hidden while a dialog asks something over it)."""
+        card = self.loop.card if self.loop is not None else None
+        if card is not None:
+            card.panel.show() if shown else card.panel.hide()
 
     def _level_name(self) -> str:
         """The level as the player knows it: its name, else its file's name."""
@@ -430,11 +437,13 @@ class PlayScreen(Screen):
             self.restore_dialog = None
             self.session = Session(self.start_level, start=self.restorable)
             self._follow_world()
+            self._show_card(True)
             self.control.say("Your work is back")
             return
         if event.type == pygame_gui.UI_WINDOW_CLOSE and event.ui_element is self.restore_dialog:
             self.restore_dialog = None  # declined: not offered again
             self.autosaves.decline(self.source)
+            self._show_card(True)
             return
         if event.type == pygame_gui.UI_CONFIRMATION_DIALOG_CONFIRMED and (
             event.ui_element is self.restore_level_dialog
