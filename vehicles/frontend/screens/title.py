@@ -9,12 +9,13 @@ an empty world to build in, and the replays of earlier runs have theirs.
 
 from __future__ import annotations
 
+import html
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import pygame
 import pygame_gui
-from pygame_gui.elements import UIButton, UILabel, UISelectionList
+from pygame_gui.elements import UIButton, UILabel, UISelectionList, UITextBox
 
 from vehicles.errors import InputError
 from vehicles.frontend.screens.base import Screen
@@ -37,22 +38,32 @@ SANDBOX_WIDTH = 200  # pixels
 REPLAYS_WIDTH = 120  # pixels
 QUIT_WIDTH = 120  # pixels
 OTHER_PLAY_WIDTH = 200  # pixels
+DESCRIPTION_HEIGHT = 110  # pixels under the other levels' list for the chosen one's description
+CHOOSE_A_LEVEL = "Choose a level in the list to read what it shows."
 
 
-def level_title(path: Path) -> str:
-    """What the list shows for a level: its name, or its file name if it cannot be read."""
+def level_summary(path: Path) -> tuple[str, str]:
+    """What the list shows for a level (its name, or its file name if it cannot be read) and
+    what it is about (its description, or a line saying it has none)."""
     try:
         level = load_level(path)
     except InputError:
-        return f"{path.stem} (cannot be read)"
-    return level.name or path.stem
+        return (
+            f"{path.stem} (cannot be read)",
+            "This level file cannot be read: open it to see why.",
+        )
+    return level.name or path.stem, level.description or "This level has no description."
 
 
 class TitleScreen(Screen):
     def __init__(self, app: App) -> None:
         super().__init__(app)
         self.paths = [p for p in shipped_levels() if p != SANDBOX_LEVEL]
-        self.titles = [f"{level_title(p)}  -  {p.name}" for p in self.paths]
+        summaries = [level_summary(p) for p in self.paths]
+        self.titles = [
+            f"{title}  -  {p.name}" for (title, _), p in zip(summaries, self.paths, strict=True)
+        ]
+        self.descriptions = [about for _, about in summaries]
         self.widgets: list[pygame_gui.core.UIElement] = []
         self.campaign: CampaignList | None = None
 
@@ -85,9 +96,15 @@ class TitleScreen(Screen):
             left,
             sections.y + SECTION_HEADING,
             sections.right - left,
-            sections.height - SECTION_HEADING - ROW_HEIGHT - GAP,
+            sections.height - SECTION_HEADING - ROW_HEIGHT - GAP - DESCRIPTION_HEIGHT - GAP,
         )
         self.list = UISelectionList(list_rect, item_list(self.titles), m)
+        self.about = UITextBox(
+            CHOOSE_A_LEVEL,
+            pygame.Rect(left, list_rect.bottom + GAP, list_rect.width, DESCRIPTION_HEIGHT),
+            m,
+        )
+        list_rect.height += GAP + DESCRIPTION_HEIGHT  # the Play button goes under the text
         self.play = UIButton(
             pygame.Rect(left, list_rect.bottom + GAP, OTHER_PLAY_WIDTH, ROW_HEIGHT),
             "Play chosen level",
@@ -124,6 +141,7 @@ class TitleScreen(Screen):
             self.subtitle,
             self.list_heading,
             self.list,
+            self.about,
             self.play,
             self.continue_campaign,
             self.sandbox,
@@ -172,6 +190,13 @@ class TitleScreen(Screen):
             and event.ui_element is self.list
         ):
             self.play_chosen()
+        elif (
+            event.type == pygame_gui.UI_SELECTION_LIST_NEW_SELECTION
+            and event.ui_element is self.list
+        ):
+            path = self.chosen()
+            about = self.descriptions[self.paths.index(path)] if path else CHOOSE_A_LEVEL
+            self.about.set_text(html.escape(about))
         elif event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE:
             self.app.running = False
 
