@@ -425,3 +425,20 @@ def test_the_active_object_panel_shows_fields_only_for_an_object_and_behaviour_f
     assert panel.behaviour.visible and panel.part.visible
     screen.select(None)
     assert not panel.x.visible and not panel.behaviour.visible
+
+
+def test_leaving_an_edited_level_says_the_edits_are_kept(app):
+    screen = play(app)
+    key(app, pygame.K_SPACE, " ")
+    for _ in range(20):
+        frame(app)
+    key(app, pygame.K_ESCAPE)  # ran, but changed nothing
+    assert isinstance(app.screen, TitleScreen) and app.screen.campaign.message.text == ""
+    app.open_level(LEVELS / "sandbox.toml", sandbox=True)
+    screen = app.screen
+    press(app, screen.control.tools["vehicle"])
+    click(app, screen.camera.point_to_screen((300, 400)))
+    key(app, pygame.K_ESCAPE)  # stop placing
+    key(app, pygame.K_ESCAPE)  # leave
+    said = app.screen.campaign.message.text
+    assert said.startswith("Your edits of") and "are kept" in said

@@ -42,6 +42,9 @@ PRELOADED_FONTS: list[dict[str, str | int | float]] = [  # fonts the theme and h
 ]
 
 
+NOTE_SECONDS = 8.0  # how long the title screen shows a note about the screen just left
+
+
 class App:
     """The game: one window, one UI manager, one screen at a time.
 
@@ -85,10 +88,14 @@ class App:
         gc.collect()
         gc.freeze()
 
-    def show_title(self) -> None:
+    def show_title(self, note: str | None = None) -> None:
+        """The title screen; ``note`` is said on it (a word about the screen just left)."""
         from vehicles.frontend.screens.title import TitleScreen
 
-        self.switch(TitleScreen(self))
+        screen = TitleScreen(self)
+        self.switch(screen)
+        if note and screen.campaign is not None:
+            screen.campaign.message.say(note, hold=NOTE_SECONDS)
 
     def open_level(
         self, path: Path | str, sandbox: bool = False, campaign_index: int | None = None

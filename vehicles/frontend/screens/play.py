@@ -687,7 +687,10 @@ class PlayScreen(Screen):
             self.control.say("")
 
     def back_to_menu(self) -> None:
-        self.app.show_title()
+        """Back to the title screen, saying that the player's edits are kept, if any."""
+        edited = self.world.level != self.start_level
+        note = f"Your edits of {self._level_name()} are kept: open it again to get them back"
+        self.app.show_title(note if edited else None)
 
     def toggle_help(self) -> None:
         self.help = toggle_help(self.help, self.app.manager, self._size)
