@@ -150,7 +150,9 @@ def result_blocks(title: str, score: Score, par: Score | None, budget: int | Non
             score.time, par.time if par else None, "s"
         )
     else:
-        timing = f"Decided at: {score.time:.2f} s" + (f"   (par {par.time:.2f} s)" if par else "")
+        timing = f"Decided at: {score.time:.2f} s" + _par_only(
+            score.time, par.time if par else None, "s"
+        )
     against = _against if score.met else _par_only  # a failed run is not "under par"
     lines = [
         timing,
@@ -164,25 +166,26 @@ def result_blocks(title: str, score: Score, par: Score | None, budget: int | Non
     return blocks
 
 
+def _amount(value: float, unit: str) -> str:
+    """A figure as the card writes it: ``7.52 s`` with a unit (two decimals), ``7`` without."""
+    return f"{value:.2f} {unit}" if unit else f"{value:g}"
+
+
 def _par_only(value: float, par: float | None, unit: str) -> str:
     """`` (par 7)`` beside a figure of a run that failed: par for reference, no verdict."""
-    if par is None:
-        return ""
-    return f"   (par {f'{par:.2f}' if unit else f'{par:g}'}{' ' + unit if unit else ''})"
+    return "" if par is None else f"   (par {_amount(par, unit)})"
 
 
 def _against(value: float, par: float | None, unit: str) -> str:
     """`` (par 7.52 s: 0.40 s over)`` beside a figure; lower is better."""
     if par is None:
         return ""
-    shown = f"{par:.2f}" if unit else f"{par:g}"
     diff = value - par
     if abs(diff) < 1e-9:
         where = "on par"
     else:
-        amount = f"{abs(diff):.2f}" if unit else f"{abs(diff):g}"
-        where = f"{amount}{' ' + unit if unit else ''} {'over' if diff > 0 else 'under'}"
-    return f"   (par {shown}{' ' + unit if unit else ''}: {where})"
+        where = f"{_amount(abs(diff), unit)} {'over' if diff > 0 else 'under'}"
+    return f"   (par {_amount(par, unit)}: {where})"
 
 
 def histogram_caption(earlier: int, this: bool, par: bool) -> str:

@@ -129,6 +129,7 @@ class Connect(Edit):
 @dataclass(frozen=True)
 class Disconnect(Edit):
     label: ClassVar[str] = "remove a wire"
+
     index: int
 
     def change(self, network: Network, wiring: Wiring) -> Network:

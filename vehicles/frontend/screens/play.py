@@ -333,8 +333,12 @@ class PlayScreen(Screen):
     def _show_card(self, shown: bool) -> None:
         """Show or hide a puzzle's card (hidden while a dialog asks something over it)."""
         card = self.loop.card if self.loop is not None else None
-        if card is not None:
-            card.panel.show() if shown else card.panel.hide()
+        if card is None:
+            return
+        if shown:
+            card.panel.show()
+        else:
+            card.panel.hide()
 
     def _level_name(self) -> str:
         """The level as the player knows it: its name, else its file's name."""
@@ -346,14 +350,15 @@ class PlayScreen(Screen):
 
     def update(self, seconds: float) -> None:
         self._follow_world()
-        running = self._goal_running()
+        # a puzzle stops at the step its goal is decided (its card follows)
+        stop_at_decision = self.loop is not None and self._goal_running()
         for _ in range(self.clock.advance(seconds)):
             self.view.before_step()
             self.world.step()
             self.recordings.recorder(self.world).after_step()
             self.view.after_step()
-            if running and not self._goal_running() and self.loop is not None:
-                break  # a puzzle stops at the step its goal is decided (its card follows)
+            if stop_at_decision and not self._goal_running():
+                break
         self._keep_at_end()
         if self.loop is not None:
             self.loop.update()

@@ -99,14 +99,10 @@ class TitleScreen(Screen):
             sections.height - SECTION_HEADING - ROW_HEIGHT - GAP - DESCRIPTION_HEIGHT - GAP,
         )
         self.list = UISelectionList(list_rect, item_list(self.titles), m)
-        self.about = UITextBox(
-            CHOOSE_A_LEVEL,
-            pygame.Rect(left, list_rect.bottom + GAP, list_rect.width, DESCRIPTION_HEIGHT),
-            m,
-        )
-        list_rect.height += GAP + DESCRIPTION_HEIGHT  # the Play button goes under the text
+        about_rect = pygame.Rect(left, list_rect.bottom + GAP, list_rect.width, DESCRIPTION_HEIGHT)
+        self.about = UITextBox(CHOOSE_A_LEVEL, about_rect, m)
         self.play = UIButton(
-            pygame.Rect(left, list_rect.bottom + GAP, OTHER_PLAY_WIDTH, ROW_HEIGHT),
+            pygame.Rect(left, about_rect.bottom + GAP, OTHER_PLAY_WIDTH, ROW_HEIGHT),
             "Play chosen level",
             m,
             tool_tip_text="Open the level chosen in the list of other levels (or double-click it)",
