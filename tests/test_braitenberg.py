@@ -7,7 +7,7 @@ import pytest
 
 from tests.conftest import LEVELS
 from vehicles.level import load_level
-from vehicles.run.runner import run
+from vehicles.run.service import Run
 from vehicles.run.trace import TraceRecorder
 from vehicles.world import World
 
@@ -16,8 +16,8 @@ def trace(name, steps):
     path = str(LEVELS / f"braitenberg-{name}.toml")
     world = World(load_level(path))
     recorder = TraceRecorder(world, path)
-    outcome = run(world, steps, recorder.after_step)
-    data = recorder.finish(outcome.as_dict())
+    summary = Run.going_on(world, observers=[recorder.observe]).finish(steps)
+    data = recorder.finish(summary.as_dict())
     light = next(r for r in world.level.regions if r.name == "light")
     return data, np.array(light.position), light.shape.circle
 

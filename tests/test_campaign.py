@@ -9,20 +9,16 @@ import pytest
 from rich.console import Console
 
 from tests.conftest import DATA, LEVELS, ROOT
-from vehicles.campaign.attempt import (
-    Score,
-    apply_solution,
-    attempt,
-    load_solution,
-    starting_network,
-)
+from vehicles.campaign.attempt import attempt
 from vehicles.campaign.entries import load_campaign, par
 from vehicles.campaign.report import report_campaign
 from vehicles.errors import InputError
 from vehicles.level.constraints import parts_used, wired_blueprint
 from vehicles.level.io import load_level
+from vehicles.level.solution import apply_solution, load_solution, starting_network
 from vehicles.resources import CAMPAIGN_FILE, shipped_levels
-from vehicles.run.runner import steps_for
+from vehicles.run.service import steps_for
+from vehicles.run.summary import Summary
 from vehicles.world import World
 
 ENTRIES = load_campaign(CAMPAIGN_FILE)
@@ -31,7 +27,7 @@ AVOID_LEVEL = LEVELS / "campaign" / "05-avoid.toml"
 
 
 @pytest.fixture(scope="module")
-def pars() -> dict[str, Score]:
+def pars() -> dict[str, Summary]:
     return {e.key: par(e) for e in ENTRIES}
 
 
@@ -52,7 +48,7 @@ def test_the_reference_solution_meets_the_goal_within_the_rules(index, pars):
     score = pars[entry.key]
     goal, rules = entry.level.goal, entry.level.constraints
     assert score.met, score.line()
-    assert score.time < goal.time_limit
+    assert score.time_to_goal < goal.time_limit
     assert score.parts == parts_used(entry.solution) <= rules.parts
     if not goal.allow_collisions:
         assert score.collisions == 0
@@ -79,7 +75,7 @@ def test_par_is_what_the_world_and_its_goal_monitor_measure(pars):
         status = world.goal_status
         score = pars[entry.key]
         assert status.state == "met"
-        assert (status.time, status.collisions) == (score.time, score.collisions)
+        assert (status.time, status.collisions) == (score.time_to_goal, score.collisions)
         assert score == par(entry)  # and it repeats bit for bit
 
 
@@ -91,7 +87,7 @@ def test_the_campaign_command_prints_every_par_it_measured(pars):
     for entry in ENTRIES:
         stem = entry.level_path.stem
         line = next(row for row in text.splitlines() if f" {stem} " in row)
-        assert f"{pars[entry.key].time:.2f}" in line and "meets the goal" in line
+        assert f"{pars[entry.key].decision_time:.2f}" in line and "meets the goal" in line
         assert " ".join(entry.level.description.split()[:3]) in line  # the idea it teaches
     assert f"{len(ENTRIES)} of {len(ENTRIES)} reference solutions meet their goal" in text
 

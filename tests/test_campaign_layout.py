@@ -81,9 +81,9 @@ def test_the_goal_figures_stay_whole_beside_a_docked_editor(tmp_path, monkeypatc
         frame(app)
         screen = app.screen
         screen.loop.answer("look")
-        vehicle = screen.loop.wired_vehicle()
+        vehicle = screen.play.vehicle_to_wire()
         screen.session.do(SetNetwork(vehicle, ENTRIES[SPRINGY].solution, "blueprint"))
-        screen.editor_mode = "docked"
+        screen.dock.mode = "docked"
         screen.open_editor(vehicle)
         while screen.world.goal_status.state == "running":  # the widest strip: GOAL MET
             screen.world.step()

@@ -8,7 +8,7 @@ import pygame
 import pytest
 from frontend_util import click, drag, frame, key, press
 
-from vehicles.campaign.attempt import Score, attempt
+from vehicles.campaign.attempt import attempt
 from vehicles.campaign.entries import load_campaign, par
 from vehicles.campaign.progress import ProgressStore
 from vehicles.frontend.app import App
@@ -19,6 +19,7 @@ from vehicles.frontend.view import EFFECTOR_COLOUR, SENSOR_COLOUR
 from vehicles.network.model import Connection, Network
 from vehicles.replay.store import saved_replays
 from vehicles.resources import CAMPAIGN_FILE
+from vehicles.run.summary import Summary
 
 FIRST = 0  # the campaign's first level: one eye wired to one motor, parts budget 2
 FAST_FORWARD = 4  # presses of "+" (1x to 8x)
@@ -90,12 +91,12 @@ def test_the_result_card_when_the_goal_is_met_matches_the_headless_run_and_is_ke
     score = run_until_decided(app, screen)
     expected = attempt(screen.puzzle.level, network)  # the headless runner's score
     assert score.met and expected.met
-    assert score.time == pytest.approx(expected.time)
+    assert score.time_to_goal == pytest.approx(expected.time_to_goal)
     assert (score.parts, score.collisions) == (expected.parts, expected.collisions) == (1, 0)
     assert screen.clock.paused and screen.loop.card.panel.alive()
     assert screen.loop.card.by_name["next"].is_enabled
     progress = app.progress.load()[0].of(screen.puzzle.key)
-    assert progress.solved and progress.best["time"].value == pytest.approx(score.time)
+    assert progress.solved and progress.best["time"].value == pytest.approx(score.time_to_goal)
     assert progress.best["parts"].solution == network
     # Retry: from t = 0 with the player's network, the card gone
     press(app, screen.loop.card.by_name["retry"])
@@ -107,7 +108,7 @@ def test_the_result_card_when_the_goal_is_met_matches_the_headless_run_and_is_ke
     press(app, screen.loop.card.by_name["watch"])
     assert screen.control.message.text.startswith("Watching the same run again")
     again = run_until_decided(app, screen)
-    assert again.time == pytest.approx(score.time)
+    assert again.time_to_goal == pytest.approx(score.time_to_goal)
     assert len(app.progress.load()[0].of(screen.puzzle.key).attempts) == 1
     assert saved_replays() == kept  # nor kept as a replay again
     # Next: the campaign's second level
@@ -124,9 +125,11 @@ def test_the_result_card_when_time_runs_out_says_why_and_next_stays_shut(app):
     limit = screen.puzzle.level.goal.time_limit
     assert not score.met
     assert score.reason == f"the time limit of {limit:g} s passed and vehicle did not reach light"
-    assert score.time == pytest.approx(limit, abs=screen.world.spec.time_step)
-    assert screen.world.time == score.time  # at 8x too, the world stops where it was decided
-    par_score = Score(True, "reached light", 5.0, score.parts + 4, score.collisions + 1)
+    assert score.decided_at == pytest.approx(limit, abs=screen.world.spec.time_step)
+    assert screen.world.time == score.decided_at  # at 8x too, the world stops where decided
+    par_score = Summary(
+        "met", "reached light", 250, 5.0, 5.0, score.parts + 4, score.collisions + 1
+    )
     said = [block.text for block in result_blocks("One eye", score, par_score, 6)]
     assert not any("under" in line or "over" in line for line in said)  # no verdict on par
     assert screen.world.goal_status.state == "failed"
@@ -295,7 +298,7 @@ def test_a_sensor_the_level_does_not_let_the_player_move_stays_put_with_the_reas
     screen = app.screen
     frame(app)
     screen.loop.answer("look")
-    vehicle = screen.loop.wired_vehicle()
+    vehicle = screen.play.vehicle_to_wire()
     rules = screen.puzzle.level.constraints
     sensor = screen.world.by_name[vehicle].sensors[0]
     assert sensor.name not in rules.movable
@@ -320,7 +323,7 @@ def test_sensors_and_motors_are_drawn_distinct_where_the_glyph_puts_them(app):
     screen = app.screen
     screen.loop.answer("look")
     frame(app)
-    obj = screen.world.by_name[screen.loop.wired_vehicle()]
+    obj = screen.world.by_name[screen.play.vehicle_to_wire()]
     (x, y), heading = screen.world.pose(obj.name)
     assert heading == 0  # the first level's vehicle faces +x: body frame = world frame
     scale = screen.view.glyph_scale()[obj.body_index]
@@ -360,7 +363,7 @@ def test_a_campaign_level_opened_by_its_path_is_played_as_that_campaign_level(ap
     score = run_until_decided(app, screen)
     assert score.met and screen.loop.card.by_name["next"].is_enabled
     progress = app.progress.load()[0].of(entry.key)  # kept as the campaign's own progress
-    assert progress.solved and progress.best["time"].value == pytest.approx(score.time)
+    assert progress.solved and progress.best["time"].value == pytest.approx(score.time_to_goal)
 
 
 def test_n_after_look_first_opens_the_editor_on_the_vehicle_to_wire(app):
@@ -369,7 +372,7 @@ def test_n_after_look_first_opens_the_editor_on_the_vehicle_to_wire(app):
     screen.loop.answer("look")
     assert screen.view.selected is None
     key(app, pygame.K_n, "n")
-    assert screen.editor is not None and screen.editor.vehicle == screen.loop.wired_vehicle()
+    assert screen.editor is not None and screen.editor.vehicle == screen.play.vehicle_to_wire()
 
 
 def test_ctrl_s_in_a_puzzle_says_it_is_not_saved_as_a_level(app):
@@ -425,7 +428,7 @@ def test_region_names_read_as_words_in_the_goal_and_the_result(app):
     puzzle = app.screen.puzzle
     assert puzzle.level.goal.region == "far_side"
     assert "must reach the far side" in puzzle.goal_line()
-    score = Score(True, "reached far_side", 9.0, 8, 0)
+    score = Summary("met", "reached far_side", 450, 9.0, 9.0, 8, 0)
     said = [block.text for block in result_blocks("Avoid", score, None, None)]
     assert "Why: reached far side." in said
 
@@ -438,6 +441,6 @@ def test_the_restore_question_comes_before_the_briefing_card(app):
     app.open_campaign(FIRST)
     again = app.screen
     frame(app)
-    assert again.restore_dialog is not None and not again.loop.card.panel.visible
-    press(app, again.restore_dialog.cancel_button)  # declined
-    assert again.restore_dialog is None and again.loop.card.panel.visible
+    assert again.questions.restore_work is not None and not again.loop.card.panel.visible
+    press(app, again.questions.restore_work.cancel_button)  # declined
+    assert again.questions.restore_work is None and again.loop.card.panel.visible

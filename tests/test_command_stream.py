@@ -27,7 +27,8 @@ from vehicles.commands import (
     command_from_data,
     command_to_data,
 )
-from vehicles.commands.files import Script, load_commands, parse_commands, save_commands
+from vehicles.commands.files import load_commands, parse_commands, save_commands
+from vehicles.commands.script import Script
 from vehicles.errors import InputError
 from vehicles.level import load_level, save_level
 from vehicles.level.schema import KeyframeSpec
@@ -236,8 +237,7 @@ def test_a_run_is_its_level_seed_and_journal_replayed_it_repeats_bit_for_bit():
                 "commands": [{"step": step, **data} for step, data in w.journal],
             },
             "<journal>",
-        ),
-        "<journal>",
+        )
     )
     while again.world.step_count < w.step_count:
         script.apply_due(again)

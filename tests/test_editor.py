@@ -109,11 +109,11 @@ def test_undo_restores_the_network_exactly_and_redo_brings_the_edit_back(app):
     original = editor.network()
     wire_up_love(app, editor)
     edited = editor.network()
-    for _ in range(len(screen.history.done)):
+    for _ in range(len(screen.session.done)):
         key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
     assert editor.network() == original
     assert editor.network().model_dump() == original.model_dump()
-    for _ in range(len(screen.history.undone)):
+    for _ in range(len(screen.session.undone)):
         key(app, pygame.K_y, "y", mod=pygame.KMOD_CTRL)
     assert editor.network() == edited
 
@@ -241,8 +241,8 @@ def test_work_survives_the_game_being_killed_and_is_offered_back(app, tmp_path):
     assert out.returncode == -signal.SIGKILL
     app.open_level(LEVEL)
     screen = app.screen
-    assert screen.restore_dialog is not None
-    press(app, screen.restore_dialog.confirm_button)
+    assert screen.questions.restore_work is not None
+    press(app, screen.questions.restore_work.confirm_button)
     assert "afraid" in [n.id for n in screen.world.network_of("vehicle").nodes]
 
 
@@ -253,7 +253,7 @@ def test_a_corrupt_autosave_is_reported_and_set_aside(app, tmp_path):
     path.write_text("this is not a level [[[")
     app.open_level(LEVEL)
     screen = app.screen
-    assert screen.restore_dialog is None
+    assert screen.questions.restore_work is None
     assert "set aside" in screen.control.message.text
     assert not path.exists() and path.with_name(path.name + ".corrupt").exists()
 
@@ -353,7 +353,7 @@ def test_the_full_toolbar_has_buttons_for_allowed_types_only_and_says_which(app)
     app.open_campaign(SPRINGY)  # transfer nodes only
     screen = app.screen
     screen.loop.answer("look")
-    screen.open_editor(screen.loop.wired_vehicle())
+    screen.open_editor(screen.play.vehicle_to_wire())
     editor = screen.editor
     assert editor.view_mode != "docked" and editor.add_menu is None  # the wide toolbar
     assert sorted(editor.palette.values()) == ["transfer"]

@@ -37,7 +37,7 @@ def docked_springy(app):
     frame(app)
     screen = app.screen
     screen.loop.answer("look")
-    vehicle = screen.loop.wired_vehicle()
+    vehicle = screen.play.vehicle_to_wire()
     screen.session.do(SetNetwork(vehicle, ENTRIES[SPRINGY].solution, "blueprint"))
     screen.open_editor(vehicle)
     for _ in range(2):
@@ -158,5 +158,5 @@ def test_the_next_level_opens_the_editor_the_way_the_player_last_chose(app):
     app.open_campaign(0)
     screen = app.screen
     screen.loop.answer("look")
-    screen.open_editor(screen.loop.wired_vehicle())
+    screen.open_editor(screen.play.vehicle_to_wire())
     assert screen.editor.view_mode == "docked"

@@ -11,6 +11,7 @@ from vehicles.frontend.screens.error import ErrorScreen
 from vehicles.frontend.screens.play import PlayScreen
 from vehicles.frontend.screens.title import TitleScreen
 from vehicles.level import load_level
+from vehicles.play.describe import describe
 
 SIZE = (1280, 720)
 
@@ -108,7 +109,7 @@ def test_clicking_a_vehicle_makes_it_active_and_the_panel_shows_it(app):
     assert screen.inspector.title.text.startswith("seeker2")
     key(app, pygame.K_PERIOD, ".")
     screen.inspector.update(1.0)
-    lines = screen.describe("seeker2")
+    lines = describe(screen.world, "seeker2")
     assert any(line.startswith("blueprint: seeker") for line in lines)
     assert any("left_blue" in line for line in lines)
 
@@ -274,8 +275,8 @@ def test_building_in_the_sandbox_is_autosaved_and_offered_back(app):
     assert "obstacle1" in screen.world.by_name
     app.open_level(LEVELS / "sandbox.toml", sandbox=True)
     again = app.screen
-    assert again.restore_dialog is not None
-    press(app, again.restore_dialog.confirm_button)
+    assert again.questions.restore_work is not None
+    press(app, again.questions.restore_work.confirm_button)
     assert "obstacle1" in again.world.by_name
 
 
@@ -348,12 +349,12 @@ def test_declining_the_restore_offer_is_remembered(app):
     click(app, screen.camera.point_to_screen((500, 300)))
     app.open_level(LEVELS / "sandbox.toml", sandbox=True)
     declined = app.screen
-    assert declined.restore_dialog is not None
-    press(app, declined.restore_dialog.cancel_button)
+    assert declined.questions.restore_work is not None
+    press(app, declined.questions.restore_work.cancel_button)
     frame(app)  # the dialog's close event arrives
     assert "obstacle1" not in declined.world.by_name
     app.open_level(LEVELS / "sandbox.toml", sandbox=True)
-    assert app.screen.restore_dialog is None  # not offered again
+    assert app.screen.questions.restore_work is None  # not offered again
 
 
 def test_ctrl_s_saves_the_world_and_leaves_the_sensor_lines_alone(app, tmp_path):

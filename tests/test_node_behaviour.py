@@ -5,7 +5,7 @@ import math
 import numpy as np
 
 from tests.conftest import make_world, vehicle
-from vehicles.run.runner import run
+from vehicles.run.service import Run
 
 MOTORS = [
     {"name": "left_motor", "position": [-8, 7], "gain": 40, "limit": 200},
@@ -84,7 +84,7 @@ def test_love_reaches_the_stimulus():
         vehicles=[vehicle("v", "bp", (150, 150), heading=180)],  # starts facing away
         goal={"region": "light", "time_limit": 30},
     )
-    assert run(w, 1500).goal == "met"
+    assert Run.going_on(w).finish(1500).goal == "met"
 
 
 def test_hate_keeps_away_from_the_stimulus():
@@ -155,7 +155,7 @@ def love_behind_a_wall(with_avoid):
         vehicles=[vehicle("v", "bp", (200, 500))],
         goal={"region": "light", "time_limit": 60},
     )
-    outcome = run(w, 3000)
+    outcome = Run.going_on(w).finish(3000)
     return w.collisions.total, outcome.goal
 
 

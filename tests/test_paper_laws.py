@@ -13,7 +13,7 @@ from vehicles.errors import InputError
 from vehicles.network.edits import Connect, EditError, Wiring
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
-from vehicles.run.runner import run
+from vehicles.run.service import Run
 from vehicles.run.trace import TraceRecorder
 from vehicles.world import World
 
@@ -278,7 +278,7 @@ def test_love_through_a_falling_transfer_still_steers_toward_the_light():
         {"from": "flip0", "to": "left_motor", "scale": -1},
         {"from": "flip1", "to": "right_motor", "scale": -1},
     ]
-    assert run(World(lover(flip, wires)), 1500).goal == "met"
+    assert Run.going_on(World(lover(flip, wires))).finish(1500).goal == "met"
 
 
 def test_love_wired_through_an_or_node_is_refused_at_load_and_in_the_editor():

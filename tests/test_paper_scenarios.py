@@ -5,7 +5,7 @@ import pytest
 
 from tests.conftest import LEVELS
 from vehicles.level import load_level
-from vehicles.run.runner import run
+from vehicles.run.service import Run
 from vehicles.run.trace import TraceRecorder
 from vehicles.world import World
 
@@ -21,8 +21,8 @@ GOAL_BOX = (840.0, 640.0, 960.0, 760.0)
 def traced(level, steps):
     world = World(level)
     recorder = TraceRecorder(world, "<test>")
-    outcome = run(world, steps, recorder.after_step)
-    return recorder.finish(outcome.as_dict())
+    summary = Run.going_on(world, observers=[recorder.observe]).finish(steps)
+    return recorder.finish(summary.as_dict())
 
 
 def paths(trace, names=None):

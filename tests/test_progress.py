@@ -9,7 +9,6 @@ import sys
 import time
 
 from tests.conftest import ROOT
-from vehicles.campaign.attempt import Score
 from vehicles.campaign.progress import (
     MAX_ATTEMPTS,
     Progress,
@@ -19,6 +18,7 @@ from vehicles.campaign.progress import (
     with_attempt,
 )
 from vehicles.network.model import Connection, Network
+from vehicles.run.summary import Summary
 
 ONE_WIRE = Network(connections=(Connection(source="eye", target="motor"),))
 TWO_WIRES = Network(
@@ -30,7 +30,8 @@ TWO_WIRES = Network(
 
 
 def _score(met=True, time=5.0, parts=1, collisions=0):
-    return Score(met, "reached light" if met else "time limit", time, parts, collisions)
+    reason = "reached light" if met else "time limit"
+    return Summary("met" if met else "failed", reason, 0, time, time, parts, collisions)
 
 
 def test_each_measure_keeps_its_own_best_and_the_solution_that_made_it():
@@ -90,7 +91,7 @@ def test_an_unreadable_file_is_set_aside_and_reported(tmp_path):
 
 WRITER = """
 import sys
-from vehicles.campaign.attempt import Score
+from vehicles.run.summary import Summary
 from vehicles.campaign.progress import ProgressStore
 from vehicles.network.model import Network
 
@@ -99,7 +100,8 @@ nodes = [{"id": f"n{i}", "type": "transfer"} for i in range(40)]
 network = Network.model_validate({"nodes": nodes})
 i = 0
 while True:
-    store.record(f"level{i % 3}", Score(i % 2 == 0, "r", float(i), i, 0), network)
+    goal = "met" if i % 2 == 0 else "failed"
+    store.record(f"level{i % 3}", Summary(goal, "r", i, float(i), float(i), i, 0), network)
     i += 1
     if i == 5:
         print("writing", flush=True)

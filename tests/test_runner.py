@@ -7,7 +7,7 @@ import sys
 
 from tests.conftest import LEVELS, ROOT
 from vehicles.level import load_level
-from vehicles.run.runner import run
+from vehicles.run.service import Run
 from vehicles.world import World
 
 
@@ -121,19 +121,19 @@ def test_same_level_and_seed_give_the_same_run_bit_for_bit():
 def test_a_long_run_shows_progress_on_the_stream_given():
     world = World(load_level(LEVELS / "braitenberg-2a.toml"))
     stream = io.StringIO()
-    run(world, 600, progress=stream)
+    Run.going_on(world).finish(600, progress=stream)
     assert "600/600" in stream.getvalue()
 
 
 def test_a_short_run_or_no_stream_shows_no_progress():
     stream = io.StringIO()
-    run(World(load_level(LEVELS / "braitenberg-2a.toml")), 20, progress=stream)
+    Run.going_on(World(load_level(LEVELS / "braitenberg-2a.toml"))).finish(20, progress=stream)
     assert stream.getvalue() == ""
 
 
 def test_the_paper_path_finding_level_is_solved_by_its_transfer_function_wiring():
     world = World(load_level(LEVELS / "paper-path-finding-transfer.toml"))
-    outcome = run(world, 3000)
+    outcome = Run.going_on(world).finish(3000)
     assert outcome.goal == "met"
     assert set(world.goal_status.reached) == {"seeker1", "seeker2", "seeker3"}
     assert outcome.time < 60

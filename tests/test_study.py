@@ -10,9 +10,10 @@ from tests.conftest import LEVELS
 from tests.study_util import WANDER_LEVEL
 from vehicles.errors import InputError
 from vehicles.level.io import level_from_data, load_level, parse_level
+from vehicles.level.solution import apply_solution, check_solution
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
-from vehicles.run.runner import run
+from vehicles.run.summary import summarise as summary_of
 from vehicles.study.execute import run_tasks
 from vehicles.study.measures import RunResult, Task, run_task
 from vehicles.study.paths import PathError, assign, parse_vary
@@ -20,7 +21,6 @@ from vehicles.study.plan import make_plan
 from vehicles.study.plot import axis_values
 from vehicles.study.pool import PoolBackend
 from vehicles.study.results import read_results, write_results
-from vehicles.study.solution import apply_solution
 from vehicles.study.stats import summarise
 from vehicles.world import World
 
@@ -143,7 +143,8 @@ def test_a_path_given_twice_is_refused():
 
 
 def _straight_run(level_text, seed, steps):
-    """The reference: the runner alone, with path lengths summed here by hand."""
+    """The reference: the world stepped by hand to its goal's decision, with path lengths
+    summed here by hand."""
     world = World(parse_level(level_text), seed=seed)
     vehicles = [o.body_index for o in world.moving if o.role == "vehicle"]
     lengths = np.zeros(len(vehicles))
@@ -155,8 +156,12 @@ def _straight_run(level_text, seed, steps):
         lengths[:] += np.sqrt(((now - last) ** 2).sum(axis=1))
         last = now
 
-    outcome = run(world, steps, after_step)
-    return outcome, lengths, world
+    for _ in range(steps):
+        world.step()
+        after_step()
+        if world.decided:
+            break
+    return summary_of(world), lengths, world
 
 
 def test_a_run_measures_steps_collisions_paths_and_the_distance_left():
@@ -222,7 +227,8 @@ def test_a_solution_drives_every_vehicle_of_the_level():
     data["vehicles"][0]["network"] = copy.deepcopy(data["blueprints"]["seeker"]["network"])
     level = level_from_data(data, "pf")
     network = level.blueprints["seeker"].network.with_params("avoid", range=[0, 80])
-    solved = apply_solution(level, network, "solution.toml")
+    check_solution(level, network, "solution.toml")
+    solved = apply_solution(level, network)
     assert solved.blueprints["seeker"].network == network
     assert all(v.network is None for v in solved.vehicles)
 
@@ -231,8 +237,8 @@ def test_a_solution_that_does_not_fit_names_the_problem():
     level = load_level(PATH_FINDING)
     network = Network.model_validate({"connections": [{"from": "nose", "to": "left_motor"}]})
     with pytest.raises(InputError) as caught:
-        apply_solution(level, network, "solution.toml")
-    assert caught.value.first_line.startswith("solution.toml: blueprints.seeker.network")
+        check_solution(level, network, "solution.toml")
+    assert caught.value.first_line.startswith("solution.toml: connections[0]")
     assert "nose" in caught.value.first_line
 
 

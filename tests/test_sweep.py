@@ -19,7 +19,9 @@ PATH_FINDING = LEVELS / "paper-path-finding.toml"
 LAST_LINE = re.compile(
     r"^sweep: runs=(\d+) met=(\d+) workers=(\d+) wall_s=(\d+\.\d\d) speedup=(\d+\.\d\d)$"
 )
-RUN_LINE = re.compile(r"^(.*): (\d+) steps, ([\d.]+) s simulated, (\d+) collisions$")
+RUN_LINE = re.compile(
+    r"^(.*): (\d+) steps, ([\d.]+) s simulated, \d+ parts, (\d+) collisions, (\d+) contacts$"
+)
 INTERRUPT_TIMEOUT_S = 60  # seconds for an interrupted sweep to stop
 INTERRUPTED_SEEDS = 4  # runs of the interrupted sweep, about a second each, two at a time
 
@@ -73,10 +75,11 @@ def test_a_swept_row_is_the_same_run_as_main_py_run(tmp_path, level, path, value
         key = line.split(" = ")[0]
         alone.write_text(text.replace(line, f"{key} = {row[path]}", 1))
         single = command("run", str(alone), "--seed", row["seed"], "--quiet")
-        outcome, steps, simulated, collisions = RUN_LINE.match(single.stdout.strip()).groups()
+        match = RUN_LINE.match(single.stdout.strip())
+        outcome, steps, simulated, collisions, contacts = match.groups()
         assert row["met"] == ("true" if outcome.startswith("goal met") else "false")
         assert int(row["steps"]) == int(steps)
-        assert int(row["collisions"]) == int(collisions)
+        assert (int(row["collisions"]), int(row["contacts"])) == (int(collisions), int(contacts))
         if row["met"] == "true":
             assert f"{float(row['time_to_goal']):.2f}" == simulated
     if level == "wander":  # the seed matters here: different seeds, different runs

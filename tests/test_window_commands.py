@@ -13,6 +13,7 @@ from tests.test_paper_scenarios import LINE_HALF_LENGTH, crossing
 from vehicles.frontend.app import App
 from vehicles.frontend.screens.play import PlayScreen
 from vehicles.level import load_level
+from vehicles.play.describe import describe
 
 SIZE = (1280, 720)
 PATH_FINDING = LEVELS / "paper-path-finding.toml"
@@ -201,7 +202,7 @@ def test_restore_asks_then_returns_the_level_as_shipped(app):
     press(app, screen.control.tools["obstacle"])
     click(app, screen.camera.point_to_screen((60, 740)))
     press(app, screen.control.restore)
-    dialog = screen.restore_level_dialog
+    dialog = screen.questions.restore_level
     assert dialog is not None and screen.world.level != shipped  # nothing yet: it asks
     press(app, dialog.confirm_button)
     assert screen.world.level == shipped and "obstacle1" not in screen.world.by_name
@@ -213,7 +214,7 @@ def test_the_active_object_panel_toggles_behaviour_and_shows_mass_and_network(ap
     screen = play(app)
     make_active(app, screen, "seeker3")
     screen.inspector.update(1.0)
-    lines = screen.describe("seeker3")
+    lines = describe(screen.world, "seeker3")
     assert "network: seeker" in lines[0] and lines[1].startswith("mass: 1")
     press(app, screen.inspector.behaviour)
     assert not screen.world.by_name["seeker3"].behaviour

@@ -20,7 +20,7 @@ from vehicles.frontend.widgets import (
     chosen_option,
 )
 from vehicles.level import load_level
-from vehicles.run.runner import Outcome
+from vehicles.run.summary import Summary
 
 SIZES = [(1280, 720), (1600, 1000)]
 
@@ -285,10 +285,12 @@ def test_ranges_are_drawn_inside_the_world_and_a_see_everywhere_range_only_outli
 
 
 def test_texts_read_right():
-    one = Outcome("met", "reached goal", 1, 0.02, 1).line()
-    assert "1 step," in one and "1 collision" in one and "collisions" not in one
-    many = Outcome("met", "reached goal", 2, 0.04, 0).line()
-    assert "2 steps," in many and "0 collisions" in many
+    one = Summary("met", "reached goal", 1, 0.02, 0.02, 1, 1, 1).line()
+    assert "1 step," in one and "1 part," in one and "1 collision," in one
+    assert "collisions" not in one and "1 contact" in one and "contacts" not in one
+    many = Summary("met", "reached goal", 2, 0.04, 0.04, 2, 0, 3).line()
+    assert "2 steps," in many and "2 parts," in many and "0 collisions" in many
+    assert "3 contacts" in many
 
 
 def test_placing_an_obstacle_and_the_restore_dialog_read_right(app):
@@ -297,7 +299,7 @@ def test_placing_an_obstacle_and_the_restore_dialog_read_right(app):
     assert "place an obstacle" in screen.control.message.text
     click(app, screen.camera.point_to_screen((500, 300)))
     app.open_level(LEVELS / "sandbox.toml", sandbox=True)
-    dialog = app.screen.restore_dialog
+    dialog = app.screen.questions.restore_work
     assert dialog is not None
     text = dialog.confirmation_text.html_text
     assert "Sandbox" in text and ".toml" not in text
@@ -327,7 +329,7 @@ def test_levels_and_networks_go_to_the_data_folder_and_say_where(app, tmp_path):
     saved = data / "levels" / "my-level.toml"
     assert saved.exists() and str(saved) in screen.control.message.text
     press(app, screen.control.tools["choose"])
-    dialog = screen.file_dialog
+    dialog = screen.questions.file
     assert dialog is not None and dialog.alive()
     elsewhere = tmp_path / "elsewhere.toml"
     type_into(app, dialog.file_path_text_line, str(elsewhere))

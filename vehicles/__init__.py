@@ -9,7 +9,8 @@ pygame:
 - :mod:`vehicles.world`: the pymunk world, effectors, dynamics and collision response
   (paper 2.2 and 2.4), goals.
 - :mod:`vehicles.level`: the versioned level file format, its validation and saving.
-- :mod:`vehicles.run`: the headless runner, traces and the command line.
+- :mod:`vehicles.run`: the run service every caller steps, summaries, traces and the
+  command line.
 
 Conventions used throughout: world units are abstract lengths (one unit is drawn as one pixel
 at zoom 1); time is in seconds of simulated time; angles in files and public APIs are degrees,

@@ -20,13 +20,15 @@ from typing import Literal, TextIO
 
 from pydantic import Field, ValidationError, field_validator
 
-from vehicles.campaign.attempt import Score, attempt, load_solution
+from vehicles.campaign.attempt import attempt
 from vehicles.errors import InputError, Problem
 from vehicles.level.io import load_level
 from vehicles.level.schema import LevelSpec
+from vehicles.level.solution import load_solution
 from vehicles.network.model import Network
 from vehicles.network.registry import problems_from_validation
 from vehicles.reading import load_toml
+from vehicles.run.summary import Summary
 from vehicles.schema_types import Spec
 
 CAMPAIGN_FORMAT = "vehicles-campaign"
@@ -134,6 +136,6 @@ def index_of_level(campaign: str | Path, level: str | Path) -> int | None:
     )
 
 
-def par(entry: Entry, progress: TextIO | None = None) -> Score:
+def par(entry: Entry, progress: TextIO | None = None) -> Summary:
     """A level's par: the score of its reference solution, run now (never typed in)."""
     return attempt(entry.level, entry.solution, progress)

@@ -19,11 +19,11 @@ from pydantic import Field, ValidationError
 
 from vehicles.atomic import write_atomic
 from vehicles.autosave import CORRUPT_SUFFIX, data_folder
-from vehicles.campaign.attempt import MEASURES, Measure, Score
 from vehicles.errors import InputError
 from vehicles.network.model import Network
 from vehicles.network.registry import problems_from_validation
 from vehicles.reading import load_json
+from vehicles.run.summary import MEASURES, Measure, Summary
 from vehicles.schema_types import NonNegativeNumber, Spec
 
 PROGRESS_FILE = "progress.json"
@@ -41,8 +41,13 @@ class AttemptRecord(Spec):
     collisions: Count
 
     @classmethod
-    def of(cls, score: Score) -> AttemptRecord:
-        return cls(met=score.met, time=score.time, parts=score.parts, collisions=score.collisions)
+    def of(cls, summary: Summary) -> AttemptRecord:
+        return cls(
+            met=summary.met,
+            time=summary.decision_time,
+            parts=summary.parts or 0,
+            collisions=summary.collisions,
+        )
 
 
 class Best(Spec):
@@ -70,7 +75,7 @@ class Progress(Spec):
         return self.levels.get(key, LevelProgress())
 
 
-def with_attempt(progress: Progress, key: str, score: Score, solution: Network) -> Progress:
+def with_attempt(progress: Progress, key: str, score: Summary, solution: Network) -> Progress:
     """The progress after one more attempt at the level ``key`` (``progress`` is unchanged)."""
     level = progress.of(key)
     best = dict(level.best)
@@ -120,7 +125,7 @@ class ProgressStore:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(self.path, progress.model_dump_json(indent=1))
 
-    def record(self, key: str, score: Score, solution: Network) -> Progress:
+    def record(self, key: str, score: Summary, solution: Network) -> Progress:
         """Add an attempt to the stored progress and write it; returns the new progress."""
         progress, _ = self.load()
         updated = with_attempt(progress, key, score, solution)

@@ -13,9 +13,9 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from vehicles.campaign.attempt import Score
 from vehicles.campaign.entries import load_campaign, par
 from vehicles.resources import CAMPAIGN_FILE
+from vehicles.run.summary import Summary
 
 EXIT_ALL_MET, EXIT_SOME_NOT_MET = 0, 1
 PIPED_WIDTH = 160  # characters per line when the output is not a terminal
@@ -33,7 +33,7 @@ def report_campaign(path: str | Path | None = None, console: Console | None = No
         if not console.is_terminal:
             console.width = PIPED_WIDTH
     entries = load_campaign(path or CAMPAIGN_FILE)
-    scores: list[Score] = []
+    scores: list[Summary] = []
     with Progress(console=console, transient=True, disable=not console.is_terminal) as bar:
         task = bar.add_task("reference solutions", total=len(entries))
         for entry in entries:
@@ -56,7 +56,7 @@ def report_campaign(path: str | Path | None = None, console: Console | None = No
             Path(entry.key).stem,
             entry.level.name,
             entry.level.description,
-            f"{score.time:.2f}",
+            f"{score.decision_time:.2f}",
             str(score.parts),
             str(score.collisions),
             verdict,

@@ -28,16 +28,14 @@ from typing import Any
 import tomli_w
 
 from vehicles.atomic import write_atomic
-from vehicles.commands.base import Command, CommandError, command_from_data, command_to_data
-from vehicles.commands.session import Session
+from vehicles.commands.base import command_from_data, command_to_data
+from vehicles.commands.script import Timed
 from vehicles.errors import InputError, Problem
 from vehicles.reading import load_json, load_toml
 
 FORMAT = "vehicles-commands"
 VERSION = 1
 STEP_KEY = "step"
-
-Timed = tuple[int, Command]
 
 
 def parse_commands(data: Any, source: str) -> list[Timed]:
@@ -104,40 +102,6 @@ def save_commands(commands: Sequence[Timed], path: str | Path) -> None:
     data = commands_data(commands)
     text = json.dumps(data, indent=1) if str(path).endswith(".json") else tomli_w.dumps(data)
     write_atomic(path, text)
-
-
-class Script:
-    """Commands due at their steps, applied to a session as its run reaches them.
-
-    Args:
-        commands: ``(step, command)`` in step order.
-        source: the file they came from, to name in errors.
-    """
-
-    def __init__(self, commands: Sequence[Timed], source: str) -> None:
-        self.commands = list(commands)
-        self.source = source
-        self.next = 0  # index of the first command not applied yet
-
-    def apply_due(self, session: Session) -> None:
-        """Apply every command whose step the run has reached.
-
-        Raises:
-            InputError: a command was refused (its target is gone, its value does not fit the
-                world); the world is as it was before that command.
-        """
-        while self.next < len(self.commands):
-            step, command = self.commands[self.next]
-            if step > session.world.step_count:
-                return
-            try:
-                session.do(command)
-            except CommandError as exc:
-                where = ("commands", self.next)
-                raise InputError(
-                    self.source, [Problem(where, f"at step {step}: refused: {exc.reason}")]
-                ) from None
-            self.next += 1
 
 
 def _kind(source: str) -> str:

@@ -54,6 +54,7 @@ class Session:
         start: the level to start from (the player's earlier work), default ``shipped``.
         seed: overrides the level's seed.
         registry: node types by name.
+        running: a world to go on with instead of a new one (see :meth:`going_on`).
     """
 
     shipped: LevelSpec
@@ -62,9 +63,17 @@ class Session:
     registry: Mapping[str, NodeType] = field(default_factory=lambda: NODE_TYPES)
     done: list[Done | Swap] = field(default_factory=list)
     undone: list[Done | Swap] = field(default_factory=list)
+    running: World | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
-        self.world = World(self.start or self.shipped, self.seed, self.registry)
+        self.world = self.running or World(self.start or self.shipped, self.seed, self.registry)
+        self.running = None  # the session's world is ``world`` from here on
+
+    @classmethod
+    def going_on(cls, shipped: LevelSpec, world: World) -> Session:
+        """A session on a world that is already running (a copy of a replay's world): its
+        Reset starts from the level that world started from, with its seed."""
+        return cls(shipped, seed=world.seed, registry=world.registry, running=world)
 
     # -- commands ------------------------------------------------------------------------
 

@@ -20,15 +20,15 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UITextEntryLine
 
-from vehicles.campaign.attempt import Score
 from vehicles.campaign.entries import Entry, index_of_level, load_campaign, par
 from vehicles.campaign.progress import ProgressStore
 from vehicles.errors import InputError, Problem
-from vehicles.frontend.puzzle import Puzzle, puzzle_for
 from vehicles.frontend.screens.base import Screen
 from vehicles.level import load_level
 from vehicles.level.schema import LevelSpec
+from vehicles.play.puzzle import Puzzle, puzzle_for
 from vehicles.resources import ASSETS_DIR, CAMPAIGN_FILE
+from vehicles.run.summary import Summary
 
 WINDOW_SIZE = (1280, 720)  # pixels, at start
 MIN_WINDOW = (960, 600)  # pixels
@@ -65,7 +65,7 @@ class App:
         #: level to level for the session): "overlay", "translucent" or "docked".
         self.editor_mode = "overlay"
         self._campaign: list[Entry] | None = None
-        self._pars: dict[str, Future[Score]] = {}  # campaign level's key: its par
+        self._pars: dict[str, Future[Summary]] = {}  # campaign level's key: its par
         self._background: ThreadPoolExecutor | None = None  # runs reference solutions
         self.screen: Screen = Screen(self)
         from vehicles.frontend.preparing import prepare_in_window  # the first run compiles
@@ -183,7 +183,7 @@ class App:
             return None
         return index
 
-    def _par_of(self, entry: Entry) -> Future[Score]:
+    def _par_of(self, entry: Entry) -> Future[Summary]:
         """A campaign level's par, run once per session in the background."""
         if entry.key not in self._pars:
             if self._background is None:

@@ -17,10 +17,10 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UIButton, UIImage, UIPanel
 
-from vehicles.campaign.attempt import Score
 from vehicles.campaign.progress import AttemptRecord
-from vehicles.frontend.puzzle import spoken
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, STATUS_FONT, wrap
+from vehicles.play.puzzle import spoken
+from vehicles.run.summary import Summary
 
 CARD_WIDTH = 600  # pixels
 CARD_PAD = 16  # pixels inside the card's edge
@@ -136,7 +136,9 @@ def briefing_blocks(
     return blocks
 
 
-def result_blocks(title: str, score: Score, par: Score | None, budget: int | None) -> list[Block]:
+def result_blocks(
+    title: str, score: Summary, par: Summary | None, budget: int | None
+) -> list[Block]:
     """What the result card says: met or failed and why, the figures, and par beside them."""
     verdict = "Goal met!" if score.met else "Goal failed"
     colour = MET_COLOUR if score.met else FAILED_COLOUR
@@ -146,17 +148,18 @@ def result_blocks(title: str, score: Score, par: Score | None, budget: int | Non
     ]
     parts = f"{score.parts}" + (f" of {budget}" if budget is not None else "")
     if score.met:
-        timing = f"Time to goal: {score.time:.2f} s" + _against(
-            score.time, par.time if par else None, "s"
+        timing = f"Time to goal: {score.decision_time:.2f} s" + _against(
+            score.decision_time, par.decision_time if par else None, "s"
         )
     else:
-        timing = f"Decided at: {score.time:.2f} s" + _par_only(
-            score.time, par.time if par else None, "s"
+        timing = f"Decided at: {score.decision_time:.2f} s" + _par_only(
+            score.decision_time, par.decision_time if par else None, "s"
         )
     against = _against if score.met else _par_only  # a failed run is not "under par"
     lines = [
         timing,
-        f"Parts used: {parts}" + against(score.parts, par.parts if par else None, ""),
+        f"Parts used: {parts}"
+        + against(score.measure("parts"), par.measure("parts") if par else None, ""),
         f"Collisions: {score.collisions}"
         + against(score.collisions, par.collisions if par else None, ""),
     ]

@@ -14,9 +14,9 @@ import numpy as np
 import pygame
 
 from vehicles.frontend.camera import Camera
-from vehicles.frontend.puzzle import Puzzle
 from vehicles.frontend.widgets import STATUS_FONT
 from vehicles.level.schema import GoalSpec
+from vehicles.play.puzzle import Puzzle
 from vehicles.world.world import World
 
 HUD_FONT_SIZE = 15  # points

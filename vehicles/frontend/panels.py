@@ -1,13 +1,15 @@
 """The animation control panel (paper Figure 3) and the active object panel (Figure 4).
 
-Panels build pygame_gui widgets and turn their events into calls on the play screen (which
-turns them into commands); they hold no world state of their own.
+Panels build pygame_gui widgets and turn their events into calls of the callbacks they are
+given (the play screen's, which become the controller's intents); they hold no world state of
+their own.
 """
 
 from __future__ import annotations
 
 import math
-from functools import partial
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -33,10 +35,12 @@ from vehicles.frontend.widgets import (
     chosen_option,
     dropdown,
 )
+from vehicles.play.describe import describe, part_spec
 
 if TYPE_CHECKING:
-    from vehicles.frontend.screens.play import PlayScreen
+    from vehicles.frontend.view import DisplayOptions
     from vehicles.level.schema import WorldSpec
+    from vehicles.world.world import World
 
 CONTROL_LINES = 2  # lines of the control panel at least
 
@@ -77,6 +81,31 @@ def keep_together(row: Flow, *widths: int) -> None:
         row.new_line()
 
 
+@dataclass(frozen=True)
+class ControlSetup:
+    """What the control panel offers and shows at first.
+
+    Attributes:
+        spec: the world's clock settings.
+        options: the view's display options (the toggles).
+        puzzle_maker: offer Make puzzle (a sandbox).
+        keyframes: some object has keyframes (the Keyframes switch and the present time).
+        present_time: seconds.
+        building: the level is editable (place, delete, save and open).
+        save_path: the level file Save and Open use.
+        blueprints: what + Vehicle places.
+    """
+
+    spec: WorldSpec
+    options: DisplayOptions
+    puzzle_maker: bool = False
+    keyframes: bool = False
+    present_time: float = 0.0
+    building: bool = False
+    save_path: str = ""
+    blueprints: tuple[str, ...] = ()
+
+
 class ControlPanel:
     """Run/stop, step, reset, speed, the clocks, the present time and the display toggles.
 
@@ -85,14 +114,32 @@ class ControlPanel:
     ``rect`` to hold them, and :attr:`rect` is where it ended up.
 
     Args:
-        screen: the play screen.
+        manager: the UI manager.
         rect: the strip along the bottom of the window, pixels; its height is the least the
             panel takes (two lines).
+        window: the whole window, pixels (the blueprint menu opens inside it).
+        setup: what it offers.
+        act: called with a button's name when it is pressed: ``run``, ``step``, ``reset``,
+            ``restore``, ``undo``, ``redo``, ``slower``, ``faster``, ``help``, ``menu``,
+            ``keyframes``, ``puzzle``, ``obstacle``, ``prop``, ``vehicle``, ``delete``,
+            ``choose``, ``save``, ``open``.
+        enter: called with a field's name (``time_step``, ``ticks``, ``pulses``,
+            ``present``) and the text typed in it, when it is entered.
+        toggle: called with a display option's name and whether it is now on.
     """
 
-    def __init__(self, screen: PlayScreen, rect: pygame.Rect) -> None:
-        self.screen = screen
-        m = screen.app.manager
+    def __init__(
+        self,
+        manager: pygame_gui.UIManager,
+        rect: pygame.Rect,
+        window: pygame.Rect,
+        setup: ControlSetup,
+        act: Callable[[str], None],
+        enter: Callable[[str, str], None],
+        toggle: Callable[[str, bool], None],
+    ) -> None:
+        self._act, self._enter, self._toggle = act, enter, toggle
+        m = manager
         self.panel = UIPanel(rect, manager=m)
         inner = self.panel.get_container().get_rect()
         row = Flow(m, self.panel, GAP, GAP, inner.width - GAP)
@@ -111,7 +158,7 @@ class ControlPanel:
         self.speed = row.label("1x", 46)
         self.faster = row.button("+", 30, "Faster (+)")
         self.time = row.label("t = 0.00 s", 110)
-        spec = screen.world.spec
+        spec = setup.spec
         keep_together(row, 48, 64)
         row.label("step s", 48)
         self.time_step = row.entry(f"{spec.time_step:g}", 64)
@@ -124,7 +171,7 @@ class ControlPanel:
         self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
         self.menu = row.button("Levels", 64, "Back to level select (Esc)")
         self.tools: dict[str, UIButton] = {}
-        if screen.editable and screen.puzzle is None:
+        if setup.puzzle_maker:
             self.tools["puzzle"] = row.button(
                 "Make puzzle", 100, "Set a goal, a time limit and rules; save as a level"
             )
@@ -137,21 +184,21 @@ class ControlPanel:
                 text,
                 m,
                 container=self.panel,
-                initial_state=getattr(screen.view.options, key),
+                initial_state=getattr(setup.options, key),
                 tool_tip_text=f"{text} ({shortcut})",
             )
             self.toggles[key] = box
         self.keyframes: UIButton | None = None
         self.present: UITextEntryLine | None = None
-        if any(o.keyframes for o in screen.world.moving):  # paper 3: keyframe control
+        if setup.keyframes:  # paper 3: keyframe control
             keep_together(row, 80, 44)
             self.keyframes = row.button(
                 "Keyframes", 80, "Switch the world between behavioural and keyframe control"
             )
-            self.present = row.entry(f"{screen.world.present_time:g}", 44)
+            self.present = row.entry(f"{setup.present_time:g}", 44)
             self.present.set_tooltip("The present time, s: keyframed objects go where it says")
         menu_place: pygame.Rect | None = None
-        if screen.editable:
+        if setup.building:
             self.tools["obstacle"] = row.button("+ Obstacle", 90, "Click in the world to place")
             self.tools["prop"] = row.button("+ Prop", 64, "Click in the world to place")
             keep_together(row, 110, 80)
@@ -159,7 +206,7 @@ class ControlPanel:
             self.tools["vehicle"] = row.button("+ Vehicle", 80, "Click in the world to place")
             self.tools["delete"] = row.button("Delete", 60, "Delete the active object (Del)")
             keep_together(row, PATH_WIDTH, 30, 50, 50)
-            self.save_path = row.entry(screen.save_path, PATH_WIDTH)
+            self.save_path = row.entry(setup.save_path, PATH_WIDTH)
             self.tools["choose"] = row.button("...", 30, "Choose the level file (a file dialog)")
             self.tools["save"] = row.button("Save", 50, "Save the world as a level (Ctrl+S)")
             self.tools["open"] = row.button("Open", 50, "Open the level file named")
@@ -176,8 +223,7 @@ class ControlPanel:
         self.blueprint: UIDropDownMenu | None = None
         if menu_place is not None:
             # In the window, not the panel: the panel would clip the open menu to its rows.
-            blueprints = sorted(screen.world.level.blueprints) or ["(none)"]
-            window = pygame.Rect((0, 0), screen.app.window.get_size())
+            blueprints = sorted(setup.blueprints) or ["(none)"]
             place = menu_place.move(self.panel.get_container().get_rect().topleft)
             self.blueprint = dropdown(blueprints, blueprints[0], place, m, window)
 
@@ -193,19 +239,20 @@ class ControlPanel:
         self.ticks.set_text(str(spec.ticks_per_step))
         self.pulses.set_text(str(spec.max_pulses))
 
-    def refresh(self) -> None:
-        clock, world = self.screen.clock, self.screen.world
-        self.run.set_text("Run" if clock.paused else "Stop")
-        speed = clock.speed
+    def refresh(
+        self, paused: bool, speed: float, time: float, keyed: bool, options: DisplayOptions
+    ) -> None:
+        """Show the clock (paused or not, speed, simulated seconds), the control mode (some
+        object under keyframe control) and the display options as they are."""
+        self.run.set_text("Run" if paused else "Stop")
         self.speed.set_text(f"{speed:g}x" if speed >= 1 else f"1/{round(1 / speed)}x")
-        self.time.set_text(f"t = {world.time:.2f} s")
+        self.time.set_text(f"t = {time:.2f} s")
         if self.keyframes is not None:
-            keyed = any(o.control == "keyframes" for o in world.moving)
             text = "Behaviour" if keyed else "Keyframes"  # what pressing it switches to
             if self.keyframes.text != text:
                 self.keyframes.set_text(text)
         for key, box in self.toggles.items():
-            want = getattr(self.screen.view.options, key)
+            want = getattr(options, key)
             if box.is_checked != want:
                 box.set_state(want)
 
@@ -213,45 +260,38 @@ class ControlPanel:
         self.message.say(text, refused, hold)
 
     def handle(self, event: pygame.event.Event) -> bool:
-        s = self.screen
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
-            actions = {
-                self.run: s.toggle_run,
-                self.step: s.single_step,
-                self.reset: s.reset,
-                self.restore: s.restore_level,
-                self.undo: s.step_history,
-                self.redo: lambda: s.step_history(redo=True),
-                self.slower: s.clock.slower,
-                self.faster: s.clock.faster,
-                self.help: s.toggle_help,
-                self.menu: s.back_to_menu,
+            buttons = {
+                self.run: "run",
+                self.step: "step",
+                self.reset: "reset",
+                self.restore: "restore",
+                self.undo: "undo",
+                self.redo: "redo",
+                self.slower: "slower",
+                self.faster: "faster",
+                self.help: "help",
+                self.menu: "menu",
+                **{b: k for k, b in self.tools.items()},
             }
             if self.keyframes is not None:
-                actions[self.keyframes] = s.toggle_keyframe_control
-            for k, b in self.tools.items():
-                actions[b] = partial(s.tool, k)
-            action = actions.get(event.ui_element)
-            if action is not None:
-                action()
+                buttons[self.keyframes] = "keyframes"
+            name = buttons.get(event.ui_element)
+            if name is not None:
+                self._act(name)
                 return True
         if event.type in (pygame_gui.UI_CHECK_BOX_CHECKED, pygame_gui.UI_CHECK_BOX_UNCHECKED):
             for key, box in self.toggles.items():
                 if event.ui_element is box:
-                    setattr(s.view.options, key, event.type == pygame_gui.UI_CHECK_BOX_CHECKED)
+                    self._toggle(key, event.type == pygame_gui.UI_CHECK_BOX_CHECKED)
                     return True
         if event.type == pygame_gui.UI_TEXT_ENTRY_FINISHED:
-            if event.ui_element is self.time_step:
-                s.retime(time_step=event.text)
-                return True
-            if event.ui_element is self.ticks:
-                s.retime(ticks=event.text)
-                return True
-            if event.ui_element is self.pulses:
-                s.retime(pulses=event.text)
-                return True
-            if self.present is not None and event.ui_element is self.present:
-                s.set_present(event.text)
+            fields = {self.time_step: "time_step", self.ticks: "ticks", self.pulses: "pulses"}
+            if self.present is not None:
+                fields[self.present] = "present"
+            name = fields.get(event.ui_element)
+            if name is not None:
+                self._enter(name, event.text)
                 return True
         return False
 
@@ -265,11 +305,32 @@ NOTHING_ACTIVE = (  # the panel's lines while no object is active
 
 class Inspector:
     """The active object: what it is, where, how fast, what it senses and does, live; fields
-    to change its pose, colour and its blueprint's sensor and effector parameters."""
+    to change its pose, colour and its blueprint's sensor and effector parameters.
 
-    def __init__(self, screen: PlayScreen, rect: pygame.Rect) -> None:
-        self.screen = screen
-        m = screen.app.manager
+    Args:
+        manager: the UI manager.
+        rect: where it stands, pixels.
+        world: gives the world shown now.
+        on_pose: called with the object's name and the typed x, y, heading and colour
+            (Apply).
+        on_part: called with the object's name, the part (``sensor:NAME``), the field and
+            the typed value (Set).
+        on_behaviour: called with the object's name and whether it goes under behavioural
+            control.
+    """
+
+    def __init__(
+        self,
+        manager: pygame_gui.UIManager,
+        rect: pygame.Rect,
+        world: Callable[[], World],
+        on_pose: Callable[[str, str, str, str, str], None],
+        on_part: Callable[[str, str, str, str], None],
+        on_behaviour: Callable[[str, bool], None],
+    ) -> None:
+        self._world = world
+        self._on_pose, self._on_part, self._on_behaviour = on_pose, on_part, on_behaviour
+        self.manager = m = manager
         self.panel = UIPanel(rect, manager=m)
         width = rect.width - 2 * GAP - 4
         self.title = Row(m, self.panel, GAP, GAP).label("Click an object", width)
@@ -337,7 +398,7 @@ class Inspector:
         """Make an object the active one (None: nothing, and the fields are emptied)."""
         self._shown = name
         self._since = math.inf
-        world = self.screen.world
+        world = self._world()
         if name is None or name not in world.by_name:
             self._shown = None
             self.title.set_text("Click an object")
@@ -369,7 +430,7 @@ class Inspector:
     def _follow(self, force: bool = False) -> None:
         """Put the active object's pose and colour in the fields, except in a field the
         player is typing in or has typed in (until Apply, or another object is active)."""
-        world = self.screen.world
+        world = self._world()
         if self._shown is None or self._shown not in world.by_name:
             return
         (x, y), heading = world.pose(self._shown)
@@ -392,7 +453,7 @@ class Inspector:
             options,
             options[0],
             self._menu_rects[which],
-            self.screen.app.manager,
+            self.manager,
             room,
             container=self.panel,
         )
@@ -402,7 +463,7 @@ class Inspector:
         setattr(self, which, self._menu(which, options))
 
     def _choose_part(self, part: str) -> None:
-        spec = self.screen.part_spec(self._shown, part)
+        spec = part_spec(self._world(), self._shown, part)
         fields = []
         if spec is not None:
             fields = [
@@ -414,7 +475,7 @@ class Inspector:
         self._choose_field(fields[0] if fields else "(none)")
 
     def _choose_field(self, field: str) -> None:
-        spec = self.screen.part_spec(self._shown, chosen_option(self.part))
+        spec = part_spec(self._world(), self._shown, chosen_option(self.part))
         value = spec.model_dump(mode="json").get(field, "") if spec is not None else ""
         self.value.set_text("" if value is None else _shown(value))
 
@@ -424,7 +485,7 @@ class Inspector:
         if self._since < REFRESH_SECONDS or self._shown is None:
             return
         self._since = 0.0
-        self._set_lines(self.screen.describe(self._shown))
+        self._set_lines(describe(self._world(), self._shown))
         self._follow()
 
     def _set_lines(self, lines: list[str]) -> None:
@@ -442,9 +503,10 @@ class Inspector:
         self.info.set_image(image)
 
     def handle(self, event: pygame.event.Event) -> bool:
-        s = self.screen
+        if self._shown is None:
+            return False
         if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.apply:
-            s.edit_pose(
+            self._on_pose(
                 self._shown,
                 self.x.get_text(),
                 self.y.get_text(),
@@ -453,7 +515,7 @@ class Inspector:
             )
             return True
         if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.set:
-            s.edit_part(
+            self._on_part(
                 self._shown,
                 chosen_option(self.part),
                 chosen_option(self.field),
@@ -464,7 +526,7 @@ class Inspector:
             event.type in (pygame_gui.UI_CHECK_BOX_CHECKED, pygame_gui.UI_CHECK_BOX_UNCHECKED)
             and event.ui_element is self.behaviour
         ):
-            s.set_behaviour(self._shown, event.type == pygame_gui.UI_CHECK_BOX_CHECKED)
+            self._on_behaviour(self._shown, event.type == pygame_gui.UI_CHECK_BOX_CHECKED)
             return True
         if event.type == pygame_gui.UI_DROP_DOWN_MENU_CHANGED:
             if event.ui_element is self.part:

@@ -2,10 +2,11 @@
 
 Before the run: the briefing card (title, briefing, goal, rules; Start, Wire the network,
 Levels). While it runs: the goal marked and the figures in the heads-up strip. When the
-world's goal monitor decides (met or failed), the run stops, the attempt is recorded in the
-player's progress and the result card shows the figures against par and earlier attempts:
-Retry (Reset: from t = 0 with the player's network), Watch again (the same run, replayed from
-t = 0 and not recorded again), Next (the next campaign level) and Levels.
+world decides the goal (met or failed), the run stops, the controller takes the result
+(:meth:`~vehicles.play.controller.PlayController.take_result`: recorded in the player's
+progress) and the result card shows the figures against par and earlier attempts: Retry
+(Reset: from t = 0 with the player's network), Watch again (the same run, replayed from t = 0
+and not recorded again), Next (the next campaign level) and Levels.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from typing import TYPE_CHECKING
 import pygame
 import pygame_gui
 
-from vehicles.campaign.attempt import Score
 from vehicles.frontend.cards import (
     Card,
     briefing_blocks,
@@ -23,8 +23,8 @@ from vehicles.frontend.cards import (
     result_blocks,
 )
 from vehicles.frontend.hud import Hud
-from vehicles.frontend.puzzle import Puzzle
-from vehicles.level.constraints import wired_blueprint
+from vehicles.play.puzzle import Puzzle
+from vehicles.run.summary import Summary
 
 if TYPE_CHECKING:
     from vehicles.frontend.screens.play import PlayScreen
@@ -65,9 +65,7 @@ class PlayLoop:
         # The card shown: "briefing", "result" or None. A level without a briefing (one from
         # before the campaign) starts as it always did, with no card.
         self.showing: str | None = "briefing" if puzzle.level.briefing else None
-        self.decided = False  # the current run's result has been taken
-        self.watching = False  # the current run replays a result already recorded
-        self.score: Score | None = None
+        self.score: Summary | None = None
         self.hinted = False  # the player asked for the hint
         self.earlier: list = []  # the attempts before the last recorded one
 
@@ -85,7 +83,7 @@ class PlayLoop:
 
     def _view(self) -> pygame.Rect:
         """Where cards go: over the world's area, a docked editor included."""
-        return self.screen._world_area()
+        return self.screen.world_area()
 
     def _briefing(self) -> Card:
         p = self.puzzle
@@ -96,12 +94,12 @@ class PlayLoop:
             buttons = (*BRIEFING_BUTTONS[:-1], HINT_BUTTON, BRIEFING_BUTTONS[-1])
         return Card(self.screen.app.manager, self._view(), blocks, buttons)
 
-    def _result(self, score: Score) -> Card:
+    def _result(self, score: Summary) -> Card:
         p = self.puzzle
         par = p.par()
         blocks = result_blocks(p.title, score, par, p.budget)
-        mine = score.time if score.met else None
-        picture = histogram(self.earlier, mine, par.time if par else None)
+        mine = score.time_to_goal
+        picture = histogram(self.earlier, mine, par.decision_time if par else None)
         card = Card(self.screen.app.manager, self._view(), blocks, RESULT_BUTTONS, picture)
         if p.next_entry() is None or not (score.met or p.progress().solved):
             card.by_name["next"].disable()
@@ -119,28 +117,18 @@ class PlayLoop:
     # -- the loop --------------------------------------------------------------------------
 
     def update(self) -> None:
-        """Take the result when the goal is decided; a new run (Reset, undo) starts afresh."""
-        status = self.screen.world.goal_status
-        if status is None or status.state == "running":
-            if self.decided and self.showing == "result":
-                self.show(None)  # a new run (Reset, undo): its result is still to come
-            self.decided = False
+        """Show the result when the goal is decided; a new run (Reset, undo) hides it."""
+        play = self.screen.play
+        if not self.screen.world.decided and play.decided and self.showing == "result":
+            self.show(None)  # a new run (Reset, undo): its result is still to come
+        result = play.take_result()
+        if result is None:
             return
-        if self.decided:
-            return
-        self.decided = True
         self.screen.clock.paused = True
-        score = self.puzzle.score(self.screen.world)
-        if score is None:
-            return
-        if not self.watching:
-            self.earlier = list(self.puzzle.progress().attempts)
-            self.score = score
-            try:
-                self.puzzle.record(score, self.puzzle.solution(self.screen.world))
-            except OSError as exc:
-                self.screen.control.say(f"Could not keep your result: {exc.strerror}", True)
-        self.watching = False
+        if not result.watched:
+            self.earlier = list(result.earlier)
+            self.score = result.summary
+        self.screen.tell(result.said)
         self.show("result")
 
     def draw_world(self, surface: pygame.Surface) -> None:
@@ -189,26 +177,14 @@ class PlayLoop:
         if name == "start":
             s.clock.paused = False
         elif name == "wire":
-            s.open_editor(self.wired_vehicle())
+            s.open_editor(s.play.vehicle_to_wire())
             if s.editor is not None and not s.editor.network().connections:
                 s.editor.say(WIRING_TIP, hold=TIP_SECONDS)
         elif name == "retry":
             s.reset()
         elif name == "watch":
-            s.reset("Watching the same run again, from t = 0 (not recorded again)")
-            self.watching = True
-            s.recordings.repeat(s.world)  # the same run again: kept only if changed
-            s.clock.paused = False
+            s.watch_again()
         elif name == "next":
             following = self.puzzle.next_entry()
             if following is not None:
                 s.app.open_campaign(following)
-
-    def wired_vehicle(self) -> str | None:
-        """The first vehicle the player wires (the one the editor opens on)."""
-        world = self.screen.world
-        wired = wired_blueprint(world.level)
-        for obj in world.objects:
-            if obj.controller >= 0 and (wired is None or obj.blueprint == wired):
-                return obj.name
-        return None

@@ -33,7 +33,6 @@ TYPE_WIDTH = 130  # pixels per node type's checkbox and name
 DEFAULT_TIME_LIMIT = "30"  # seconds
 DEFAULT_PUZZLE = "my-puzzle.toml"
 NO_REGION = "(place one first)"
-GOAL_REGION = {"shape": {"circle": 40.0}, "colour": "#40e060"}  # what "Place goal" adds
 
 
 def puzzle_level(
@@ -154,7 +153,7 @@ class PuzzleMaker:
             self.types[name] = box
         row = line()
         row.label("File", LABEL_WIDTH)
-        self.path = row.entry(str(screen._level_path(DEFAULT_PUZZLE)), FIELD_WIDTH)
+        self.path = row.entry(str(screen.play.level_path(DEFAULT_PUZZLE)), FIELD_WIDTH)
         row = line()
         self.save = row.button("Save puzzle", 120, "Save the world as a puzzle level")
         self.play = row.button("Save and play", 130, "Save it, then play it as a player would")
@@ -185,10 +184,7 @@ class PuzzleMaker:
             if path is not None:
                 self.screen.app.open_level(path)
         elif event.ui_element is self.place:
-            self.screen.placing = "region"
-            self.screen.control.say(
-                "Click in the world to place the goal region (Esc stops)", hold=float("inf")
-            )
+            self.screen.builder.start_placing("region")
             self.kill()
         elif event.ui_element is self.close_button:
             self.kill()
@@ -198,7 +194,7 @@ class PuzzleMaker:
 
     def save_puzzle(self) -> Path | None:
         """Write the puzzle level; returns its path, or None (and says why) when refused."""
-        path = self.screen._level_path(self.path.get_text())
+        path = self.screen.play.level_path(self.path.get_text())
         region = chosen_option(self.region)
         if region == NO_REGION:
             self.message.say("Refused: place a goal region first", refused=True)

@@ -20,17 +20,16 @@ end, and a seek there simulates further.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 
-from vehicles.commands.base import CommandError
+from vehicles.commands.script import Script, ScriptRefusedError
 from vehicles.commands.session import Session
 from vehicles.replay.format import Replay
+from vehicles.run.service import Run
 from vehicles.world.world import World
 
 SNAPSHOT_SECONDS = 0.5  # simulated seconds between kept copies of the world
-
-Check = Callable[[World], None]
+INDEX_CHUNK = 16  # motion steps the index is built by between looks at the clock
 
 
 class DivergenceError(Exception):
@@ -41,46 +40,37 @@ class DivergenceError(Exception):
         self.reason = reason
         super().__init__(f"step {step}: {reason}")
 
+    @classmethod
+    def of(cls, refusal: ScriptRefusedError) -> DivergenceError:
+        return cls(refusal.step, f"command {refusal.index} refused: {refusal.reason}")
+
 
 @dataclass
 class _Snapshot:
-    world: World
+    world: World  # the world after a step, before that step's commands
     next_command: int  # index of the first command not applied in ``world``
 
 
-class Cursor:
-    """One re-run of a replay: a session and the index of the next command to apply."""
+def replay_run(replay: Replay, world: World | None = None, applied: int = 0) -> Run:
+    """A re-run of ``replay`` by the run service: from its start, or going on from ``world``
+    (a copy of the re-run's world) with its first ``applied`` commands applied.
 
-    def __init__(self, replay: Replay, session: Session, next_command: int = 0) -> None:
-        self.replay = replay
-        self.session = session
-        self.next = next_command
-
-    @property
-    def world(self) -> World:
-        return self.session.world
-
-    def settle(self) -> None:
-        """Apply the commands given at the current step.
-
-        Raises:
-            DivergenceError: one is refused.
-        """
-        commands = self.replay.commands
-        step = self.world.step_count
-        while self.next < len(commands) and commands[self.next][0] <= step:
-            try:
-                self.session.do(commands[self.next][1])
-            except CommandError as exc:
-                raise DivergenceError(step, f"command {self.next} refused: {exc.reason}") from None
-            self.next += 1
-
-    def advance(self, check: Check | None = None) -> None:
-        """One motion step; ``check`` sees the state before the new step's commands."""
-        self.world.step()
-        if check is not None:
-            check(self.world)
-        self.settle()
+    Raises:
+        DivergenceError: a command due now is refused.
+    """
+    if world is None:
+        session = Session(replay.level, seed=replay.seed)
+    else:
+        session = Session.going_on(replay.level, world)
+    try:
+        return Run(
+            session,
+            Script(replay.commands, applied),
+            stop_at_decision=False,
+            end=replay.end_step,
+        )
+    except ScriptRefusedError as exc:
+        raise DivergenceError.of(exc) from None
 
 
 class Playback:
@@ -96,19 +86,17 @@ class Playback:
 
     def __init__(self, replay: Replay, snapshot_seconds: float = SNAPSHOT_SECONDS) -> None:
         self.replay = replay
-        session = Session(replay.level, seed=replay.seed)
         self.snapshot_every = max(1, round(snapshot_seconds / replay.level.world.time_step))
-        self.cursor = Cursor(replay, session)
-        self.cursor.settle()
         self.snapshots: dict[int, _Snapshot] = {}
+        self.run = self._watched(replay_run(replay))
+        self._keep(self.run)
         self._indexed = False
-        self._keep()
-        self._indexer: Cursor | None = None
+        self._indexer: Run | None = None
 
     @property
     def world(self) -> World:
         """The world at the current step (replaced by a seek)."""
-        return self.cursor.world
+        return self.run.world
 
     @property
     def step(self) -> int:
@@ -123,13 +111,12 @@ class Playback:
         return self.step >= self.end
 
     def advance(self, steps: int = 1) -> int:
-        """Play ``steps`` steps forward (not past the end); returns how many ran."""
-        ran = 0
-        while ran < steps and not self.at_end:
-            self.cursor.advance()
-            self._keep()
-            ran += 1
-        return ran
+        """Play ``steps`` steps forward (not past the end); returns how many ran.
+
+        Raises:
+            DivergenceError: a recorded command is refused.
+        """
+        return _step(self.run, steps)
 
     def seek(self, step: int) -> None:
         """Put the world at ``step`` (clamped to the recording), from the nearest kept copy."""
@@ -137,10 +124,7 @@ class Playback:
         here = self.step
         start = max((s for s in self.snapshots if s <= step), default=0)
         if not (start <= here <= step):
-            snap = self.snapshots[start]
-            session = Session(self.replay.level, seed=self.replay.seed)
-            session.world = snap.world.copy()
-            self.cursor = Cursor(self.replay, session, snap.next_command)
+            self.run = self._from_snapshot(start)
         self.advance(step - self.step)
 
     def build_index(self, seconds: float | None = None) -> bool:
@@ -150,15 +134,10 @@ class Playback:
         if self.indexed:
             return True
         if self._indexer is None:
-            furthest = max(self.snapshots)
-            snap = self.snapshots[furthest]
-            session = Session(self.replay.level, seed=self.replay.seed)
-            session.world = snap.world.copy()
-            self._indexer = Cursor(self.replay, session, snap.next_command)
-        cursor = self._indexer
-        while cursor.world.step_count < self.end:
-            cursor.advance()
-            self._keep(cursor)
+            self._indexer = self._from_snapshot(max(self.snapshots))
+        indexer = self._indexer
+        while not indexer.at_end:
+            _step(indexer, INDEX_CHUNK)
             if deadline is not None and time.perf_counter() > deadline:
                 return False
         self._indexer = None
@@ -186,19 +165,32 @@ class Playback:
     def take_over(self) -> Session:
         """A session that goes on from the current step as a normal run: its world is a copy
         of the world here, with the journal of the commands that led to it."""
-        session = Session(self.replay.level, seed=self.replay.seed)
-        session.world = self.world.copy()
-        return session
+        return Session.going_on(self.replay.level, self.world.copy())
 
-    def _keep(self, cursor: Cursor | None = None) -> None:
-        """Keep a copy of the cursor's world if one is due (and it can be copied exactly)."""
-        cursor = cursor or self.cursor
-        world = cursor.world
+    def _from_snapshot(self, step: int) -> Run:
+        snap = self.snapshots[step]
+        return self._watched(replay_run(self.replay, snap.world.copy(), snap.next_command))
+
+    def _watched(self, run: Run) -> Run:
+        """``run``, keeping copies of its world as it goes."""
+        run.observers.append(lambda _world: self._keep(run))
+        return run
+
+    def _keep(self, run: Run) -> None:
+        """Keep a copy of the run's world if one is due (and it can be copied exactly)."""
+        world = run.world
         step = world.step_count
         last = max((s for s in self.snapshots if s <= step), default=None)
         due = last is None or step - last >= self.snapshot_every
         if due and step not in self.snapshots and copies_exactly(world):
-            self.snapshots[step] = _Snapshot(world.copy(), cursor.next)
+            self.snapshots[step] = _Snapshot(world.copy(), run.script.next)
+
+
+def _step(run: Run, steps: int) -> int:
+    try:
+        return run.step(steps)
+    except ScriptRefusedError as exc:
+        raise DivergenceError.of(exc) from None
 
 
 def copies_exactly(world: World) -> bool:

@@ -8,7 +8,6 @@ recorder adds the proof, a state hash every ``every`` steps, and puts it all in 
 
 from __future__ import annotations
 
-import math
 from datetime import UTC, datetime
 from typing import Any
 
@@ -48,6 +47,8 @@ class Recorder:
         self.source = source
         now = world.step_count
         self.hashes = {s: h for s, h in (earlier or {}).items() if s <= now}
+        #: When the recording began (names its file).
+        self.began = datetime.now(UTC)
         self.after_step()
 
     def after_step(self) -> None:
@@ -79,15 +80,3 @@ class Recorder:
             source=self.source,
             outcome=outcome,
         )
-
-
-def goal_outcome(world: World) -> dict[str, Any]:
-    """The run's outcome in the runner's words (``goal``, ``reason``, ``steps``...)."""
-    status = world.goal_status
-    return {
-        "goal": "none" if status is None else status.state,
-        "reason": "" if status is None else status.reason,
-        "steps": world.step_count,
-        "time": world.time if math.isfinite(world.time) else 0.0,
-        "collisions": world.collisions.total,
-    }

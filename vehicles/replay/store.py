@@ -1,20 +1,23 @@
 """Where the game keeps replays: ``replays/`` in the user's data folder, one file per run.
 
-The window records every run it shows (:class:`Recordings`): each world (a Reset or Restore
-starts a new one) has its own :class:`~vehicles.replay.recorder.Recorder`, and each is kept in
-a file of its own, named after the level and the moment the run began, written again whole
-(atomically) every time it is kept: at the level's end, on demand and on leaving.
+The window's run records every world it shows (:class:`~vehicles.run.service.Run` keeps a
+:class:`~vehicles.replay.recorder.Recorder` for each: a Reset or Restore starts a new one), and
+:class:`Recordings` keeps each in a file of its own, named after the level and the moment the
+recording began, written again whole (atomically) every time it is kept: at the level's end,
+on demand and on leaving.
 """
 
 from __future__ import annotations
 
-from datetime import UTC, datetime
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from vehicles.autosave import data_folder
 from vehicles.replay.format import save_replay
-from vehicles.replay.recorder import Recorder, goal_outcome
-from vehicles.world.world import World
+
+if TYPE_CHECKING:
+    from vehicles.replay.recorder import Recorder
+    from vehicles.run.service import Run
 
 REPLAY_SUFFIX = ".replay.json.gz"
 FOLDER_NAME = "replays"
@@ -36,62 +39,60 @@ def saved_replays(folder: Path | None = None) -> list[Path]:
 
 
 class Recordings:
-    """The recorders of the runs a window shows, and the files they are kept in.
+    """The files a window keeps its run's recordings in: one per world the run showed.
 
     Args:
-        source: the level file (names the replays), or empty.
+        run: the window's run (recorded).
         folder: where to keep them (default :func:`replay_folder`).
     """
 
-    def __init__(self, source: str = "", folder: Path | None = None) -> None:
-        self.source = source
+    def __init__(self, run: Run, folder: Path | None = None) -> None:
+        self.run = run
         self.folder = folder or replay_folder()
-        self._runs: list[tuple[Recorder, Path]] = []
-        self._ended: list[World] = []  # runs kept at their level's end
-        self._repeats: list[World] = []  # runs that replay an earlier one (Watch again)
+        self._ended: list[Recorder] = []  # recordings kept at their level's end
+        self._repeats: list[Recorder] = []  # recordings that replay an earlier run (Watch again)
 
-    def recorder(self, world: World, earlier: dict[int, str] | None = None) -> Recorder:
-        """The recorder of a run (a new one the first time a world is seen)."""
-        for recorder, _ in self._runs:
-            if recorder.world is world:
-                return recorder
-        recorder = Recorder(world, source=self.source, earlier=earlier)
-        stem = Path(self.source).stem if self.source else "run"
-        moment = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
-        path = self.folder / f"{stem}-{moment}-{len(self._runs) + 1}{REPLAY_SUFFIX}"
-        self._runs.append((recorder, path))
-        return recorder
+    def path(self, recorder: Recorder) -> Path:
+        """The file a recording is kept in: the level's name, when it began and its number."""
+        source = self.run.source
+        stem = Path(source).stem if source else "run"
+        number = next(i for i, r in enumerate(self.run.recorders) if r is recorder) + 1
+        return self.folder / f"{stem}-{recorder.began:%Y%m%d-%H%M%S}-{number}{REPLAY_SUFFIX}"
 
-    def repeat(self, world: World) -> None:
-        """Mark a run as the same run as an earlier one, shown again: it is not kept unless
-        the player changes something in it."""
-        self._repeats.append(world)
+    def repeat(self) -> None:
+        """Mark the run showing now as the same run as an earlier one, shown again: it is not
+        kept unless the player changes something in it."""
+        recorder = self.run.recorder
+        if recorder is not None:
+            self._repeats.append(recorder)
 
-    def keep(self, world: World) -> Path | None:
-        """Write the replay of a run; returns the file, or None when nothing happened in it
-        (or it repeats an earlier run unchanged).
+    def keep(self, recorder: Recorder | None = None) -> Path | None:
+        """Write the replay of a recording (default: the world showing now); returns the file,
+        or None when nothing happened in it (or it repeats an earlier run unchanged).
 
         Raises:
             OSError: the file cannot be written.
         """
-        recorder = self.recorder(world)
-        if not recorder.eventful or (world in self._repeats and not world.journal):
+        recorder = recorder or self.run.recorder
+        if recorder is None or not recorder.eventful:
             return None
-        path = next(p for r, p in self._runs if r is recorder)
+        if recorder in self._repeats and not recorder.world.journal:
+            return None
+        path = self.path(recorder)
         path.parent.mkdir(parents=True, exist_ok=True)
-        save_replay(recorder.replay(goal_outcome(world)), path)
+        save_replay(self.run.replay(recorder), path)
         return path
 
-    def keep_at_end(self, world: World) -> Path | None:
-        """Keep a run's replay the first time its goal is seen met or failed; None otherwise
-        (no goal, still running, or kept at its end already)."""
-        status = world.goal_status
-        if status is None or status.state == "running" or world in self._ended:
+    def keep_at_end(self) -> Path | None:
+        """Keep the replay of the world showing now the first time its goal is seen met or
+        failed; None otherwise (no goal, still running, or kept at its end already)."""
+        recorder = self.run.recorder
+        if recorder is None or not self.run.world.decided or recorder in self._ended:
             return None
-        self._ended.append(world)
-        return self.keep(world)
+        self._ended.append(recorder)
+        return self.keep(recorder)
 
     def keep_all(self) -> list[Path]:
-        """Write every run's replay that has anything in it (on leaving)."""
-        kept = [self.keep(r.world) for r, _ in self._runs]
+        """Write every recording that has anything in it (on leaving)."""
+        kept = [self.keep(r) for r in self.run.recorders]
         return [p for p in kept if p is not None]

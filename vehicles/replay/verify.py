@@ -1,8 +1,8 @@
 """Proof: re-run a replay headless and compare every stored state hash with the re-run's.
 
 The re-run starts from the stored level and seed and applies the stored commands at their
-steps (:mod:`vehicles.replay.playback`), so it shares nothing with the run that was recorded
-but the file: a hash that matches proves the same state, bit for bit.
+steps (:func:`vehicles.replay.playback.replay_run`, the run service), so it shares nothing with
+the run that was recorded but the file: a hash that matches proves the same state, bit for bit.
 """
 
 from __future__ import annotations
@@ -11,9 +11,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from vehicles import __version__
+from vehicles.commands.script import Script, ScriptRefusedError
+from vehicles.commands.session import Session
 from vehicles.replay.format import Replay
-from vehicles.replay.playback import Cursor, DivergenceError
+from vehicles.replay.playback import DivergenceError
+from vehicles.run.service import Run
 from vehicles.world.world import World
+
+PROGRESS_CHUNK = 64  # motion steps between progress reports
 
 
 @dataclass(frozen=True)
@@ -46,46 +51,48 @@ class _MismatchError(Exception):
 def verify(
     replay: Replay,
     progress: Callable[[int], None] | None = None,
-    watch: Callable[[World], Callable[[], None]] | None = None,
+    watch: Callable[[World], Callable[[World], None]] | None = None,
 ) -> Verdict:
     """Re-run ``replay`` and compare its hashes.
 
     Args:
         replay: the recorded run.
-        progress: called with the step reached after every step.
-        watch: given the re-run's world at step 0, returns a hook called after every step,
-            before that step's commands (a trace recorder's ``after_step``).
+        progress: called with the step reached, every few steps.
+        watch: given the re-run's world at step 0 (before its commands), returns an observer
+            called after every step, before that step's commands (a trace's ``observe``).
     """
-    from vehicles.commands.session import Session
-
     checked = 0
-    cursor = Cursor(replay, Session(replay.level, seed=replay.seed))
-    after_step = watch(cursor.world) if watch is not None else None
+    session = Session(replay.level, seed=replay.seed)
+    observers = [watch(session.world)] if watch is not None else []
 
     def check(world: World) -> None:
         nonlocal checked
-        step = world.step_count
-        if after_step is not None and step > 0:
-            after_step()
-        expected = replay.hashes.get(step)
+        expected = replay.hashes.get(world.step_count)
         if expected is not None:
             checked += 1
             if world.state_hash() != expected:
-                raise _MismatchError(step)
+                raise _MismatchError(world.step_count)
 
     try:
-        check(cursor.world)
-        cursor.settle()
-        while cursor.world.step_count < replay.end_step:
-            cursor.advance(check)
+        check(session.world)
+        run = Run(
+            session,
+            Script(replay.commands),
+            observers=[*observers, check],
+            stop_at_decision=False,
+            end=replay.end_step,
+        )
+        while not run.at_end:
+            run.step(PROGRESS_CHUNK)
             if progress is not None:
-                progress(cursor.world.step_count)
+                progress(run.world.step_count)
     except _MismatchError as exc:
         return Verdict(False, checked, exc.step, f"the state hash differs{_versions(replay)}")
-    except DivergenceError as exc:
-        return Verdict(False, checked, exc.step, exc.reason)
+    except ScriptRefusedError as exc:
+        divergence = DivergenceError.of(exc)
+        return Verdict(False, checked, divergence.step, divergence.reason)
     checked += 1
-    if cursor.world.state_hash() != replay.end_hash:
+    if run.world.state_hash() != replay.end_hash:
         step = replay.end_step
         return Verdict(False, checked, step, f"the end state hash differs{_versions(replay)}")
     return Verdict(True, checked)

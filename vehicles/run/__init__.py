@@ -1,1 +1,1 @@
-"""Running worlds without a window: the runner, traces and the command line."""
+"""Running worlds: the run service every caller steps, summaries, traces, the command line."""

@@ -19,11 +19,11 @@ import argparse
 import os
 import sys
 from collections.abc import Callable, Mapping, Sequence
-from functools import partial
 from typing import NoReturn
 
 from vehicles.atomic import check_writable
 from vehicles.errors import InputError, Problem, printable
+from vehicles.level.constraints import count
 from vehicles.level.io import load_level
 from vehicles.resources import shipped_files
 from vehicles.run.replay_cli import (
@@ -174,9 +174,10 @@ def no_display(environ: Mapping[str, str], platform: str) -> str:
 def _run(args: argparse.Namespace) -> int:
     # What only some runs need (commands, replays, traces) is imported only for them: a plain
     # run starts faster (see benchmarks/startup.py).
-    from vehicles.run.progressbar import prepare_on_terminal
-    from vehicles.run.runner import run, stderr_if_tty, steps_for
-    from vehicles.world.world import World
+    from vehicles.commands.script import Script, ScriptRefusedError
+    from vehicles.commands.session import Session
+    from vehicles.run.progressbar import prepare_on_terminal, stderr_if_tty
+    from vehicles.run.service import Run
 
     if args.trace is not None:
         try:
@@ -188,64 +189,52 @@ def _run(args: argparse.Namespace) -> int:
     level = load_level(args.level)
     prepare_on_terminal(None if args.quiet else stderr_if_tty())  # the first run ever
     if args.solution is not None:
-        from vehicles.campaign.attempt import apply_solution, load_solution
+        from vehicles.level.solution import apply_solution, load_solution
 
         level = apply_solution(level, load_solution(level, args.solution))
-    before_step: Callable[[], None] | None = None
+    commands = []
     if args.commands:
-        from vehicles.commands import Session
-        from vehicles.commands.files import Script, load_commands
+        from vehicles.commands.files import load_commands
 
-        session = Session(level, seed=args.seed)
-        script = Script(load_commands(args.commands), args.commands)
-        world = session.world
-        before_step = partial(script.apply_due, session)
-    else:
-        world = World(level, args.seed)  # what a Session would build, without the commands
-    recorder = None
+        commands = load_commands(args.commands)
+    session = Session(level, seed=args.seed)
+    trace = None
     if args.trace is not None:
         from vehicles.run.trace import TraceRecorder
 
-        recorder = TraceRecorder(world, args.level, args.trace_every)
-    replay = None
+        trace = TraceRecorder(session.world, args.level, args.trace_every)
+    try:
+        run = Run(session, Script(commands), record=bool(args.record), source=args.level)
+        if trace is not None:
+            run.observers.append(trace.observe)
+        summary = run.finish(args.steps, None if args.quiet else stderr_if_tty())
+    except ScriptRefusedError as exc:
+        where = ("commands", exc.index)
+        raise InputError(
+            args.commands, [Problem(where, f"at step {exc.step}: refused: {exc.reason}")]
+        ) from None
     if args.record:
-        from vehicles.replay.recorder import Recorder
-
-        replay = Recorder(world, source=args.level)
-    hooks = [r.after_step for r in (recorder, replay) if r is not None]
-    steps = steps_for(world, args.steps)
-    progress = None if args.quiet else stderr_if_tty()
-    outcome = run(world, steps, _each(hooks) if hooks else None, progress, before_step)
-    if replay is not None:
         from vehicles.replay.format import save_replay
 
-        _write(
-            args.record,
-            "replay",
-            lambda: save_replay(replay.replay(outcome.as_dict()), args.record),
+        _write(args.record, "replay", lambda: save_replay(run.replay(), args.record))
+    if trace is not None:
+        trace.finish(summary.as_dict())
+        trace.save(args.trace)
+    print(summary.line())
+    late = run.script.pending
+    if late:
+        print(
+            f"{args.commands}: {count(len(late), 'command')} timed after the run's end"
+            f" (step {summary.steps}) not applied, from step {late[0][0]}",
+            file=sys.stderr,
         )
-    if recorder is not None:
-        recorder.finish(outcome.as_dict())
-        recorder.save(args.trace)
-    print(outcome.line())
     if args.solution is not None:
-        from vehicles.level.constraints import count, parts_used, rules_of, wired_blueprint
+        from vehicles.level.constraints import rules_of
 
         budget = rules_of(level).parts
-        used = parts_used(level.blueprints[str(wired_blueprint(level))].network)
         of = f" of a budget of {budget}" if budget is not None else ""
-        print(f"{args.solution}: {count(used, 'part')}{of}")
-    if outcome.goal in ("met", "none"):
-        return EXIT_OK
-    return EXIT_NOT_MET
-
-
-def _each(hooks: list[Callable[[], None]]) -> Callable[[], None]:
-    def call() -> None:
-        for hook in hooks:
-            hook()
-
-    return call
+        print(f"{args.solution}: {count(summary.parts or 0, 'part')}{of}")
+    return EXIT_OK if summary.goal in ("met", "none") else EXIT_NOT_MET
 
 
 def _write(path: str, what: str, write: Callable[[], None]) -> None:

@@ -89,22 +89,22 @@ def run_replay(args: argparse.Namespace) -> int:
         from vehicles.frontend.app import play_replay
 
         return play_replay(args.file)
-    from vehicles.replay.recorder import goal_outcome
     from vehicles.replay.verify import verify
+    from vehicles.run.summary import summarise
     from vehicles.run.trace import TraceRecorder
     from vehicles.world.world import World
 
     traces: list[TraceRecorder] = []
 
-    def watch(world: World) -> Callable[[], None]:
+    def watch(world: World) -> Callable[[World], None]:
         traces.append(TraceRecorder(world, args.file, args.trace_every))
-        return traces[0].after_step
+        return traces[0].observe
 
     with _progress(replay.end_step, args.quiet) as advance:
         verdict = verify(replay, advance, watch if args.trace else None)
     if traces:
         recorder = traces[0]
-        recorder.finish(goal_outcome(recorder.world))
+        recorder.finish(summarise(recorder.world).as_dict())
         recorder.save(args.trace)
     print(verdict.line(args.file), file=sys.stdout if verdict.ok else sys.stderr)
     return EXIT_OK if verdict.ok else EXIT_DIVERGED

@@ -70,6 +70,10 @@ class TraceRecorder:
         self._pending: list[list[str]] = []
         self.record()
 
+    def observe(self, world: World) -> None:
+        """A run's observer (:mod:`vehicles.run.service`): the step just made."""
+        self.after_step()
+
     def after_step(self) -> None:
         self._pending += [[e.a, e.b] for e in self.world.collisions.events]
         if self.world.step_count % self.every == 0:

@@ -4,7 +4,6 @@
 combination of the varied values once per seed and writes one row per run. The parts:
 
 - :mod:`.paths`: what a ``--vary`` path names in a level, and its TOML values;
-- :mod:`.solution`: a network file applied to the level's vehicles first (``--solution``);
 - :mod:`.plan`: every combination, validated through the level schema before any run;
 - :mod:`.measures`: one run and what it measures (goal, steps, collisions, path lengths);
 - :mod:`.execute`, :mod:`.pool`, :mod:`.cluster`: the runs sent to a process pool or to Dask;

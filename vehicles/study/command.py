@@ -93,19 +93,19 @@ def sweep(args: argparse.Namespace) -> int:
     """Run the sweep the arguments describe (see the module docstring)."""
     from vehicles.errors import InputError, Problem
     from vehicles.level.io import load_level
+    from vehicles.level.solution import apply_solution, load_solution
     from vehicles.study.execute import run_tasks
     from vehicles.study.measures import RunResult
     from vehicles.study.plan import make_plan
     from vehicles.study.plot import plot_summaries, require_matplotlib
     from vehicles.study.pool import default_workers
     from vehicles.study.results import ResultsFile, read_results
-    from vehicles.study.solution import load_solution
     from vehicles.study.stats import summarise
     from vehicles.study.summary import print_summary
 
     level = load_level(args.level)
     if args.solution:
-        level = load_solution(args.solution, level)
+        level = apply_solution(level, load_solution(level, args.solution))
     seeds: list[int] | None = None  # each combination's world.seed
     if args.seed_list is not None:
         seeds = list(dict.fromkeys(args.seed_list))

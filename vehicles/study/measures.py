@@ -3,10 +3,10 @@
 A :class:`Task` carries the level as TOML text, so that the process or cluster worker that runs
 it builds its world from the text alone, as ``python main.py run`` builds it from the file: the
 same level text and seed give the same run bit for bit, wherever it runs. The run itself is the
-headless runner's (:func:`vehicles.run.runner.run`) and the goal is decided by the world's goal
-monitor (:mod:`vehicles.world.goal`); this module only adds the measures the runner does not
-keep: each vehicle's path length, summed from its positions step by step, and the final
-distance to the goal region.
+run service's (:class:`~vehicles.run.service.Run`) and its row starts from the run's
+:class:`~vehicles.run.summary.Summary`; this module adds the measures a summary does not keep:
+each vehicle's path length, summed from its positions step by step, and the final distance to
+the goal region.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vehicles.level.io import parse_level
-from vehicles.run.runner import run, steps_for
+from vehicles.run.service import Run
 from vehicles.world.world import World
 
 
@@ -31,7 +31,7 @@ class Task:
         seed: the world's seed.
         level_text: the level with the values applied, as TOML.
         source: names the level in errors.
-        steps: motion steps (None: the goal's time limit, else the runner's default).
+        steps: motion steps (None: the goal's time limit, else the run service's default).
     """
 
     index: int
@@ -55,7 +55,9 @@ class RunResult:
         reason: the goal's reason (``reached goal``, ``time limit 60 s passed; ...``).
         steps: motion steps run.
         time_to_goal: simulated seconds until the goal was met; None unless met.
-        collisions: collisions begun during the run.
+        collisions: the counted vehicles' collisions with solids (see
+            :mod:`vehicles.run.summary`).
+        contacts: every contact begun between two solid shapes.
         path_mean: mean over the vehicles of the length of each one's path.
         path_max: the longest path of a vehicle.
         goal_distance: mean over the goal's vehicles of the final distance from its centre to
@@ -71,6 +73,7 @@ class RunResult:
     steps: int | None = None
     time_to_goal: float | None = None
     collisions: int | None = None
+    contacts: int | None = None
     path_mean: float | None = None
     path_max: float | None = None
     goal_distance: float | None = None
@@ -90,15 +93,15 @@ class _PathMeter:
     """Adds each vehicle's displacement every step: the length of its path, world units."""
 
     def __init__(self, world: World) -> None:
-        self.world = world
         self.bodies = np.array(
             [o.body_index for o in world.moving if o.role == "vehicle"], dtype=np.intp
         )
         self.last = world.bodies.position[self.bodies].copy()
         self.length = np.zeros(len(self.bodies))
 
-    def after_step(self) -> None:
-        now = self.world.bodies.position[self.bodies]
+    def observe(self, world: World) -> None:
+        """A run's observer: the step just made."""
+        now = world.bodies.position[self.bodies]
         self.length += np.hypot(*(now - self.last).T)
         self.last = now.copy()
 
@@ -122,9 +125,11 @@ def run_task(task: Task) -> RunResult:
 
 
 def _measure(task: Task, start: float) -> RunResult:
-    world = World(parse_level(task.level_text, task.source), seed=task.seed)
+    run = Run.of_level(parse_level(task.level_text, task.source), task.seed)
+    world = run.world
     meter = _PathMeter(world)
-    outcome = run(world, steps_for(world, task.steps), meter.after_step)
+    run.observers.append(meter.observe)
+    summary = run.finish(task.steps)
     goal_distance = None
     if world.goal is not None:
         distance = world.goal.distances(world.shapes, world.bodies.position)
@@ -133,11 +138,12 @@ def _measure(task: Task, start: float) -> RunResult:
     return RunResult(
         values=task.values,
         seed=task.seed,
-        outcome=outcome.goal,
-        reason=outcome.reason,
-        steps=outcome.steps,
-        time_to_goal=outcome.time if outcome.goal == "met" else None,
-        collisions=outcome.collisions,
+        outcome=summary.goal,
+        reason=summary.reason,
+        steps=summary.steps,
+        time_to_goal=summary.time_to_goal,
+        collisions=summary.collisions,
+        contacts=summary.contacts,
         path_mean=float(lengths.mean()) if len(lengths) else 0.0,
         path_max=float(lengths.max()) if len(lengths) else 0.0,
         goal_distance=goal_distance,

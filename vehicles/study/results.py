@@ -3,10 +3,12 @@
 Columns: one per varied path (named by the path, holding the value as TOML text), then
 ``seed``, ``met`` (``true``/``false``), ``outcome`` (``met``, ``failed``, ``running``, ``none``
 or ``error``), ``reason``, ``steps``, ``time_to_goal`` (simulated seconds; empty unless met),
-``collisions``, ``path_mean`` and ``path_max`` (world units), ``goal_distance`` (world units;
-empty without a goal), ``run_s`` (wall-clock seconds; the only column that differs between two
-runs of the same row) and ``error`` (empty unless the run failed). Numbers are written in full
-precision (``repr``), so rows from two sweeps compare exactly.
+``collisions`` (of the counted vehicles with solids), ``contacts`` (every contact between two
+solid shapes; see :mod:`vehicles.run.summary`), ``path_mean`` and ``path_max`` (world units),
+``goal_distance`` (world units; empty without a goal), ``run_s`` (wall-clock seconds; the
+only column that differs between two runs of the same row) and ``error`` (empty unless the
+run failed). Numbers are written in full precision (``repr``), so rows from two sweeps compare
+exactly.
 
 The file is written atomically (:mod:`vehicles.atomic`) after each run, in plan order, so an
 interrupted sweep leaves every finished row and never half a file. ``--resume`` reads it back
@@ -33,6 +35,7 @@ MEASURE_COLUMNS = (
     "steps",
     "time_to_goal",
     "collisions",
+    "contacts",
     "path_mean",
     "path_max",
     "goal_distance",
@@ -64,6 +67,7 @@ def to_row(result: RunResult) -> list[str]:
         "steps": result.steps,
         "time_to_goal": result.time_to_goal,
         "collisions": result.collisions,
+        "contacts": result.contacts,
         "path_mean": result.path_mean,
         "path_max": result.path_max,
         "goal_distance": result.goal_distance,
@@ -130,6 +134,7 @@ def _from_row(row: list[str], count: int) -> RunResult:
         raise ValueError(f"expected {count + len(MEASURE_COLUMNS)} cells, got {len(row)}")
     cells = dict(zip(MEASURE_COLUMNS, row[count:], strict=True))
     steps, collisions = _number(cells["steps"], int), _number(cells["collisions"], int)
+    contacts = _number(cells["contacts"], int)
     return RunResult(
         values=tuple(row[:count]),
         seed=int(cells["seed"]),
@@ -138,6 +143,7 @@ def _from_row(row: list[str], count: int) -> RunResult:
         steps=None if steps is None else int(steps),
         time_to_goal=_number(cells["time_to_goal"], float),
         collisions=None if collisions is None else int(collisions),
+        contacts=None if contacts is None else int(contacts),
         path_mean=_number(cells["path_mean"], float),
         path_max=_number(cells["path_max"], float),
         goal_distance=_number(cells["goal_distance"], float),

@@ -72,7 +72,7 @@ class GoalMonitor:
         spec = self.spec
         allowed = 0 if not spec.allow_collisions else spec.max_collisions
         for event in collisions:
-            mine = _counted_side(event, self._counted, solid)
+            mine = counted_side(event, self._counted, solid)
             if mine is None:
                 continue
             self.collisions += 1
@@ -127,7 +127,7 @@ class GoalMonitor:
         return tuple(n for n, r in zip(self.names, self.reached, strict=True) if r)
 
 
-def _counted_side(event: CollisionEvent, counted: set[str], solid: set[str]) -> str | None:
+def counted_side(event: CollisionEvent, counted: set[str], solid: set[str]) -> str | None:
     """The counted vehicle of a collision with a solid, or None when it involves none."""
     for mine, other in ((event.a, event.b), (event.b, event.a)):
         if mine in counted and other in solid:

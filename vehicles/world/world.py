@@ -64,7 +64,7 @@ from vehicles.world.bodies import BodyIO
 from vehicles.world.collisions import CollisionLog, ContactResponse, release
 from vehicles.world.dynamics import Dynamics
 from vehicles.world.effectors import EffectorBank
-from vehicles.world.goal import GoalMonitor, GoalStatus
+from vehicles.world.goal import GoalMonitor, GoalStatus, counted_side
 from vehicles.world.keyframes import drive, pose_at
 from vehicles.world.objects import (
     PROP_KEY_PREFIX,
@@ -150,6 +150,9 @@ class World:
         self.contact_response = ContactResponse(self.space, world_restitution(self.spec))
         self.evaluator = Evaluator([], registry, self.spec.max_pulses)
         self.goal: GoalMonitor | None = None
+        #: Collisions of vehicles with solids so far, counted when the level has no goal (a
+        #: goal's monitor counts its own vehicles').
+        self.vehicle_collisions = 0
         #: Counts changes to which objects exist; a front end redraws its caches when it moves.
         self.revision = 0
         #: The commands applied to this run, as ``(step, data)`` (see vehicles.commands).
@@ -201,7 +204,7 @@ class World:
         for o in self.objects:
             if o.pm_shape is not None:
                 self.contact_response.set_own(o.pm_shape, o.own_restitution)
-        self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
+        self._note_roles()
         self.goal = self._goal_monitor(None)
         self._observe()
         self.sensors.read(self.bodies.position, self.bodies.angle)
@@ -301,7 +304,7 @@ class World:
         self.bodies = BodyIO(self.space, np.array([o.body_id for o in self.moving], np.uintp))
         self._number_bodies()
         self._note_keyframed()
-        self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
+        self._note_roles()
         self.goal = self._goal_monitor(self.goal)
         self.revision += 1
         self._observe()
@@ -316,6 +319,11 @@ class World:
     @property
     def goal_status(self) -> GoalStatus | None:
         return self.goal.status if self.goal is not None else None
+
+    @property
+    def decided(self) -> bool:
+        """Whether the goal has been met or failed (never, for a level without a goal)."""
+        return self.goal is not None and self.goal.status.state != "running"
 
     def step(self, count: int = 1) -> None:
         """Advance ``count`` motion steps."""
@@ -353,11 +361,20 @@ class World:
         self.dynamics.after_step(
             bodies.velocity, bodies.angular_velocity, self.collisions.body_contacts
         )
+        events = self.collisions.events
         if self.goal is not None:
-            self.goal.update(
-                self.shapes, bodies.position, self.time, self.collisions.events, self.solid_names
+            self.goal.update(self.shapes, bodies.position, self.time, events, self.solid_names)
+        elif events:
+            solid, vehicles = self.solid_names, self._vehicle_names
+            self.vehicle_collisions += sum(
+                counted_side(e, vehicles, solid) is not None for e in events
             )
         clock.lap("observe")
+
+    def _note_roles(self) -> None:
+        """Which objects are solid and which are vehicles (after objects came or went)."""
+        self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
+        self._vehicle_names = {o.name for o in self.moving if o.role == "vehicle"}
 
     def _number_bodies(self) -> None:
         """Tell the collision log each moving body's row (after bodies came or went)."""

@@ -45,7 +45,7 @@ from pygame_gui.elements import (
 from pygame_gui.windows import UIFileDialog
 
 from vehicles.autosave import data_folder, in_folder
-from vehicles.commands import CommandError, EditNetwork, Fork, Session, SetNetwork
+from vehicles.commands import CommandError, EditNetwork, Fork, SetNetwork
 from vehicles.commands.networks import Scope
 from vehicles.errors import InputError
 from vehicles.frontend.editor.diagram import (
@@ -85,6 +85,7 @@ from vehicles.network.edits import (
 from vehicles.network.files import load_network, save_network
 from vehicles.network.model import Connection, Network, Node, split_port
 from vehicles.network.ports import PortMap
+from vehicles.play.editing import Editing
 
 if TYPE_CHECKING:
     from vehicles.world.world import World
@@ -183,7 +184,7 @@ class NetworkEditor:
 
     def __init__(
         self,
-        session: Session,
+        session: Editing,
         vehicle: str,
         manager: pygame_gui.UIManager,
         rect: pygame.Rect,

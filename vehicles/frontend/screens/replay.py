@@ -28,6 +28,7 @@ from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import REPLAY_SHORTCUTS, toggle_help
 from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, wrap
+from vehicles.play.describe import describe
 from vehicles.replay.format import Replay
 from vehicles.replay.playback import DivergenceError, Playback
 from vehicles.world.world import World
@@ -267,9 +268,7 @@ class ReplayScreen(Screen):
         if name is None:
             lines.append("Click an object to see its values")
         else:
-            from vehicles.frontend.screens.play import PlayScreen
-
-            lines += [name, *PlayScreen.describe(self, name)]  # type: ignore[arg-type]
+            lines += [name, *describe(self.world, name)]
         area = pygame.Rect(w - PANEL_WIDTH, 0, PANEL_WIDTH, h - BAR_HEIGHT)
         surface.fill((26, 28, 38), area)
         room = PANEL_WIDTH - 2 * GAP  # long names wrap instead of running off the window
@@ -381,7 +380,7 @@ class ReplayScreen(Screen):
         self._editing = name
         x, y, w, h = self.camera.viewport
         self.editor = NetworkEditor(
-            ReadOnlySession(self.playback),  # type: ignore[arg-type]  # a Session's stand-in
+            ReadOnlySession(self.playback),
             name,
             self.app.manager,
             pygame.Rect(x, y, w, h),

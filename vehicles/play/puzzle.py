@@ -1,10 +1,10 @@
-"""A level played as a puzzle in the window: its goal and rules, the score of a run, progress.
+"""A level played as a puzzle: its goal and rules, the summary of a run, progress.
 
 The window's side of the campaign, without pygame: what the briefing card, the heads-up line
 and the result card say, and the calls into the headless modules that decide them. The goal
-is decided by the world's goal monitor (:mod:`vehicles.world.goal`, the code the headless
-runner uses), the rules by :func:`vehicles.level.constraints.check_network`, the score by
-:class:`vehicles.campaign.attempt.Score` and progress is kept by
+is decided by the world (:attr:`World.decided`, the code every run uses), the rules by
+:func:`vehicles.level.constraints.check_network`, a run's figures by
+:func:`vehicles.run.summary.summarise` and progress is kept by
 :class:`vehicles.campaign.progress.ProgressStore`.
 
 A level without a goal is no puzzle (:func:`puzzle_for` gives None) and plays as a sandbox.
@@ -16,12 +16,13 @@ from concurrent.futures import Future
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from vehicles.campaign.attempt import Score
 from vehicles.campaign.entries import Entry, par
 from vehicles.campaign.progress import LevelProgress, Progress, ProgressStore
-from vehicles.level.constraints import check_network, count, parts_used, wired_blueprint
+from vehicles.level.constraints import check_network, count, wired_blueprint
 from vehicles.level.schema import LevelSpec
+from vehicles.level.solution import parts_of, solution_of
 from vehicles.network.model import Network
+from vehicles.run.summary import Summary, summarise
 from vehicles.world.world import World
 
 ALL_NODE_TYPES = "any"  # what the rules line says when every node type is allowed
@@ -46,8 +47,8 @@ class Puzzle:
     store: ProgressStore | None = None
     campaign: list[Entry] = field(default_factory=list)
     index: int | None = None
-    par_future: Future[Score] | None = None
-    _par: Score | None = None
+    par_future: Future[Summary] | None = None
+    _par: Summary | None = None
 
     # -- what the cards say ------------------------------------------------------------------
 
@@ -127,23 +128,16 @@ class Puzzle:
 
     def solution(self, world: World) -> Network:
         """The player's network: the wired blueprint's network as the world runs it now."""
-        wired = wired_blueprint(world.level)
-        for obj in world.objects:
-            if wired is not None and obj.blueprint == wired and obj.controller >= 0:
-                return world.network_of(obj.name)
-        return Network()
+        return solution_of(world) or Network()
 
     def parts(self, world: World) -> int:
-        return parts_used(self.solution(world))
+        return parts_of(world) or 0
 
-    def score(self, world: World) -> Score | None:
-        """The run's score once the goal is decided (None while it is running)."""
-        status = world.goal_status
-        if status is None or status.state == "running":
-            return None
-        return Score.from_status(status, world.time, self.parts(world))
+    def score(self, world: World) -> Summary | None:
+        """The run's summary once the goal is decided (None while it is running)."""
+        return summarise(world) if world.decided else None
 
-    def record(self, score: Score, solution: Network) -> Progress | None:
+    def record(self, score: Summary, solution: Network) -> Progress | None:
         """Keep an attempt in the progress file; None when there is no store."""
         if self.store is None:
             return None
@@ -154,7 +148,7 @@ class Puzzle:
             return LevelProgress()
         return self.store.load()[0].of(self.key)
 
-    def par(self) -> Score | None:
+    def par(self) -> Summary | None:
         """The level's par: its reference solution's score, run once (campaign levels only)."""
         if self.index is None:
             return None
