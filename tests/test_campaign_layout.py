@@ -66,7 +66,7 @@ def test_the_other_levels_have_their_own_labelled_button(app):
     press(app, title.play)
     screen = app.screen
     assert isinstance(screen, PlayScreen) and screen.puzzle is None
-    assert screen.source.endswith("braitenberg-2a.toml")
+    assert screen.play.source.endswith("braitenberg-2a.toml")
 
 
 def inside(inner: pygame.Rect, outer: pygame.Rect) -> bool:
@@ -82,7 +82,7 @@ def test_the_goal_figures_stay_whole_beside_a_docked_editor(tmp_path, monkeypatc
         screen = app.screen
         screen.loop.answer("look")
         vehicle = screen.play.vehicle_to_wire()
-        screen.session.do(SetNetwork(vehicle, ENTRIES[SPRINGY].solution, "blueprint"))
+        screen.play.session.do(SetNetwork(vehicle, ENTRIES[SPRINGY].solution, "blueprint"))
         screen.dock.mode = "docked"
         screen.open_editor(vehicle)
         while screen.world.goal_status.state == "running":  # the widest strip: GOAL MET
@@ -134,7 +134,7 @@ def test_every_control_panel_button_is_in_view_with_keyframes_in_an_editable_lev
         frame(app)
         screen = app.screen
         control = screen.control
-        assert screen.editable and control.keyframes is not None and "open" in control.tools
+        assert screen.play.editable and control.keyframes is not None and "open" in control.tools
         window = pygame.Rect((0, 0), size)
         panel = control.panel.rect
         assert inside(panel, window) and panel.bottom == window.bottom

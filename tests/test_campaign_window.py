@@ -277,7 +277,7 @@ def test_the_sandbox_makes_a_puzzle_that_plays_like_a_shipped_one(app):
     level = played.puzzle.level
     assert level.goal.region == "goal1" and level.goal.time_limit == 25
     assert level.constraints.parts == 3 and "love" not in level.constraints.node_types
-    assert played.loop.showing == "briefing" and not played.editable
+    assert played.loop.showing == "briefing" and not played.play.editable
     vehicle = next(o.name for o in played.world.objects if o.controller >= 0)
     assert played.world.network_of(vehicle) == Network()  # the player starts from nothing
 
@@ -303,7 +303,7 @@ def test_a_sensor_the_level_does_not_let_the_player_move_stays_put_with_the_reas
     sensor = screen.world.by_name[vehicle].sensors[0]
     assert sensor.name not in rules.movable
     screen.select(vehicle)
-    screen.edit_part(vehicle, f"sensor:{sensor.name}", "position", "5, 3")
+    screen.panels.edit_part(vehicle, f"sensor:{sensor.name}", "position", "5, 3")
     assert screen.world.by_name[vehicle].sensors[0].position == sensor.position
     assert "may not be moved" in screen.inspector.message.text
 
@@ -397,7 +397,7 @@ def test_taking_over_a_replay_of_a_campaign_level_plays_on_as_that_puzzle(app):
     taken = app.screen
     assert taken.puzzle is not None and taken.puzzle.key == screen.puzzle.key
     assert taken.loop.showing is None and taken.loop.card is None  # no briefing again
-    assert not taken.editable  # the level's rules still hold
+    assert not taken.play.editable  # the level's rules still hold
     assert run_until_decided(app, taken).met
 
 

@@ -109,11 +109,11 @@ def test_undo_restores_the_network_exactly_and_redo_brings_the_edit_back(app):
     original = editor.network()
     wire_up_love(app, editor)
     edited = editor.network()
-    for _ in range(len(screen.session.done)):
+    for _ in range(len(screen.play.session.done)):
         key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
     assert editor.network() == original
     assert editor.network().model_dump() == original.model_dump()
-    for _ in range(len(screen.session.undone)):
+    for _ in range(len(screen.play.session.undone)):
         key(app, pygame.K_y, "y", mod=pygame.KMOD_CTRL)
     assert editor.network() == edited
 

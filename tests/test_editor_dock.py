@@ -38,7 +38,7 @@ def docked_springy(app):
     screen = app.screen
     screen.loop.answer("look")
     vehicle = screen.play.vehicle_to_wire()
-    screen.session.do(SetNetwork(vehicle, ENTRIES[SPRINGY].solution, "blueprint"))
+    screen.play.session.do(SetNetwork(vehicle, ENTRIES[SPRINGY].solution, "blueprint"))
     screen.open_editor(vehicle)
     for _ in range(2):
         press(app, screen.editor.view_button)

@@ -36,7 +36,7 @@ def test_the_title_screen_lists_the_levels_and_opens_the_sandbox(app):
     assert any("Path finding" in t for t in title.titles)
     assert not any("sandbox.toml" in t for t in title.titles)
     press(app, title.sandbox)
-    assert isinstance(app.screen, PlayScreen) and app.screen.editable
+    assert isinstance(app.screen, PlayScreen) and app.screen.play.editable
     assert app.screen.world.level.name == "Sandbox"
 
 

@@ -148,7 +148,7 @@ def test_placing_and_deleting_objects_mid_run_keeps_time_and_velocities(app):
     click(app, screen.camera.point_to_screen(world.pose("seeker1")[0]))  # on a vehicle
     assert "obstacle2" not in world.by_name and "overlap" in screen.control.message.text
     key(app, pygame.K_ESCAPE)  # placement ends; Esc does not leave the level
-    assert screen.placing is None and isinstance(app.screen, PlayScreen)
+    assert screen.pointer.placing is None and isinstance(app.screen, PlayScreen)
     click(app, screen.camera.point_to_screen((60, 740)))
     key(app, pygame.K_DELETE)
     assert "obstacle1" not in world.by_name
@@ -158,12 +158,12 @@ def test_placing_and_deleting_objects_mid_run_keeps_time_and_velocities(app):
 def test_placement_ends_on_reset_and_on_a_right_click(app):
     screen = play(app)
     press(app, screen.control.tools["prop"])
-    assert screen.placing == "prop"
+    assert screen.pointer.placing == "prop"
     key(app, pygame.K_r, "r")
-    assert screen.placing is None
+    assert screen.pointer.placing is None
     press(app, screen.control.tools["prop"])
     click(app, screen.camera.point_to_screen((500, 700)), button=3)
-    assert screen.placing is None and "prop1" not in screen.world.by_name
+    assert screen.pointer.placing is None and "prop1" not in screen.world.by_name
 
 
 def test_one_history_undoes_object_parameter_and_network_edits_and_reset(app):

@@ -105,6 +105,28 @@ class ControlSetup:
     save_path: str = ""
     blueprints: tuple[str, ...] = ()
 
+    @classmethod
+    def of(
+        cls,
+        world: World,
+        options: DisplayOptions,
+        editable: bool,
+        puzzle: object | None,
+        save_path: str,
+    ) -> ControlSetup:
+        """The setup of a play screen's panel: the building tools where the level is
+        editable, Make puzzle where it is not a puzzle already."""
+        return cls(
+            spec=world.spec,
+            options=options,
+            puzzle_maker=editable and puzzle is None,
+            keyframes=any(o.keyframes for o in world.moving),
+            present_time=world.present_time,
+            building=editable,
+            save_path=save_path,
+            blueprints=tuple(world.level.blueprints),
+        )
+
 
 class ControlPanel:
     """Run/stop, step, reset, speed, the clocks, the present time and the display toggles.

@@ -105,6 +105,15 @@ class PlayLoop:
             card.by_name["next"].disable()
         return card
 
+    def show_card(self, shown: bool) -> None:
+        """Show or hide the card (hidden while a dialog asks something over it)."""
+        if self.card is None:
+            return
+        if shown:
+            self.card.panel.show()
+        else:
+            self.card.panel.hide()
+
     def show(self, which: str | None) -> None:
         self.showing = which
         self.layout()

@@ -24,24 +24,18 @@ from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
 from vehicles.frontend.editor_dock import DockHooks, EditorDock
 from vehicles.frontend.keys import HELP_KEYS, PAN_STEPS, play_action
-from vehicles.frontend.panels import (
-    CONTROL_HEIGHT,
-    INSPECTOR_WIDTH,
-    ControlPanel,
-    ControlSetup,
-    Inspector,
-)
+from vehicles.frontend.panels import CONTROL_HEIGHT, INSPECTOR_WIDTH, ControlPanel, Inspector
 from vehicles.frontend.play_loop import PlayLoop
+from vehicles.frontend.play_panels import PlayPanels
 from vehicles.frontend.pointer import Pointer, PointerActions
 from vehicles.frontend.puzzle_maker import PuzzleMaker
 from vehicles.frontend.questions import Questions
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
-from vehicles.frontend.widgets import GAP, Said, chosen_option, say_again, saying
-from vehicles.level.edit import ObjectKind
+from vehicles.frontend.widgets import GAP, chosen_option
 from vehicles.level.schema import LevelSpec
-from vehicles.play.controller import DEFAULT_SAVE, LEVELS_FOLDER, PlayController, Reply
+from vehicles.play.controller import DEFAULT_SAVE, PlayController, Reply
 from vehicles.play.puzzle import Puzzle
 from vehicles.run.service import Run
 from vehicles.world import World
@@ -100,7 +94,7 @@ class PlayScreen(Screen):
             self.camera,
             app.editor_mode,
             DockHooks(
-                editing=lambda: self.run,
+                editing=lambda: self.play.run,
                 area=self.world_area,
                 world_size=lambda: self.world.spec.size,
                 autosave=self.autosave,
@@ -109,9 +103,14 @@ class PlayScreen(Screen):
                 mode_chosen=lambda mode: setattr(app, "editor_mode", mode),
             ),
         )
-        # made by the first layout (checked with hasattr before that)
-        self.control: ControlPanel
-        self.inspector: Inspector
+        self.panels = PlayPanels(
+            app.manager,
+            self.play,
+            self.clock,
+            lambda: self.view,
+            self.act,
+            lambda: self.view.before_step(),
+        )
         self._size = (0, 0)
         self.pointer = Pointer(
             self.camera,
@@ -162,31 +161,16 @@ class PlayScreen(Screen):
         return self.play.world
 
     @property
-    def session(self) -> Session:
-        return self.play.session
-
-    @property
-    def run(self) -> Run:
-        return self.play.run
-
-    @property
     def puzzle(self) -> Puzzle | None:
         return self.play.puzzle
-
-    @property
-    def editable(self) -> bool:
-        return self.play.editable
-
-    @property
-    def source(self) -> str:
-        return self.play.source
 
     # -- layout --------------------------------------------------------------------------
 
     def layout(self, size: tuple[int, int]) -> None:
         self._size = size
-        self._build_panels()  # first: the control panel's height depends on the width
-        self.camera.reframe(self._world_viewport())
+        self.panels.build(size, self.save_path)  # first: the controls' height is the width's
+        area = self.world_area()
+        self.camera.reframe((area.x, area.y, area.width, area.height))
         if not self._fitted:
             self.camera.fit(self.world.spec.size)
             self._fitted = True
@@ -196,62 +180,15 @@ class PlayScreen(Screen):
 
     def world_area(self) -> pygame.Rect:
         """Where the world is drawn: left of the active object panel, above the controls."""
-        top = self.control.rect.top if hasattr(self, "control") else self._size[1] - CONTROL_HEIGHT
+        top = self.control.rect.top if self.panels.built else self._size[1] - CONTROL_HEIGHT
         return pygame.Rect(
             0, 0, max(self._size[0] - INSPECTOR_WIDTH, MIN_AREA), max(int(top), MIN_AREA)
         )
 
-    def _world_viewport(self) -> tuple[int, int, int, int]:
-        """:meth:`world_area` as a camera's viewport ``(x, y, width, height)``, pixels."""
-        area = self.world_area()
-        return (area.x, area.y, area.width, area.height)
-
-    def _build_panels(self) -> None:
-        w, h = self._size
-        said: list[Said] = []  # what the panels say goes on being said
-        if hasattr(self, "control"):
-            said = [saying(self.control.message), saying(self.inspector.message)]
-            self.control.kill()
-            self.inspector.kill()
-        world = self.world
-        setup = ControlSetup(
-            spec=world.spec,
-            options=self.view.options,
-            puzzle_maker=self.editable and self.puzzle is None,
-            keyframes=any(o.keyframes for o in world.moving),
-            present_time=world.present_time,
-            building=self.editable,
-            save_path=self.save_path,
-            blueprints=tuple(world.level.blueprints),
-        )
-        self.control = ControlPanel(
-            self.app.manager,
-            pygame.Rect(0, h - CONTROL_HEIGHT, w, CONTROL_HEIGHT),
-            pygame.Rect(0, 0, w, h),
-            setup,
-            self.act,
-            self._entered,
-            lambda name, on: setattr(self.view.options, name, on),
-        )
-        self.inspector = Inspector(
-            self.app.manager,
-            pygame.Rect(w - INSPECTOR_WIDTH, 0, INSPECTOR_WIDTH, self.world_area().bottom),
-            lambda: self.world,
-            self.edit_pose,
-            self.edit_part,
-            self.set_behaviour,
-        )
-        self.inspector.show(self.view.selected)
-        for message, what in zip(
-            (self.control.message, self.inspector.message), said, strict=False
-        ):
-            say_again(message, what)
-
     def close(self) -> None:
         self.play.leave()
-        if hasattr(self, "control"):
-            self.control.kill()
-            self.inspector.kill()
+        if self.panels.built:
+            self.panels.kill()
         if self.help is not None:
             self.help.kill()
         self.close_editor()
@@ -286,11 +223,6 @@ class PlayScreen(Screen):
         """The network editor, when open."""
         return self.dock.editor
 
-    @property
-    def editor_mode(self) -> str:
-        """How the network editor stands over the world: overlay, translucent or docked."""
-        return self.dock.mode
-
     def close_editor(self) -> None:
         self.dock.close()
 
@@ -308,18 +240,9 @@ class PlayScreen(Screen):
         if self.play.restorable is None:
             self.tell(reply)
             return
-        self._show_card(False)  # the question first; the briefing after it
+        if self.loop is not None:
+            self.loop.show_card(False)  # the question first; the briefing after it
         self.questions.ask_restore_work(self.play.level_name())
-
-    def _show_card(self, shown: bool) -> None:
-        """Show or hide a puzzle's card (hidden while a dialog asks something over it)."""
-        card = self.loop.card if self.loop is not None else None
-        if card is None:
-            return
-        if shown:
-            card.panel.show()
-        else:
-            card.panel.hide()
 
     # -- the loop ------------------------------------------------------------------------
 
@@ -329,20 +252,13 @@ class PlayScreen(Screen):
         self.tell(self.play.keep_at_end())
         if self.loop is not None:
             self.loop.update()
-        world = self.world
-        keyed = any(o.control == "keyframes" for o in world.moving)
-        self.control.refresh(
-            self.clock.paused, self.clock.speed, world.time, keyed, self.view.options
-        )
-        self.control.message.update(seconds)
-        self.inspector.update(seconds)
+        self.panels.update(seconds)
         for part in (self.editor, self.maker):
             if part is not None:
                 part.update(seconds)
 
     def _follow_world(self) -> None:
         """After Reset, undo or an added or removed object, draw the world as it is now."""
-        self.run.recorder  # noqa: B018 - a new world is recorded from its first state
         now = (id(self.world), self.world.revision)
         if now == self._revision:
             return
@@ -415,7 +331,8 @@ class PlayScreen(Screen):
                 self._follow_world()
             else:
                 self.play.decline_work()
-            self._show_card(True)
+            if self.loop is not None:
+                self.loop.show_card(True)
         elif question == "level":
             self._after_new_run(self.play.restore())
         else:
@@ -425,15 +342,9 @@ class PlayScreen(Screen):
 
     def clear_messages(self) -> None:
         """A new action: what was said about the last one no longer applies."""
-        self.control.message.clear()
-        self.inspector.message.clear()
+        self.panels.clear()
         if self.editor is not None:
             self.editor.message.clear()
-
-    @property
-    def placing(self) -> ObjectKind | None:
-        """What clicks in the world place, if anything."""
-        return self.pointer.placing
 
     def _key(self, event: pygame.event.Event) -> None:
         if self.help is not None and self.help.alive():
@@ -491,13 +402,13 @@ class PlayScreen(Screen):
 
     def save_shortcut(self) -> None:
         """Ctrl+S: save the level, or say why not (a level that is not editable)."""
-        if self.editable:
+        if self.play.editable:
             self.builder.tool("save")
         else:
             self.tell(self.play.save(""))
 
     def escape(self) -> None:
-        if self.placing is not None:
+        if self.pointer.placing is not None:
             self.stop_placing()
         else:
             self.back_to_menu()
@@ -514,16 +425,17 @@ class PlayScreen(Screen):
 
     # -- actions -------------------------------------------------------------------------
 
-    def tell(
-        self, reply: Reply | None, panel: ControlPanel | Inspector | None = None, **say: float
-    ) -> bool:
-        """Show a reply on a panel (default the control panel); whether it was not a
-        refusal."""
-        if reply is None:
-            return True
-        if reply.text:
-            (panel or self.control).say(reply.text, reply.refused, **say)
-        return not reply.refused
+    @property
+    def control(self) -> ControlPanel:
+        return self.panels.control
+
+    @property
+    def inspector(self) -> Inspector:
+        return self.panels.inspector
+
+    def tell(self, reply: Reply | None, panel: ControlPanel | Inspector | None = None) -> bool:
+        """Say a reply on a panel (default the control panel); whether it was no refusal."""
+        return self.panels.tell(reply, panel)
 
     def select(self, name: str | None) -> None:
         self.view.selected = name
@@ -582,33 +494,3 @@ class PlayScreen(Screen):
     def back_to_menu(self) -> None:
         """Back to the title screen, saying that the player's edits are kept, if any."""
         self.app.show_title(self.play.leaving_note())
-
-    def retime(
-        self, time_step: str | None = None, ticks: str | None = None, pulses: str | None = None
-    ) -> None:
-        if not self.tell(self.play.retime(time_step, ticks, pulses)):
-            self.control.show_clock(self.world.spec)
-        self.clock.time_step = self.world.spec.time_step
-
-    def edit_pose(self, name: str, x: str, y: str, heading: str, colour: str) -> None:
-        """Move, turn and recolour an object as typed in the active object panel."""
-        if self.tell(self.play.edit_pose(name, x, y, heading, colour), self.inspector):
-            self.view.before_step()
-
-    def set_behaviour(self, name: str, on: bool) -> None:
-        """Put an object under behavioural control, or take it off (the panel's box)."""
-        self.tell(self.play.set_behaviour(name, on), self.inspector)
-
-    def edit_part(self, name: str | None, part: str, field: str, text: str) -> None:
-        """Set a sensor's or effector's field as typed in the active object panel."""
-        self.tell(self.play.edit_part(name, part, field, text), self.inspector)
-
-    def _entered(self, field: str, text: str) -> None:
-        """A control panel field, entered: the clock or the present time."""
-        if field == "present":
-            self.tell(self.play.set_present(text))
-        else:
-            self.retime(**{field: text})
-
-
-__all__ = ["LEVELS_FOLDER", "PlayScreen"]
