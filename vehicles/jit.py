@@ -156,9 +156,9 @@ def is_cached(dispatcher: Any) -> bool:
     """Whether numba's disk cache already holds machine code for ``dispatcher`` as its source
     is now (any signature), so that calling it loads instead of compiling.
 
-    Reads the cache's index file only (a few milliseconds; numba itself is not set up). Uses
-    numba's cache internals (pinned by the version bounds in pyproject.toml); if they cannot be
-    read, the answer is False, so at worst a start says it is preparing when it need not.
+    Reads the cache's index file only (a few milliseconds; numba itself is not set up), through
+    numba's cache internals (:func:`vehicles.internals.cache_index`); if they cannot be read,
+    the answer is False, so at worst a start says it is preparing when it need not.
 
     Args:
         dispatcher: a function made by :func:`kernel`.
@@ -166,8 +166,9 @@ def is_cached(dispatcher: Any) -> bool:
     try:
         from numba.core.serialize import dumps
 
-        cache = dispatcher._cache
-        index = cache._cache_file._load_index()
+        from vehicles.internals import cache_index
+
+        index = cache_index(dispatcher)
         function = dispatcher.py_func
         cells = function.__closure__
         variables = dumps(tuple(c.cell_contents for c in cells)) if cells is not None else b""

@@ -30,7 +30,7 @@ EditField = Annotated[
 
 def _controlled(world: World, name: str) -> Any:
     obj = object_of(world, name)
-    if obj.controller < 0:
+    if not obj.has_network:
         raise CommandError(f"{name} has no sensors or effectors, so no network")
     return obj
 

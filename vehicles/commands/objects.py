@@ -30,7 +30,7 @@ def object_of(world: World, name: str, moving: bool = False) -> Any:
     obj = world.by_name.get(name)
     if obj is None or obj.role == "wall":
         raise CommandError(f"there is no object named {name!r} (it may have been deleted)")
-    if moving and obj.body_index < 0:
+    if moving and not obj.moves:
         raise CommandError(f"{name} is fixed where the level puts it")
     return obj
 
@@ -64,7 +64,7 @@ class AddObject(Command):
             _refuse_overlap(world, self.kind, spec, spec.position, spec.heading)
         world.add_object(self.kind, spec, self.index)
         obj = world.by_name[spec.name]
-        if obj.pm_body is not None and obj.body_index >= 0:
+        if obj.pm_body is not None and obj.moves:
             if self.live_pose is not None:
                 x, y, heading = self.live_pose
                 world.move(spec.name, (x, y), heading, keep_start=True)
@@ -120,7 +120,7 @@ class RemoveObject(Command):
         undo: list[Command] = [
             AddObject(kind, spec.model_dump(mode="json", exclude_none=True), index)
         ]
-        if obj.body_index >= 0:
+        if obj.moves:
             (x, y), heading = world.pose(self.object)
             v = world.bodies.velocity[obj.body_index]
             undo = [

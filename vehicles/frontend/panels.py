@@ -435,7 +435,7 @@ class Inspector:
         obj = world.by_name[name]
         for widget in self._fields:
             widget.show()
-        if obj.controller < 0:  # no network: behaviour means nothing for it
+        if not obj.has_network:  # no network: behaviour means nothing for it
             self.behaviour.hide()
         self.title.set_text(f"{obj.name}  ({obj.role})")
         if obj.behaviour != self.behaviour.is_checked:

@@ -107,9 +107,9 @@ class Pointer:
         self._last_click = (name, now)
         a.select(name)
         obj = a.world().by_name.get(name or "")
-        if double and obj is not None and obj.controller >= 0:
+        if double and obj is not None and obj.has_network:
             a.open_editor(obj.name)
-        elif obj is not None and obj.body_index >= 0:
+        elif obj is not None and obj.moves:
             self.dragging = obj.name
             self._dragged = False
         return True

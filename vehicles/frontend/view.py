@@ -274,7 +274,7 @@ class WorldView:
             table = BodyTable(
                 revision=self.world.revision,
                 radius=np.array([_bounding_radius(o) for o in moving], dtype=np.float64),
-                vehicle=np.array([o.controller >= 0 for o in moving], dtype=bool),
+                vehicle=np.array([o.has_network for o in moving], dtype=bool),
                 circle=np.array(
                     [o.shape is not None and o.shape.circle is not None for o in moving],
                     dtype=bool,
@@ -341,7 +341,7 @@ class WorldView:
                     pygame.draw.polygon(surface, obj.colour, shape)
         if self.selected in self.world.by_name:
             obj = self.world.by_name[self.selected]
-            if obj.body_index >= 0:
+            if obj.moves:
                 i = obj.body_index
                 self._highlight(surface, position[i], float(radius[i]))
 
@@ -495,7 +495,7 @@ class WorldView:
             if label is None:
                 label = self._font.render(obj.name, True, LABEL_COLOUR)
                 self._labels[obj.name] = label
-            where = position[obj.body_index] if obj.body_index >= 0 else obj.position
+            where = position[obj.body_index] if obj.moves else obj.position
             x, y = self.camera.point_to_screen((float(where[0]), float(where[1])))
             radius = obj.shape.bounding_radius() * self.camera.zoom if obj.shape else 0
             surface.blit(label, (x - label.get_width() / 2, y - radius - 16))
@@ -512,9 +512,9 @@ class WorldView:
         for obj in self.world.objects:
             if obj.role == "wall" or obj.shape is None:
                 continue
-            centre = position[obj.body_index] if obj.body_index >= 0 else obj.position
+            centre = position[obj.body_index] if obj.moves else obj.position
             d = math.hypot(wx - centre[0], wy - centre[1]) - obj.shape.bounding_radius()
-            rank = d - (1000.0 if obj.body_index >= 0 else 0.0) * (d <= slack)
+            rank = d - (1000.0 if obj.moves else 0.0) * (d <= slack)
             if d <= slack and rank < best_d:
                 best, best_d = obj.name, rank
         return best

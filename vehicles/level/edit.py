@@ -125,3 +125,19 @@ def with_networks(
             for p in props
         )
     return level.model_copy(update=update)
+
+
+def with_own_networks_as_forks(level: LevelSpec) -> LevelSpec:
+    """Older files give a vehicle a network of its own (``network`` in its table); the level
+    reader turns each into a fork named after the vehicle, the form every other part of the
+    game reads. A level without such vehicles is returned as it is."""
+    own = [v for v in level.vehicles if v.network is not None]
+    if not own:
+        return level
+    forks = dict(level.forks)
+    forks.update({v.name: ForkSpec(blueprint=v.blueprint, network=v.network) for v in own})
+    vehicles = tuple(
+        v.model_copy(update={"fork": v.name, "network": None}) if v.network is not None else v
+        for v in level.vehicles
+    )
+    return level.model_copy(update={"vehicles": vehicles, "forks": forks})

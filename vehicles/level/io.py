@@ -13,6 +13,7 @@ from pydantic import ValidationError
 from vehicles.atomic import write_atomic
 from vehicles.errors import InputError
 from vehicles.level.checks import check_level
+from vehicles.level.edit import with_own_networks_as_forks
 from vehicles.level.schema import LevelSpec
 from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import NodeType, problems_from_validation
@@ -49,6 +50,12 @@ def level_from_data(
     registry: Mapping[str, NodeType] = NODE_TYPES,
     pairs: bool = True,
 ) -> LevelSpec:
+    """Validate and cross-check a level's data; a vehicle's own network (older files) comes
+    back as a fork named after it (:func:`~vehicles.level.edit.with_own_networks_as_forks`).
+
+    Raises:
+        InputError: naming ``source`` and the path of every problem.
+    """
     try:
         level = LevelSpec.model_validate(dict(data))
     except ValidationError as exc:
@@ -56,7 +63,7 @@ def level_from_data(
     problems = check_level(level, registry, pairs)
     if problems:
         raise InputError(source, problems)
-    return level
+    return with_own_networks_as_forks(level)
 
 
 def level_to_toml(level: LevelSpec) -> str:

@@ -115,7 +115,7 @@ def solution_of(world: World) -> Network | None:
     if wired is None:
         return None
     for obj in world.objects:
-        if obj.blueprint == wired and obj.controller >= 0:
+        if obj.blueprint == wired and obj.has_network:
             return world.network_of(obj.name)
     return None
 

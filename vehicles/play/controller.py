@@ -223,7 +223,7 @@ class PlayController:
     def edit_pose(self, name: str, x: str, y: str, heading: str, colour: str) -> Reply:
         """Move, turn (degrees) and recolour a moving object, from what the player typed."""
         obj = self.world.by_name[name]
-        if obj.body_index < 0:
+        if not obj.moves:
             return Reply("Fixed objects stay where the level puts them", refused=True)
         try:
             move = Move(name, (parse_number(x), parse_number(y)), parse_number(heading))
@@ -436,10 +436,10 @@ class PlayController:
         if self.puzzle is not None:
             wired = wired_blueprint(world.level)
             for obj in world.objects:
-                if obj.controller >= 0 and (wired is None or obj.blueprint == wired):
+                if obj.has_network and (wired is None or obj.blueprint == wired):
                     return obj.name
             return None
-        vehicles = [obj.name for obj in world.objects if obj.controller >= 0]
+        vehicles = [obj.name for obj in world.objects if obj.has_network]
         return vehicles[0] if len(vehicles) == 1 else None
 
     def take_result(self) -> Result | None:

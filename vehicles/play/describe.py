@@ -28,12 +28,12 @@ def describe(world: World, name: str) -> list[str]:
     lines = []
     if obj.blueprint:
         lines.append(f"blueprint: {obj.blueprint}, network: {obj.network_key}")
-    if obj.body_index >= 0:
+    if obj.moves:
         control = CONTROL_WORDS.get(obj.control, f"keyframes ({len(obj.keyframes)})")
         lines.append(f"mass: {obj.mass:g}; control: {control}")
     lines.append(f"position: {x:.1f}, {y:.1f}")
     lines.append(f"heading: {heading:.1f} deg")
-    if obj.body_index >= 0:
+    if obj.moves:
         now = world.readout()
         v = now.velocity[obj.body_index]
         spin = math.degrees(now.angular_velocity[obj.body_index])

@@ -49,7 +49,7 @@ def record_keyframes(
         if not frames or time > frames[-1].time:
             frames.append(KeyframeSpec(time=time, position=(x, y), heading=heading))
 
-    if name not in playback.world.by_name or playback.world.by_name[name].body_index < 0:
+    if name not in playback.world.by_name or not playback.world.by_name[name].moves:
         raise KeyError(name)
     keep()
     due = every

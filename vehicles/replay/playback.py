@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 from vehicles.commands.script import Script, ScriptRefusedError
 from vehicles.commands.session import Session
+from vehicles.internals import cached_contacts
 from vehicles.replay.format import Replay
 from vehicles.run.service import Run
 from vehicles.world.world import World
@@ -196,9 +197,5 @@ def _step(run: Run, steps: int) -> int:
 def copies_exactly(world: World) -> bool:
     """Whether a copy of the world goes on exactly as it does: no contact between solid shapes
     is cached in its space (see the module; overlaps with a region, a sensor shape that the
-    solver leaves alone, do not count). pymunk's own copy reads the same private list."""
-    arbiters = world.space._get_arbiters()
-    if not arbiters:
-        return True
-    shapes = {s._shape: s for s in world.space.shapes}
-    return all(shapes[a.a].sensor or shapes[a.b].sensor for a in arbiters)
+    solver leaves alone, do not count)."""
+    return all(a.sensor or b.sensor for a, b in cached_contacts(world.space))

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING, TextIO
+from typing import TYPE_CHECKING, TextIO, TypedDict, Unpack
 
 from vehicles.commands.base import Command
 from vehicles.commands.script import Script, Timed
@@ -45,6 +45,17 @@ PROGRESS_CHUNK = 64  # motion steps between a progress bar's updates
 
 #: Sees the world after every motion step (before that step's commands).
 Observer = Callable[[World], None]
+
+
+class RunOptions(TypedDict, total=False):
+    """:class:`Run`'s options, for the constructors that build its session."""
+
+    record: bool
+    source: str
+    earlier: Mapping[int, str] | None
+    observers: Sequence[Observer]
+    stop_at_decision: bool
+    end: int | None
 
 
 def steps_for(world: World, steps: int | None) -> int:
@@ -112,18 +123,18 @@ class Run:
         seed: int | None = None,
         commands: Sequence[Timed] = (),
         registry: Mapping[str, NodeType] = NODE_TYPES,
-        **options: object,
+        **options: Unpack[RunOptions],
     ) -> Run:
         """A new run of ``level`` (with ``seed``), applying ``commands`` at their steps; the
         other options are :class:`Run`'s."""
         session = Session(level, seed=seed, registry=registry)
-        return cls(session, Script(commands), **options)  # type: ignore[arg-type]
+        return cls(session, Script(commands), **options)
 
     @classmethod
-    def going_on(cls, world: World, **options: object) -> Run:
+    def going_on(cls, world: World, **options: Unpack[RunOptions]) -> Run:
         """A run of a world that already exists (built, or copied, by the caller); the other
         options are :class:`Run`'s."""
-        return cls(Session.going_on(world.origin, world), **options)  # type: ignore[arg-type]
+        return cls(Session.going_on(world.origin, world), **options)
 
     @property
     def world(self) -> World:

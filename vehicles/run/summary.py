@@ -152,4 +152,8 @@ def summarise(world: World) -> Summary:
 
 
 def _number_or_none(value: object) -> float | None:
-    return None if value is None else float(value)  # type: ignore[arg-type]
+    if value is None:
+        return None
+    if not isinstance(value, int | float | str):
+        raise TypeError(f"not a number: {value!r}")
+    return float(value)

@@ -11,23 +11,26 @@ kernel each way. Those two calls go straight to the C loop ``batch.get_space_bod
 argument records built once: the wrappers' own Python (a new record, an enum's value, a new
 buffer view each read) cost more than the loop itself in a world of a few bodies.
 
-pymunk 7.4's ``batch.Buffer()`` allocates two C arrays that nothing ever frees (about 160
-bytes each time; a buffer made per step grew the soak's memory by about 160 KiB per 1,000
-steps), and ``Buffer.set_float_buf`` drops the pointer to the buffer's own float array. Our
-buffers come from :func:`_buffer`, which frees those arrays when the buffer goes.
+The batch internals this needs (records built once, the C loop called directly, buffers that
+free their arrays) are in :mod:`vehicles.internals`.
 """
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
-from pymunk._chipmunk import ffi, lib
 
+from vehicles.internals import (
+    batched_request,
+    float_view,
+    freeing_buffer,
+    get_bodies,
+    set_bodies,
+)
 from vehicles.jit import kernel
 
 # What a step reads: no ids (each field costs about 7 ns a body), since the order is mapped once
@@ -38,43 +41,6 @@ _STATE = (
     | batch.BodyFields.ANGULAR_VELOCITY
 )
 _MOTION = batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY
-
-
-def _buffer(records: np.ndarray | None = None) -> batch.Buffer:
-    """A batch buffer whose two C arrays are freed with it (pymunk 7.4 never frees them).
-
-    Args:
-        records: float records the buffer is to hold in place of its own array (they must
-            outlive it and never be resized); without them, it fills its own arrays.
-    """
-    buffer = batch.Buffer()
-    own_floats = None
-    if records is not None:  # the buffer's own array never grows: free it, not the records
-        own_floats = buffer._float_arr.arr
-        buffer.set_float_buf(records)
-    weakref.finalize(buffer, _free_arrays, buffer._float_arr, own_floats, buffer._int_arr)
-    return buffer
-
-
-_GET_EACH = ffi.addressof(lib, "pmSpaceBodyGetIteratorFuncBatched")
-_SET_EACH = ffi.addressof(lib, "pmSpaceBodySetIteratorFuncBatched")
-
-
-def _batched(fields: batch.BodyFields, buffer: batch.Buffer) -> Any:
-    """The argument record ``batch.get_space_bodies`` and ``set_space_bodies`` build at each
-    call, built once (their Python wrapper costs more than the C loop over a few bodies)."""
-    data = ffi.new("pmBatchedData *")
-    data.fields = fields.value
-    data.floatArray = buffer._float_arr
-    data.intArray = buffer._int_arr
-    return data
-
-
-def _free_arrays(float_array: Any, own_floats: Any, int_array: Any) -> None:
-    if own_floats is not None:
-        float_array.arr = own_floats
-    lib.pmFloatArrayFree(float_array)
-    lib.pmIntArrayFree(int_array)
 
 
 @kernel
@@ -112,7 +78,7 @@ class BodyIO:
     def __init__(self, space: pymunk.Space, bodies: Sequence[pymunk.Body] | np.ndarray) -> None:
         self.space = space
         self.count = len(bodies)
-        ids_buffer = _buffer()
+        ids_buffer = freeing_buffer()
         self._layout = batch.get_body_layout(_STATE)
         self._motion_layout = batch.get_body_layout(_MOTION)
         batch.get_space_bodies(space, batch.BodyFields.BODY_ID, ids_buffer)
@@ -148,10 +114,10 @@ class BodyIO:
 
     def _native(self) -> None:
         """The buffers and the calls' argument records (cffi objects, made anew by a copy)."""
-        self._buffer = _buffer()
-        self._motion_buffer = _buffer(self._records)
-        self._get = _batched(_STATE, self._buffer)
-        self._set = _batched(_MOTION, self._motion_buffer)
+        self._buffer = freeing_buffer()
+        self._motion_buffer = freeing_buffer(self._records)
+        self._get = batched_request(_STATE, self._buffer)
+        self._set = batched_request(_MOTION, self._motion_buffer)
         self._data: np.ndarray | None = None  # a view of the read buffer's floats
         self._data_at: Any = None  # the address that view is of
 
@@ -168,13 +134,10 @@ class BodyIO:
     def _read_records(self) -> np.ndarray:
         """Every body's float record, as one flat view of the read buffer (made again only
         when pymunk moved or resized that buffer)."""
-        floats = self._buffer._float_arr
-        floats.num = 0  # Buffer.clear() of the floats (the ids are not read)
-        lib.cpSpaceEachBody(self.space._space, _GET_EACH, self._get)
-        at, count = floats.arr, floats.num
+        at, count = get_bodies(self.space, self._get, self._buffer)
         data = self._data
         if data is None or at != self._data_at or len(data) != count:
-            data = np.frombuffer(ffi.buffer(at, ffi.sizeof("cpFloat") * count), np.float64)
+            data = float_view(at, count)
             self._data, self._data_at = data, at
         return data
 
@@ -207,7 +170,4 @@ class BodyIO:
         (radians/s) for the next step; the static body's record stays at rest."""
         stride, v, w = self._motion_fields
         _pack(self._records, stride, self._rows, v, w, velocity, angular_velocity)
-        floats = self._motion_buffer._float_arr
-        floats.num = 0  # the records are read from the start (as set_space_bodies does)
-        lib.cpSpaceEachBody(self.space._space, _SET_EACH, self._set)
-        floats.num = len(self._records)
+        set_bodies(self.space, self._set, self._motion_buffer, len(self._records))

@@ -41,7 +41,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pymunk
-from pymunk._chipmunk import ffi, lib
+
+from vehicles.internals import arbiter_shapes, pointer_pair, release_handlers, shape_pointer
 
 SOLID = 0  # pymunk collision type of solid shapes that follow the world (pymunk's default)
 OWN_RESPONSE = 1  # pymunk collision type of shapes that set their own collision response
@@ -53,13 +54,9 @@ def release(space: pymunk.Space) -> None:
     """Break the cycle between a space and its collision handlers (module docstring), so that
     the space is freed as soon as nothing else holds it. The space's callbacks no longer run
     (chipmunk calls its default, which does nothing); only for a space that is done with.
-
-    pymunk 7 has no public way to reach a space's handlers: this reads ``Space._handlers`` and
-    clears ``CollisionHandler._space``.
+    (pymunk 7 has no public way to reach a space's handlers: :mod:`vehicles.internals`.)
     """
-    for handler in space._handlers.values():
-        handler.begin = handler.pre_solve = handler.post_solve = handler.separate = None
-        handler._space = None  # type: ignore[assignment]
+    release_handlers(space)
 
 
 class CollisionEvent(NamedTuple):
@@ -94,7 +91,7 @@ class CollisionLog:
         self._body_contacts = array("q")
         #: ``(B,)`` the same counts, as a numpy view of them (by :meth:`number_bodies` rows).
         self.body_contacts = np.frombuffer(self._body_contacts, dtype=np.int64)
-        self._pair = ffi.new("cpShape *[2]")
+        self._pair = pointer_pair()
         self._by_pointer: dict[Any, tuple[pymunk.Shape, str, int]] = {}
         for a, b in SOLID_PAIRS:
             space.on_collision(a, b, begin=self._begin, separate=self._separate)
@@ -108,7 +105,7 @@ class CollisionLog:
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self.body_contacts = np.frombuffer(self._body_contacts, dtype=np.int64)  # a view again
-        self._pair = ffi.new("cpShape *[2]")
+        self._pair = pointer_pair()
         self._by_pointer = {}  # indexed at the first callback, once the shapes are whole
 
     def name_shapes(self, names: Mapping[pymunk.Shape, str]) -> None:
@@ -156,17 +153,15 @@ class CollisionLog:
 
         ``Arbiter.shapes`` makes two cffi arrays and looks each shape up through its handle
         (about 8 us a contact, most of a callback); this reads the two shape pointers into one
-        array kept for the log and looks them up in a table by pointer (pymunk 7's
-        ``Arbiter._arbiter`` and ``Shape._shape``, pinned by the bounds in pyproject.toml).
+        array kept for the log and looks them up in a table by pointer
+        (:mod:`vehicles.internals`).
         """
         table = self._by_pointer
         if not table:
             rows = self._rows
             for shape in list(self._names) + [s for s in rows if s not in self._names]:
-                table[shape._shape] = (shape, self.name_of(shape), rows.get(shape, -1))
-        pair = self._pair
-        lib.cpArbiterGetShapes(arbiter._arbiter, pair, pair + 1)
-        first, second = pair[0], pair[1]
+                table[shape_pointer(shape)] = (shape, self.name_of(shape), rows.get(shape, -1))
+        first, second = arbiter_shapes(arbiter, self._pair)
         return (
             table.get(first) or self._unnamed(first, arbiter, 0),
             table.get(second) or self._unnamed(second, arbiter, 1),

@@ -98,6 +98,17 @@ class WorldObject:
     def behaviour(self, on: bool) -> None:
         self.control = "behaviour" if on else "free"
 
+    @property
+    def moves(self) -> bool:
+        """Whether it is a moving body (a vehicle or a prop), not a fixed object."""
+        return self.body_index >= 0
+
+    @property
+    def has_network(self) -> bool:
+        """Whether it runs a network: it has sensors or effectors (a vehicle, a motorised
+        prop)."""
+        return self.controller >= 0
+
 
 def world_restitution(world: WorldSpec) -> float:
     """The restitution of a contact between two objects that follow the world."""
@@ -162,9 +173,7 @@ def prop_key(name: str) -> str:
 
 def vehicle_key(vehicle: VehicleSpec) -> str:
     """The network key of a vehicle as a level gives it (see :class:`WorldObject`)."""
-    if vehicle.fork is not None:
-        return vehicle.fork
-    return vehicle.name if vehicle.network is not None else vehicle.blueprint
+    return vehicle.fork if vehicle.fork is not None else vehicle.blueprint
 
 
 def build_walls(world: WorldSpec, space: pymunk.Space) -> list[WorldObject]:
@@ -258,10 +267,9 @@ def set_body_control(obj: WorldObject) -> None:
 
 
 def level_networks(level: LevelSpec) -> dict[str, Network]:
-    """Every network of a level by key: blueprints', forks', vehicles' own and props'."""
+    """Every network of a level by key: blueprints', forks' and props'."""
     networks = {name: bp.network for name, bp in level.blueprints.items()}
     networks.update({name: fork.network for name, fork in level.forks.items()})
-    networks.update({v.name: v.network for v in level.vehicles if v.network is not None})
     networks.update({prop_key(p.name): p.network for p in level.props})
     return networks
 

@@ -118,9 +118,13 @@ class World:
     time, velocities, signals and node states and the generator go on.
 
     Args:
-        level: a validated level.
+        level: a level as the level reader gives it (:mod:`vehicles.level.io`: validated,
+            vehicles' own networks as forks).
         seed: overrides the level's seed.
         registry: node types by name.
+
+    Raises:
+        ValueError: a vehicle carries a network of its own (a level the reader did not give).
     """
 
     def __init__(
@@ -129,6 +133,8 @@ class World:
         seed: int | None = None,
         registry: Mapping[str, NodeType] = NODE_TYPES,
     ) -> None:
+        if any(v.network is not None for v in level.vehicles):
+            raise ValueError("a vehicle's own network is read as a fork: load the level first")
         self.level = level
         #: The level this run started from (``level`` follows the player's edits).
         self.origin = level
@@ -142,10 +148,6 @@ class World:
         self.networks: dict[str, Network] = level_networks(level)
         #: The blueprint of every fork in use (networks not named after a blueprint or prop).
         self.fork_blueprints = {name: fork.blueprint for name, fork in level.forks.items()}
-        private = {v.name: v.name for v in level.vehicles if v.network is not None}
-        self.fork_blueprints.update({v.name: v.blueprint for v in level.vehicles if v.network})
-        if private:  # older files: a vehicle's own network is a fork named after it
-            self.level = with_networks(level, self.networks, self.fork_blueprints, private)
         self.collisions = CollisionLog(self.space, {})
         self.contact_response = ContactResponse(self.space, world_restitution(self.spec))
         self.evaluator = Evaluator([], registry, self.spec.max_pulses)
@@ -188,7 +190,7 @@ class World:
         self.sensors = SensorBank(sensors, self.shapes, self.spec.size)
         self.effectors = EffectorBank(effectors, len(self.moving))
         self.effectors.enabled = np.array(
-            [o.behaviour for o in self.moving if o.controller >= 0 for _ in o.effectors],
+            [o.behaviour for o in self.moving if o.has_network for _ in o.effectors],
             dtype=bool,
         ).reshape(-1)
         self.evaluator = Evaluator(controllers, self.evaluator.registry, self.spec.max_pulses)
@@ -207,7 +209,7 @@ class World:
         self._note_roles()
         self.goal = self._goal_monitor(None)
         self._observe()
-        self.sensors.read(self.bodies.position, self.bodies.angle)
+        self._sense_now()
 
     def _controller_for(self, obj: WorldObject) -> Controller:
         """How the evaluator sees a body with sensors or effectors (``sensor_start`` and
@@ -253,7 +255,7 @@ class World:
             )
             self.effectors.enabled[obj.effector_start :] = obj.behaviour
             self.dynamics.splice(same, np.array([obj.mass]), np.array([obj.moment]))
-            if obj.controller >= 0:
+            if obj.has_network:
                 self.evaluator.append(self._controller_for(obj))
         else:
             self.sensors.refresh_shapes()
@@ -280,17 +282,17 @@ class World:
         body_map[b] = -1
         body_map[b + 1 :] -= 1
         self.moving.pop(b)
-        sn, en = (len(obj.sensors), len(obj.effectors)) if obj.controller >= 0 else (0, 0)
+        sn, en = (len(obj.sensors), len(obj.effectors)) if obj.has_network else (0, 0)
         for later in self.moving[b:]:
             later.body_index -= 1
-            if later.controller > obj.controller >= 0:
+            if obj.has_network and later.controller > obj.controller:
                 later.controller -= 1
                 later.sensor_start -= sn
                 later.effector_start -= en
         self.shapes.splice(keep_shapes, body_map)
         keep_sensors = np.ones(self.sensors.count, dtype=bool)
         keep_effectors = np.ones(self.effectors.count, dtype=bool)
-        if obj.controller >= 0:
+        if obj.has_network:
             keep_sensors[obj.sensor_start : obj.sensor_start + sn] = False
             keep_effectors[obj.effector_start : obj.effector_start + en] = False
             self.evaluator.remove(obj.controller, (obj.sensor_start, sn), (obj.effector_start, en))
@@ -308,6 +310,7 @@ class World:
         self.goal = self._goal_monitor(self.goal)
         self.revision += 1
         self._observe()
+        self._sense_now()
 
     # -- stepping ------------------------------------------------------------------------
 
@@ -411,6 +414,12 @@ class World:
         self.bodies.read()
         self.shapes.update(self.bodies.position, self.bodies.angle)
 
+    def _sense_now(self) -> None:
+        """Read every sensor where the bodies are now, after a change between steps (an
+        object added, removed or moved): what the panels show before the next step is what
+        that step will sense. Reading draws nothing from the generator."""
+        self.sensors.read(self.bodies.position, self.bodies.angle)
+
     # -- changes (each called by a command, which has checked it) ----------------------------
 
     def add_object(self, kind: ObjectKind, spec: Placeable, index: int | None = None) -> None:
@@ -464,7 +473,7 @@ class World:
         if mode == "keyframes" and obj not in self._may_keyframe:
             self._may_keyframe.append(obj)
         set_body_control(obj)
-        if obj.controller >= 0:
+        if obj.has_network:
             on = mode == "behaviour"
             self.effectors.enabled[obj.effector_start : obj.effector_start + len(obj.effectors)] = (
                 on
@@ -495,6 +504,7 @@ class World:
             body.velocity, body.angular_velocity = (0.0, 0.0), 0.0
             self.space.reindex_shapes_for_body(body)
         self._observe()
+        self._sense_now()
 
     def network_key_of(self, name: str) -> str:
         """The name of the network a vehicle or prop runs (its blueprint's, a fork's)."""
@@ -516,7 +526,7 @@ class World:
             InputError: the network does not fit the blueprint; nothing changes.
         """
         obj = self.by_name[name]
-        if obj.controller < 0:
+        if not obj.has_network:
             raise KeyError(f"{name} has no network")
         key = obj.network_key
         if scope == "vehicle" and obj.role == "vehicle" and self.sharing(key) != [name]:
@@ -563,7 +573,7 @@ class World:
         """Change a moving object's colour quality (``#rrggbb``); others' sensors see it. With
         ``start`` it is also the colour it starts with."""
         obj = self.by_name[name]
-        if obj.body_index < 0:
+        if not obj.moves:
             raise KeyError(f"{name} is fixed; its colour cannot change")
         obj.colour = colour
         self.shapes.set_colour(obj.body_index, np.array(colour_rgb(colour)))
@@ -589,7 +599,7 @@ class World:
         if (effector.name, effector.kind) != (old.name, old.kind):
             raise ValueError("an effector keeps its name and kind (the network refers to it)")
         self._replace_part(blueprint, "effectors", index, effector)
-        mine = [o for o in self.moving if o.blueprint == blueprint and o.controller >= 0]
+        mine = [o for o in self.moving if o.blueprint == blueprint and o.has_network]
         rows = np.array([o.effector_start + index for o in mine], dtype=np.intp)
         self.effectors.replace(rows, effector)
         if mine:
@@ -664,7 +674,7 @@ class World:
         the first step (unless ``keep_start``) this is also where it starts; later it is a
         nudge of the run alone."""
         obj = self.by_name[name]
-        if obj.pm_body is None or obj.body_index < 0:
+        if obj.pm_body is None or not obj.moves:
             raise KeyError(f"{name} cannot be moved")
         obj.pm_body.position = position
         if heading is not None:
@@ -674,6 +684,7 @@ class World:
         self.dynamics.placed(obj.body_index)
         self.space.reindex_shapes_for_body(obj.pm_body)
         self._observe()
+        self._sense_now()
         if self.step_count == 0 and not keep_start:
             pose: dict[str, object] = {"position": (float(position[0]), float(position[1]))}
             if heading is not None:
@@ -758,7 +769,7 @@ class World:
     def pose(self, name: str) -> tuple[tuple[float, float], float]:
         """World-frame position and heading (degrees) of an object."""
         obj = self.by_name[name]
-        if obj.body_index < 0:
+        if not obj.moves:
             return obj.position, obj.heading
         p = self.bodies.position[obj.body_index]
         return (float(p[0]), float(p[1])), math.degrees(float(self.bodies.angle[obj.body_index]))

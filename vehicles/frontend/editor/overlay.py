@@ -923,7 +923,7 @@ class NetworkEditor:
         self.say(f"{done}: {what}")
         self.on_edit()
         obj = self.world.by_name.get(self.vehicle)
-        if obj is None or obj.controller < 0:
+        if obj is None or not obj.has_network:
             self.wants_close = True
             return
         self._build_selection()

@@ -213,7 +213,7 @@ class PlayScreen(Screen):
         level's only vehicle, or on the one a puzzle has the player wire."""
         name = name or self.view.selected or self.play.vehicle_to_wire()
         obj = self.world.by_name.get(name or "")
-        if obj is None or obj.controller < 0:
+        if obj is None or not obj.has_network:
             self.control.say("Make a vehicle active first (click it), then press N", refused=True)
             return
         self.dock.open(obj.name)
@@ -273,7 +273,7 @@ class PlayScreen(Screen):
             self.pointer.placing = None
         if self.editor is not None:
             obj = self.world.by_name.get(self.editor.vehicle)
-            if obj is None or obj.controller < 0:
+            if obj is None or not obj.has_network:
                 self.close_editor()
         self.inspector.show(self.view.selected)
 

@@ -366,7 +366,7 @@ class ReplayScreen(Screen):
             self.close_editor()
             return
         obj = self.world.by_name.get(self.view.selected or "")
-        if obj is None or obj.controller < 0:
+        if obj is None or not obj.has_network:
             self.say("Click a vehicle first, then press N to see its network")
             return
         self._editing = obj.name
