@@ -14,6 +14,7 @@ from vehicles.campaign.progress import ProgressStore
 from vehicles.frontend.app import App
 from vehicles.frontend.cards import result_blocks
 from vehicles.frontend.editor.diagram import diagram
+from vehicles.frontend.screens.replay import ReplayScreen
 from vehicles.frontend.screens.title import SANDBOX_LEVEL, TitleScreen
 from vehicles.frontend.view import EFFECTOR_COLOUR, SENSOR_COLOUR
 from vehicles.network.model import Connection, Network
@@ -98,20 +99,26 @@ def test_the_result_card_when_the_goal_is_met_matches_the_headless_run_and_is_ke
     progress = app.progress.load()[0].of(screen.puzzle.key)
     assert progress.solved and progress.best["time"].value == pytest.approx(score.time_to_goal)
     assert progress.best["parts"].solution == network
+    # Watch again: this run in the replay player, then Back to the result as it was
+    decided_at = screen.world.step_count
+    press(app, screen.loop.card.by_name["watch"])
+    player = app.screen
+    assert isinstance(player, ReplayScreen) and player.playback.end == decided_at
+    assert player.take.visible and player.scrub_rect().width > 0
+    player.playback.build_index()  # what playing a while does, a few ms a frame
+    player.seek_to = decided_at // 2  # the scrub bar seeks
+    frame(app)
+    assert player.playback.step == decided_at // 2
+    press(app, player.back_button)
+    assert app.screen is screen and screen.world.step_count == decided_at
+    assert screen.loop.showing == "result" and screen.loop.card.panel.alive()
+    assert len(app.progress.load()[0].of(screen.puzzle.key).attempts) == 1
     # Retry: from t = 0 with the player's network, the card gone
     press(app, screen.loop.card.by_name["retry"])
     assert screen.world.time == 0 and screen.loop.card is None
     assert screen.world.network_of("vehicle") == network
-    # Watch again: the same run, shown again, not recorded again
-    screen.loop.show("result")
-    kept = saved_replays()
-    press(app, screen.loop.card.by_name["watch"])
-    assert screen.control.message.text.startswith("Watching the same run again")
-    again = run_until_decided(app, screen)
-    assert again.time_to_goal == pytest.approx(score.time_to_goal)
-    assert len(app.progress.load()[0].of(screen.puzzle.key).attempts) == 1
-    assert saved_replays() == kept  # nor kept as a replay again
     # Next: the campaign's second level
+    screen.loop.show("result")
     press(app, screen.loop.card.by_name["next"])
     assert app.screen is not screen and app.screen.puzzle.index == FIRST + 1
 

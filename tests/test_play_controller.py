@@ -147,20 +147,20 @@ def test_a_kept_replay_verifies_and_a_run_that_never_stepped_is_not_kept():
     assert verify(replay).ok
 
 
-def test_a_puzzle_result_is_taken_once_and_a_watched_run_is_not_recorded_again(tmp_path):
+def test_a_puzzle_result_is_taken_once_per_run_and_recorded(tmp_path):
     play, entries = campaign_controller(0, tmp_path)
     vehicle = play.vehicle_to_wire()
     play.do(SetNetwork(vehicle, entries[0].solution, "blueprint"))
-    while play.take_result() is None:
+    while (result := play.take_result()) is None:
         assert play.step(50) > 0 or play.world.decided
+    assert result.summary.met and result.earlier == ()
     assert play.take_result() is None  # once per run
     assert len(play.puzzle.progress().attempts) == 1
-    first = play.world.goal_status
-    assert play.watch_again().text.startswith("Watching the same run again")
-    while (result := play.take_result()) is None:
+    play.reset()  # a new run is decided afresh
+    while (again := play.take_result()) is None:
         play.step(50)
-    assert result.watched and result.summary.decided_at == first.time
-    assert len(play.puzzle.progress().attempts) == 1  # not recorded again
+    assert again.summary == result.summary and len(again.earlier) == 1
+    assert len(play.puzzle.progress().attempts) == 2
 
 
 def test_a_puzzle_refuses_a_part_change_its_rules_forbid():

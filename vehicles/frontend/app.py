@@ -27,6 +27,7 @@ from vehicles.frontend.screens.base import Screen
 from vehicles.level import load_level
 from vehicles.level.schema import LevelSpec
 from vehicles.play.puzzle import Puzzle, puzzle_for
+from vehicles.replay.format import Replay
 from vehicles.resources import ASSETS_DIR, CAMPAIGN_FILE
 from vehicles.run.summary import Summary
 
@@ -154,6 +155,12 @@ class App:
             self.switch(ErrorScreen(self, error, "This replay cannot be played"))
             return
         self.switch(screen)
+
+    def watch(self, replay: Replay, source: str, back: Callable[[], None]) -> None:
+        """Play a run just had back in the replay player; ``back`` returns from it."""
+        from vehicles.frontend.screens.replay import ReplayScreen
+
+        self.switch(ReplayScreen(self, replay, source, back=back))
 
     def show_replays(self) -> None:
         from vehicles.frontend.screens.replays import ReplayListScreen

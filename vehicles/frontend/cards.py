@@ -73,7 +73,7 @@ def render_blocks(blocks: Sequence[Block], width: int) -> pygame.Surface:
 class Card:
     """A panel in the middle of ``view`` with text blocks, an optional picture and a row of
     buttons (name to label and tooltip). ``pressed(event)`` gives the name of its button an
-    event pressed, or None."""
+    event pressed, or None; ``blocks`` are what it says."""
 
     def __init__(
         self,
@@ -83,6 +83,7 @@ class Card:
         buttons: Sequence[tuple[str, str, str]],
         picture: pygame.Surface | None = None,
     ) -> None:
+        self.blocks = tuple(blocks)
         inner = CARD_WIDTH - 2 * CARD_PAD
         text = render_blocks(blocks, inner)
         picture_height = picture.get_height() + LINE_GAP if picture is not None else 0

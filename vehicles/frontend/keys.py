@@ -32,6 +32,7 @@ PLAY_KEYS: dict[tuple[int, str], str] = {
     (pygame.K_F5, PLAIN): "keep_replay",
     (pygame.K_F1, PLAIN): "help",
     (pygame.K_n, PLAIN): "editor",
+    (pygame.K_b, PLAIN): "briefing",
     (pygame.K_DELETE, PLAIN): "delete",
     (pygame.K_ESCAPE, PLAIN): "escape",
     (pygame.K_t, PLAIN): "toggle:trails",

@@ -92,6 +92,7 @@ class ControlSetup:
         keyframes: some object has keyframes (the Keyframes switch and the present time).
         present_time: seconds.
         building: the level is editable (place, delete, save and open).
+        briefing: the level is a puzzle (its briefing card can be opened again).
         save_path: the level file Save and Open use.
         blueprints: what + Vehicle places.
     """
@@ -102,6 +103,7 @@ class ControlSetup:
     keyframes: bool = False
     present_time: float = 0.0
     building: bool = False
+    briefing: bool = False
     save_path: str = ""
     blueprints: tuple[str, ...] = ()
 
@@ -123,6 +125,7 @@ class ControlSetup:
             keyframes=any(o.keyframes for o in world.moving),
             present_time=world.present_time,
             building=editable,
+            briefing=puzzle is not None,
             save_path=save_path,
             blueprints=tuple(world.level.blueprints),
         )
@@ -193,6 +196,10 @@ class ControlPanel:
         self.help = row.button("?", 30, "Keyboard shortcuts (F1 or ?)")
         self.menu = row.button("Levels", 64, "Back to level select (Esc)")
         self.tools: dict[str, UIButton] = {}
+        if setup.briefing:
+            self.tools["briefing"] = row.button(
+                "Briefing", 76, "The puzzle's briefing, goal, rules and hint again (B)"
+            )
         if setup.puzzle_maker:
             self.tools["puzzle"] = row.button(
                 "Make puzzle", 100, "Set a goal, a time limit and rules; save as a level"

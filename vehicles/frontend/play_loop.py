@@ -43,7 +43,7 @@ WIRING_TIP = (
 TIP_SECONDS = 20.0  # the wiring tip stays this long
 RESULT_BUTTONS = (
     ("retry", "Retry (R)", "From t = 0 with your network, to change it and run again"),
-    ("watch", "Watch again", "Replay this run from t = 0"),
+    ("watch", "Watch again", "This run in the replay player: scrub, step, take over"),
     ("next", "Next level", "The next level of the campaign"),
     ("levels", "Levels", "Back to the level list"),
 )
@@ -105,6 +105,12 @@ class PlayLoop:
             card.by_name["next"].disable()
         return card
 
+    def reopen_briefing(self) -> None:
+        """The briefing card again, mid-level (B or the Briefing button): the world waits
+        while it is up; Start goes on."""
+        self.screen.clock.paused = True
+        self.show("briefing")
+
     def show_card(self, shown: bool) -> None:
         """Show or hide the card (hidden while a dialog asks something over it)."""
         if self.card is None:
@@ -134,9 +140,8 @@ class PlayLoop:
         if result is None:
             return
         self.screen.clock.paused = True
-        if not result.watched:
-            self.earlier = list(result.earlier)
-            self.score = result.summary
+        self.earlier = list(result.earlier)
+        self.score = result.summary
         self.screen.tell(result.said)
         self.show("result")
 
@@ -182,6 +187,9 @@ class PlayLoop:
             self.hinted = True
             self.show("briefing")
             return
+        if name == "watch":  # the result card waits for the player to come back
+            s.watch_replay()
+            return
         self.show(None)
         if name == "start":
             s.clock.paused = False
@@ -191,8 +199,6 @@ class PlayLoop:
                 s.editor.say(WIRING_TIP, hold=TIP_SECONDS)
         elif name == "retry":
             s.reset()
-        elif name == "watch":
-            s.watch_again()
         elif name == "next":
             following = self.puzzle.next_entry()
             if following is not None:

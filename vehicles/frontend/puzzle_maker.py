@@ -10,6 +10,7 @@ result card and progress). The world's own level is not changed: the puzzle is m
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -84,14 +85,30 @@ def puzzle_level(
     return level_from_data(data, source)
 
 
+@dataclass(frozen=True)
+class PuzzleDraft:
+    """What the player typed and chose in the maker, kept while it is closed (to place a
+    goal region, say) and put back when it opens again."""
+
+    title: str
+    briefing: str
+    blueprint: str
+    time_limit: str
+    parts: str
+    empty: bool
+    types: frozenset[str]
+    path: str
+
+
 class PuzzleMaker:
     """The puzzle maker's window for a sandbox play screen.
 
     Args:
         screen: the play screen (its world, its level path, ``app.open_level``).
+        draft: what the player had typed before it was closed, if anything.
     """
 
-    def __init__(self, screen: PlayScreen) -> None:
+    def __init__(self, screen: PlayScreen, draft: PuzzleDraft | None = None) -> None:
         self.screen = screen
         m = screen.app.manager
         w, h = MAKER_SIZE
@@ -104,6 +121,8 @@ class PuzzleMaker:
         # the blueprint of the world's vehicles, the first placed, else the first by name
         placed = [v.blueprint for v in level.vehicles if v.blueprint in level.blueprints]
         wired = placed[0] if placed else blueprints[0]
+        if draft is not None and draft.blueprint in blueprints:
+            wired = draft.blueprint
         room = pygame.Rect((0, 0), (w, h))  # the window's inside, roughly: menus open in it
         y = GAP
 
@@ -160,6 +179,36 @@ class PuzzleMaker:
         self.close_button = row.button("Close", 80)
         self.message = Status(m, GAP, y, w - 4 * GAP, container=self.window)
         self.menus = [self.region, self.blueprint]
+        if draft is not None:
+            self._restore(draft)
+
+    def draft(self) -> PuzzleDraft:
+        """What the player has typed and chosen."""
+        return PuzzleDraft(
+            title=self.title.get_text(),
+            briefing=self.briefing.get_text(),
+            blueprint=chosen_option(self.blueprint),
+            time_limit=self.time_limit.get_text(),
+            parts=self.parts.get_text(),
+            empty=self.empty.is_checked,
+            types=frozenset(name for name, box in self.types.items() if box.is_checked),
+            path=self.path.get_text(),
+        )
+
+    def _restore(self, draft: PuzzleDraft) -> None:
+        """Put back what was typed (the goal region stays the newest one placed, the wired
+        blueprint was chosen when the menu was made)."""
+        for entry, text in (
+            (self.title, draft.title),
+            (self.briefing, draft.briefing),
+            (self.time_limit, draft.time_limit),
+            (self.parts, draft.parts),
+            (self.path, draft.path),
+        ):
+            entry.set_text(text)
+        self.empty.set_state(draft.empty)
+        for name, box in self.types.items():
+            box.set_state(name in draft.types)
 
     def alive(self) -> bool:
         return self.window.alive()
@@ -185,7 +234,7 @@ class PuzzleMaker:
                 self.screen.app.open_level(path)
         elif event.ui_element is self.place:
             self.screen.builder.start_placing("region")
-            self.kill()
+            self.screen.close_maker()  # what was typed is kept for when it opens again
         elif event.ui_element is self.close_button:
             self.kill()
         else:

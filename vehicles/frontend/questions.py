@@ -73,6 +73,25 @@ class Questions:
             return ("file", event.text)
         return None
 
+    def dismiss(self) -> Answer | None:
+        """Close the topmost question open (Esc), as its close button would: the answer that
+        gives (a declined restore, no file), or None when none is open."""
+        if self._close("file"):
+            return ("file", "")
+        if self._close("restore_level"):
+            return ("level", "no")
+        if self._close("restore_work"):
+            return ("work", "no")
+        return None
+
+    def _close(self, name: str) -> bool:
+        dialog = getattr(self, name)
+        setattr(self, name, None)
+        if dialog is None or not dialog.alive():
+            return False
+        dialog.kill()
+        return True
+
     def _ask(self, title: str, question: str) -> UIConfirmationDialog:
         w, h = self.size()
         dw, dh = DIALOG_SIZE

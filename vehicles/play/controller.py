@@ -60,7 +60,6 @@ MIN_TIME_STEP, MAX_TIME_STEP = 1e-4, 1.0  # seconds: what the clock field accept
 MAX_CLOCK_COUNT = 64  # ticks per step and pulses per tick the clock fields accept
 NOT_SAVED = "This level is not editable, so it is not saved as a level (your network is kept)"
 RESET_SAID = "Reset: the run starts again with your edits (Ctrl+Z undoes it)"
-WATCH_SAID = "Watching the same run again, from t = 0 (not recorded again)"
 
 
 @dataclass(frozen=True)
@@ -82,13 +81,11 @@ class Result:
 
     Attributes:
         summary: the run's figures.
-        watched: the run was a result watched again (not recorded).
         earlier: the attempts recorded before this one (for the histogram).
         said: what to tell the player about keeping it (a failure to write progress).
     """
 
     summary: Summary
-    watched: bool
     earlier: tuple[AttemptRecord, ...]
     said: Reply
 
@@ -123,7 +120,6 @@ class PlayController:
         self.editable = level.editable and (puzzle is None or level.constraints is None)
         self.autosaves = autosaves or Autosaves()
         self.restorable: LevelSpec | None = None
-        self.watching = False  # the current run replays a result already recorded
         self.decided = False  # the current run's result has been taken
         self._on_new_run = on_new_run
         self.run = self._new_run(session or Session(level), earlier)
@@ -196,7 +192,6 @@ class PlayController:
         return self.session.edited
 
     def _after_new_run(self, said: str) -> Reply:
-        self.watching = False
         saved = self.autosave()
         return saved if saved.refused else Reply(said)
 
@@ -444,9 +439,8 @@ class PlayController:
 
     def take_result(self) -> Result | None:
         """A puzzle's result, once per run: when the goal has just been decided, its summary,
-        recorded in the player's progress unless the run was a result watched again. None
-        before the decision, once taken, or without a puzzle; a new run (Reset, undo) is
-        decided afresh."""
+        recorded in the player's progress. None before the decision, once taken, or without
+        a puzzle; a new run (Reset, undo) is decided afresh."""
         if self.puzzle is None or not self.world.decided:
             self.decided = False
             return None
@@ -454,22 +448,12 @@ class PlayController:
             return None
         self.decided = True
         summary = self.puzzle.score(self.world)
-        watched, self.watching = self.watching, False
         if summary is None:
             return None
         earlier = self.puzzle.progress().attempts
         said = Reply()
-        if not watched:
-            try:
-                self.puzzle.record(summary, self.puzzle.solution(self.world))
-            except OSError as exc:
-                said = Reply(f"Could not keep your result: {exc.strerror}", refused=True)
-        return Result(summary, watched, earlier, said)
-
-    def watch_again(self) -> Reply:
-        """The same run again from t = 0, not recorded again (unless the player changes
-        something in it)."""
-        reply = self.reset(WATCH_SAID)
-        self.watching = True
-        self.recordings.repeat()
-        return reply
+        try:
+            self.puzzle.record(summary, self.puzzle.solution(self.world))
+        except OSError as exc:
+            said = Reply(f"Could not keep your result: {exc.strerror}", refused=True)
+        return Result(summary, earlier, said)

@@ -50,7 +50,6 @@ class Recordings:
         self.run = run
         self.folder = folder or replay_folder()
         self._ended: list[Recorder] = []  # recordings kept at their level's end
-        self._repeats: list[Recorder] = []  # recordings that replay an earlier run (Watch again)
 
     def path(self, recorder: Recorder) -> Path:
         """The file a recording is kept in: the level's name, when it began and its number."""
@@ -59,24 +58,15 @@ class Recordings:
         number = next(i for i, r in enumerate(self.run.recorders) if r is recorder) + 1
         return self.folder / f"{stem}-{recorder.began:%Y%m%d-%H%M%S}-{number}{REPLAY_SUFFIX}"
 
-    def repeat(self) -> None:
-        """Mark the run showing now as the same run as an earlier one, shown again: it is not
-        kept unless the player changes something in it."""
-        recorder = self.run.recorder
-        if recorder is not None:
-            self._repeats.append(recorder)
-
     def keep(self, recorder: Recorder | None = None) -> Path | None:
         """Write the replay of a recording (default: the world showing now); returns the file,
-        or None when nothing happened in it (or it repeats an earlier run unchanged).
+        or None when nothing happened in it.
 
         Raises:
             OSError: the file cannot be written.
         """
         recorder = recorder or self.run.recorder
         if recorder is None or not recorder.eventful:
-            return None
-        if recorder in self._repeats and not recorder.world.journal:
             return None
         path = self.path(recorder)
         path.parent.mkdir(parents=True, exist_ok=True)

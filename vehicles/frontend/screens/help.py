@@ -25,11 +25,12 @@ SHORTCUTS = (
     ("Ctrl+C / Ctrl+V", "copy / paste nodes with their inner wires"),
     ("Ctrl+S", "save the world as a level (where editing is allowed)"),
     ("F5", "keep this run's replay now (see Replays on the title screen)"),
-    ("On a briefing card", "Space starts the run, N opens the network editor"),
+    ("B", "a puzzle's briefing, goal, rules and hint again"),
+    ("On a briefing card", "Space starts (or goes on with) the run, N opens the editor"),
     ("On a result card", "R retries with your network"),
     ("Editor's View button", "cover the world, see it through, or dock beside it"),
     ("F1 or ?", "this help"),
-    ("Esc", "close this help; otherwise back to level select"),
+    ("Esc", "close the topmost: this help, a question, the editor; else back to levels"),
 )
 #: The replay screen's: watching, not changing.
 REPLAY_SHORTCUTS = (

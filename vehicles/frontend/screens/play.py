@@ -28,8 +28,8 @@ from vehicles.frontend.panels import CONTROL_HEIGHT, INSPECTOR_WIDTH, ControlPan
 from vehicles.frontend.play_loop import PlayLoop
 from vehicles.frontend.play_panels import PlayPanels
 from vehicles.frontend.pointer import Pointer, PointerActions
-from vehicles.frontend.puzzle_maker import PuzzleMaker
-from vehicles.frontend.questions import Questions
+from vehicles.frontend.puzzle_maker import PuzzleDraft, PuzzleMaker
+from vehicles.frontend.questions import Answer, Questions
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
@@ -147,6 +147,7 @@ class PlayScreen(Screen):
         )
         self._fitted = False
         self.maker: PuzzleMaker | None = None  # the sandbox's puzzle maker, when open
+        self.maker_draft: PuzzleDraft | None = None  # what was typed in it before
         self.loop = PlayLoop(self, puzzle) if puzzle is not None else None
         self.actions = self._action_table()
 
@@ -197,12 +198,15 @@ class PlayScreen(Screen):
         self.close_maker()
 
     def open_maker(self) -> None:
-        """The sandbox's puzzle maker (its window), opened afresh."""
+        """The sandbox's puzzle maker (its window), with what was typed in it before."""
         self.close_maker()
-        self.maker = PuzzleMaker(self)
+        self.maker = PuzzleMaker(self, self.maker_draft)
 
     def close_maker(self) -> None:
+        """Close the puzzle maker, keeping what was typed in it for the next time."""
         if self.maker is not None:
+            if self.maker.alive():
+                self.maker_draft = self.maker.draft()
             self.maker.kill()
             self.maker = None
 
@@ -301,6 +305,9 @@ class PlayScreen(Screen):
     def handle(self, event: pygame.event.Event) -> None:
         if event.type in ACTIONS:
             self.clear_messages()
+        escape = event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE
+        if escape and self._close_topmost():
+            return
         if self._dialog(event):
             return
         if self.loop is not None and self.loop.handle(event):
@@ -324,6 +331,10 @@ class PlayScreen(Screen):
         answer = self.questions.answer(event)
         if answer is None:
             return False
+        self._answered(answer)
+        return True
+
+    def _answered(self, answer: Answer) -> None:
         question, said = answer
         if question == "work":
             if said == "yes":
@@ -334,10 +345,27 @@ class PlayScreen(Screen):
             if self.loop is not None:
                 self.loop.show_card(True)
         elif question == "level":
-            self._after_new_run(self.play.restore())
-        else:
+            if said == "yes":
+                self._after_new_run(self.play.restore())
+        elif said:
             self.control.save_path.set_text(said)
             self.control.say(f"Save and Open use {said}")
+
+    def _close_topmost(self) -> bool:
+        """Esc closes the topmost thing first: the help, a question (as its close button
+        does), the puzzle maker, the editor, then placing stops; whether it closed one."""
+        if self.help is not None and self.help.alive():
+            self.toggle_help()
+        elif (answer := self.questions.dismiss()) is not None:
+            self._answered(answer)
+        elif self.maker is not None and self.maker.alive():
+            self.close_maker()
+        elif self.editor is not None:
+            self.close_editor()
+        elif self.pointer.placing is not None:
+            self.stop_placing()
+        else:
+            return False
         return True
 
     def clear_messages(self) -> None:
@@ -377,7 +405,15 @@ class PlayScreen(Screen):
             "escape": self.escape,
             "save": self.save_shortcut,
             "puzzle": self.open_maker,
+            "briefing": self.reopen_briefing,
         }
+
+    def reopen_briefing(self) -> None:
+        """A puzzle's briefing card (and hint, once asked for) again, mid-level."""
+        if self.loop is None:
+            self.control.say("This level has no briefing: it is not a puzzle", refused=True)
+        else:
+            self.loop.reopen_briefing()
 
     def act(self, name: str) -> None:
         """Do an action by name (:mod:`vehicles.frontend.keys`); a tool's name uses it."""
@@ -408,10 +444,8 @@ class PlayScreen(Screen):
             self.tell(self.play.save(""))
 
     def escape(self) -> None:
-        if self.pointer.placing is not None:
-            self.stop_placing()
-        else:
-            self.back_to_menu()
+        """Esc with nothing open: back to the level list."""
+        self.back_to_menu()
 
     def toggle_help(self) -> None:
         self.help = toggle_help(self.help, self.app.manager, self._size)
@@ -467,10 +501,11 @@ class PlayScreen(Screen):
         """Start the run again from t = 0 with the player's edits."""
         self._after_new_run(self.play.reset())
 
-    def watch_again(self) -> None:
-        """The result just had, replayed from t = 0 and not recorded again."""
-        self._after_new_run(self.play.watch_again())
-        self.clock.paused = False
+    def watch_replay(self) -> None:
+        """The run just had, in the replay player (scrub bar, Take over); its Back comes back
+        here, as the screen was."""
+        replay = self.play.run.replay()
+        self.app.watch(replay, self.play.source, back=lambda: self.app.switch(self))
 
     def restore_level(self) -> None:
         """Ask, then go back to the level as shipped."""

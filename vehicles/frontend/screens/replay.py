@@ -149,7 +149,7 @@ class ReplayScreen(Screen):
         self.take = row.button("Take over", 100, "Play on from here as a normal run")
         self.network = row.button("Network", 80, "The active vehicle's network, read-only (N)")
         self.help_button = row.button("?", 30, "Keyboard shortcuts (F1)")
-        self.back_button = row.button("Back", 60, "Back to the title screen (Esc)")
+        self.back_button = row.button("Back", 60, "Back where you came from (Esc)")
         self.label = row.label("", max(w - row.x - GAP, 40), object_id="#message")
         self.label.set_text(self.message)
         self.widgets = [self.panel]
