@@ -280,7 +280,7 @@ class ReferenceEvaluator:
         for x, _ in inputs:
             if kind == "avoid":
                 counts = low <= x < high
-                strengths.append(math.expm1(params.steepness * (1 - x / high)) if counts else 0.0)
+                strengths.append(math.exp(params.steepness * (1 - x / high)) if counts else 0.0)
             else:
                 strengths.append(abs(x) if low <= x <= high and x != 0 else 0.0)
         sx = sum(s * d[0] for s, (_, d) in zip(strengths, inputs, strict=True))

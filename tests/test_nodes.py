@@ -79,7 +79,7 @@ def test_angular_threshold_is_a_relay_with_hysteresis():
     assert prompt.tick([[1.0, 1.0]], [[d, d]]).tolist() == [[1.0, 0.0]]  # threshold 0: at once
 
 
-def test_avoid_grows_exponentially_in_both_parts_from_nothing_at_the_edge_of_its_range():
+def test_avoid_answers_like_hate_at_the_edge_of_its_range_and_grows_exponentially_nearer():
     avoid = NodeUnderTest(
         "avoid",
         push=REAR_MOTORS,
@@ -96,12 +96,15 @@ def test_avoid_grows_exponentially_in_both_parts_from_nothing_at_the_edge_of_its
         turning.append(out[0] - out[1])  # turning right: the left motor gets the extra push
         forward.append(out[1])  # the right motor gets only the forward part
     assert turning[:2] == [0.0, 0.0] and forward[:2] == [0.0, 0.0]  # at and beyond the range
-    assert turning[2] < 1e-3 and forward[2] < 1e-3  # just inside: continuous, no jump
-    urgency = [math.expm1(3 * (1 - d / 100)) for d in distances[2:]]
+    # just inside: the full scale factors, as hate gives anything in its range
+    assert turning[2] == pytest.approx(1.0, abs=1e-3)
+    assert forward[2] == pytest.approx(0.5, abs=1e-3)
+    urgency = [math.exp(3 * (1 - d / 100)) for d in distances[2:]]
     assert turning[2:] == pytest.approx(urgency)
     assert forward[2:] == pytest.approx([0.5 * u for u in urgency])
-    # exponential: equal steps nearer multiply (1 + urgency) by the same factor
-    ratios = np.diff(np.log1p(turning[3:]))
+    assert turning[-1] == pytest.approx(math.exp(3))  # at contact
+    # exponential: equal steps nearer multiply the output by the same factor
+    ratios = np.diff(np.log(turning[3:]))
     assert ratios == pytest.approx([0.75] * 3)
 
 

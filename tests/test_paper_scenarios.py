@@ -5,6 +5,7 @@ import pytest
 
 from tests.conftest import LEVELS
 from vehicles.level import load_level
+from vehicles.network.model import Network
 from vehicles.run.runner import run
 from vehicles.run.trace import TraceRecorder
 from vehicles.world import World
@@ -113,3 +114,52 @@ def test_attraction_the_followers_chase_only_the_moving_cubes(attraction):
         nearest = np.linalg.norm(cubes - p[name][None], axis=2).min(axis=0)
         assert nearest[0] > 300, name  # they start far from the cubes
         assert np.median(nearest[1000:]) < 100, name  # and stay with them
+
+
+STILL = 0.01  # world units per step: a seeker moving less than this stands still
+LONGEST_STILL = 50  # steps (1 s): no seeker stands still longer
+
+
+def figure_5_at_defaults(avoid_range, dynamics):
+    """The paper's Figure 5 network (love + avoid + arbitrate, avoid first) in the path-finding
+    world with every parameter at its default but the avoid range."""
+    level = load_level(LEVELS / "paper-path-finding.toml")
+    seeker = level.blueprints["seeker"]
+    network = Network.model_validate(
+        {
+            "nodes": [
+                {"id": "love", "type": "love"},
+                {"id": "avoid", "type": "avoid", "range": [0, avoid_range]},
+                {"id": "arbitrate", "type": "arbitrate"},
+            ],
+            "connections": seeker.network.model_dump(by_alias=True)["connections"],
+        }
+    )
+    world = level.world.model_copy(update={"dynamics": dynamics})
+    return level.model_copy(
+        update={
+            "blueprints": {"seeker": seeker.model_copy(update={"network": network})},
+            "world": world,
+        }
+    )
+
+
+@pytest.mark.parametrize("dynamics", ["first_order", "newtonian"])
+@pytest.mark.parametrize("avoid_range", [25, 50])  # section 4.1: short, and long
+def test_figure_5_network_at_its_defaults_finds_its_way_without_stalling(avoid_range, dynamics):
+    world = World(figure_5_at_defaults(avoid_range, dynamics))
+    names = [v.name for v in world.level.vehicles]
+    last = {n: np.array(world.pose(n)[0]) for n in names}
+    still = dict.fromkeys(names, 0)
+    longest = dict.fromkeys(names, 0)
+
+    def after_step():
+        for n in names:
+            here = np.array(world.pose(n)[0])
+            still[n] = still[n] + 1 if np.linalg.norm(here - last[n]) < STILL else 0
+            longest[n] = max(longest[n], still[n])
+            last[n] = here
+
+    outcome = run(world, 3000, after_step)
+    assert outcome.goal == "met", (outcome.reason, {n: last[n].round(1) for n in names})
+    assert max(longest.values()) <= LONGEST_STILL, longest

@@ -16,7 +16,7 @@ direction vectors that ride with them (body frame, from the sensors):
    direction is the node's state, kept per vehicle and changed once per network tick.
 4. Output i is ``forward_scale`` times the sign of the forward push its motor gives (so a
    positive push always drives the body forward), plus ``revolute_scale`` times the node's
-   urgency (1 for love and hate; for avoid, both parts scale by an urgency that grows from 0
+   urgency (1 for love and hate; for avoid, both parts scale by an urgency that grows from 1
    at the edge of its range, see :mod:`vehicles.network.nodes.avoid`) if its motor's torque
    turns the body the way it should turn. Which motor does what comes from the wiring
    (:class:`~vehicles.network.registry.NodeContext`), so any motor layout works.
@@ -134,7 +134,7 @@ def _steer_pulse(p, values, directions, state, out, out_directions):
             x = values[v, i]
             if avoid:
                 counts = x >= low and x < high  # the growth out of range is not needed
-                strength = math.expm1(p[P_STEEPNESS] * (1.0 - x / high)) if counts else 0.0
+                strength = math.exp(p[P_STEEPNESS] * (1.0 - x / high)) if counts else 0.0
                 urgency = max(urgency, strength)
             else:
                 strength = abs(x) if (x >= low and x <= high and x != 0) else 0.0
