@@ -17,12 +17,11 @@ from tests.conftest import ROOT
 LEVEL = "levels/paper-path-finding.toml"
 SEED = 7
 STEPS = 300
-# Changed on purpose (issue #13, the sensor read on both cores): a sensor's axis and its cone's
-# edge rays are now the body's heading turned by the sensor's precomputed orientation and
-# half-angle (rotation products) instead of sines and cosines of the summed angles, which moves
-# the last bits of some readings (at most a few 1e-15 on the benchmark crowd; the read still
-# agrees with the brute-force reference within 1e-9) and saves about 15% of the read.
-GOLDEN_HASH = "8b6fed35f608e997e0357cd39791d88a09799746d707ce50f4f2b41875498372"
+# Changed on purpose (issue #21, solvable from the screen): avoid's urgency is
+# exp(steepness * (1 - d / R)), 1 at the edge of its range, instead of exp(...) - 1, which faded
+# to 0 there and left first-order vehicles stopped for ever just inside the range beside an
+# arbitrate node; the path-finding seekers now push harder near the obstacles.
+GOLDEN_HASH = "42a5f3c730a6b495d8a6b1598423c83d319176065160cd5dccd8f870069ab515"
 
 SCRIPT = f"""
 from vehicles.level import load_level
