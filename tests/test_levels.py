@@ -110,6 +110,27 @@ BAD = {
         " over the level's budget of 1",
     ),
     "bad_constraint_blueprint": ("constraints.blueprint", "no blueprint named 'hunter'"),
+    "bad_constraint_keep": ("constraints.keep.brain", "has no node 'brain'"),
+    "bad_constraint_keep_aspect": (
+        "constraints.keep.f[0]",
+        "expected 'parameters', 'inputs' or 'outputs', got 'colour'",
+    ),
+    "bad_constraint_count_order": ("constraints.counts.transfer", "at_most 1 is below at_least 3"),
+    "bad_constraint_count_type": ("constraints.counts.teleport", "unknown node type 'teleport'"),
+    "bad_constraint_count_start": (
+        "blueprints.seeker.network.nodes",
+        "the starting network breaks the level's rules: 1 transfer node is more than this level"
+        " allows: none",
+    ),
+    "bad_constraint_count_unaddable": (
+        "constraints.counts.love.at_least",
+        "needs a love node, but node_types does not let the player add one",
+    ),
+    "bad_constraint_wires": ("constraints.wires.scale", "maximum 1 is below minimum 2"),
+    "bad_constraint_wire_plain": (
+        "constraints.wires.offset",
+        "must allow offset 0, which every new wire starts with",
+    ),
 }
 
 

@@ -21,6 +21,7 @@ from vehicles.campaign.entries import Entry, par
 from vehicles.campaign.progress import LevelProgress, Progress, ProgressStore
 from vehicles.level.constraints import check_network, count, parts_used, wired_blueprint
 from vehicles.level.schema import LevelSpec
+from vehicles.level.wording import count_rule_text, wire_rules_text
 from vehicles.network.model import Network
 from vehicles.world.world import World
 
@@ -97,6 +98,14 @@ class Puzzle:
             lines.append(f"Parts budget: {rules.parts} (nodes plus connections).")
         if rules.fixed:
             lines.append(f"Fixed nodes: {', '.join(rules.fixed)}.")
+        for node_id, aspects in (rules.keep or {}).items():
+            kept = " and ".join(aspects)
+            lines.append(f"{node_id} stays" + (f", with its {kept} as given." if kept else "."))
+        if rules.counts:
+            counts = ", ".join(count_rule_text(t, r) for t, r in rules.counts.items())
+            lines.append(f"Nodes of a type: {counts}.")
+        if rules.wires is not None and wire_rules_text(rules.wires):
+            lines.append(f"Wires you draw or change keep {wire_rules_text(rules.wires)}.")
         if rules.movable:
             lines.append(f"You may move: {', '.join(rules.movable)}.")
         if rules.tunable:

@@ -2,11 +2,15 @@
 
 A level's ``[constraints]`` table (:class:`~vehicles.level.schema.ConstraintSpec`) names the
 blueprint the player wires and its limits. :func:`check_network` tells whether a network keeps
-them and :func:`check_part_edit` whether a changed sensor or effector does; both are pure and
-return every broken rule as a :class:`~vehicles.errors.Problem` whose path lies inside the
-network (or part) and whose message is the reason to show the player. The editor calls them
-to refuse an edit; ``run --solution`` calls :func:`check_network` on a solution file.
-:func:`check_constraints` checks the table itself when a level is loaded.
+the rules every edit must keep (node types, the parts budget, kept nodes, wire bounds, the
+most nodes of a type); :func:`check_requirements` whether a finished network has what the
+level needs (the fewest nodes of a type), which a network being built may still lack;
+:func:`check_solution` is both, for a network offered as a solution; :func:`check_part_edit`
+tells whether a changed sensor or effector keeps the rules. All are pure and return every
+broken rule as a :class:`~vehicles.errors.Problem` whose path lies inside the network (or part)
+and whose message is the reason to show the player. The editor calls :func:`check_network` to
+refuse an edit; ``run --solution`` checks a solution file. :func:`check_constraints` checks the
+table itself when a level is loaded.
 """
 
 from __future__ import annotations
@@ -14,8 +18,12 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from vehicles.errors import PathPart, Problem
+from vehicles.level.bounds import PLAIN_WIRE, check_counts, check_wires
+from vehicles.level.bounds import check_requirements as _requirements
+from vehicles.level.kept import check_kept
 from vehicles.level.schema import ConstraintSpec, EffectorSpec, LevelSpec, SensorSpec
-from vehicles.network.model import Connection, Network, split_port
+from vehicles.level.wording import count
+from vehicles.network.model import Network
 from vehicles.network.registry import NodeType
 
 #: Fields of a sensor or an effector that place it on the body; the rest tune it.
@@ -27,11 +35,6 @@ NO_CONSTRAINTS = ConstraintSpec()
 def parts_used(network: Network) -> int:
     """The parts a network spends against a budget: its nodes plus its connections."""
     return len(network.nodes) + len(network.connections)
-
-
-def count(number: int, noun: str) -> str:
-    """``3 parts``, ``1 part``."""
-    return f"{number} {noun}" if number == 1 else f"{number} {noun}s"
 
 
 def rules_of(level: LevelSpec) -> ConstraintSpec:
@@ -83,7 +86,9 @@ def check_network(level: LevelSpec, blueprint: str, network: Network) -> list[Pr
                         f"node type {node.type!r} is not allowed in this level; allowed: {allowed}",
                     )
                 )
-    problems += _check_fixed(rules, start, network)
+    problems += check_kept(rules, start, network)
+    problems += check_wires(rules, start, network)
+    problems += check_counts(rules, network)
     used = parts_used(network)
     if rules.parts is not None and used > rules.parts:
         problems.append(
@@ -97,43 +102,18 @@ def check_network(level: LevelSpec, blueprint: str, network: Network) -> list[Pr
     return problems
 
 
-def _check_fixed(rules: ConstraintSpec, start: Network, network: Network) -> list[Problem]:
-    """Fixed nodes stay as the starting network has them: type, parameters and inputs."""
-    problems = []
-    ids = [n.id for n in network.nodes]
-    for node_id in rules.fixed:
-        try:
-            given = start.node(node_id)
-        except KeyError:
-            continue  # check_constraints reports a fixed id the start lacks
-        if node_id not in ids:
-            problems.append(Problem(("nodes",), f"the node {node_id!r} is fixed; keep it"))
-            continue
-        if network.node(node_id).model_copy(update={"at": given.at}) != given:
-            problems.append(
-                Problem(
-                    ("nodes", ids.index(node_id)),
-                    f"the node {node_id!r} is fixed; its type and parameters cannot change",
-                )
-            )
-        for wire in start.connections:
-            if split_port(wire.target)[0] == node_id and not _has_wire(network, wire):
-                problems.append(
-                    Problem(
-                        ("connections",),
-                        f"the fixed node {node_id!r} keeps its input {wire.source} ->"
-                        f" {wire.target}",
-                    )
-                )
-    return problems
+def check_requirements(level: LevelSpec, network: Network) -> list[Problem]:
+    """Every node type the level needs more of in a finished network (``at_least``).
+
+    A network being built may lack them, so the editor does not refuse an edit for these; a
+    solution must have them (:func:`check_solution`)."""
+    return _requirements(rules_of(level), network)
 
 
-def _has_wire(network: Network, wire: Connection) -> bool:
-    return any(
-        (c.source, c.target, c.scale, c.offset)
-        == (wire.source, wire.target, wire.scale, wire.offset)
-        for c in network.connections
-    )
+def check_solution(level: LevelSpec, blueprint: str, network: Network) -> list[Problem]:
+    """Every rule a network offered as the solution breaks: :func:`check_network` and
+    :func:`check_requirements`."""
+    return check_network(level, blueprint, network) + check_requirements(level, network)
 
 
 def check_part_edit(
@@ -214,6 +194,16 @@ def check_constraints(level: LevelSpec, registry: Mapping[str, NodeType]) -> lis
                     f"the starting network of {wired!r} has no node {node_id!r}",
                 )
             )
+    for node_id in rules.keep or {}:
+        if node_id not in start_ids:
+            problems.append(
+                Problem(
+                    (*path, "keep", node_id),
+                    f"the starting network of {wired!r} has no node {node_id!r}",
+                )
+            )
+    problems += _check_count_rules(rules, own.network, registry)
+    problems += _check_wire_rules(rules)
     parts = {s.name for s in own.sensors} | {e.name for e in own.effectors}
     for key in ("movable", "tunable"):
         for i, name in enumerate(getattr(rules, key)):
@@ -229,4 +219,59 @@ def check_constraints(level: LevelSpec, registry: Mapping[str, NodeType]) -> lis
         Problem((*start, *p.path), f"the starting network breaks the level's rules: {p.message}")
         for p in check_network(level, wired, own.network)
     ]
+    return problems
+
+
+def _check_count_rules(
+    rules: ConstraintSpec, start: Network, registry: Mapping[str, NodeType]
+) -> list[Problem]:
+    """Counts of known types, each needed node addable, all of them within the budget."""
+    path: tuple[PathPart, ...] = ("constraints", "counts")
+    problems = []
+    given = {n.type for n in start.nodes}
+    for node_type, rule in (rules.counts or {}).items():
+        if node_type not in registry:
+            problems.append(
+                Problem(
+                    (*path, node_type),
+                    f"unknown node type {node_type!r}; known: {', '.join(sorted(registry))}",
+                )
+            )
+        elif (
+            rule.at_least > 0
+            and rules.node_types is not None
+            and node_type not in rules.node_types
+            and node_type not in given
+        ):
+            problems.append(
+                Problem(
+                    (*path, node_type, "at_least"),
+                    f"needs a {node_type} node, but node_types does not let the player add one",
+                )
+            )
+    needed = sum(rule.at_least for rule in (rules.counts or {}).values())
+    if rules.parts is not None and needed > rules.parts:
+        problems.append(
+            Problem(
+                path,
+                f"needs at least {count(needed, 'node')}, over the parts budget of {rules.parts}",
+            )
+        )
+    return problems
+
+
+def _check_wire_rules(rules: ConstraintSpec) -> list[Problem]:
+    """Wire bounds that let a new wire be drawn: it starts as a plain wire."""
+    if rules.wires is None:
+        return []
+    problems = []
+    for field, plain in PLAIN_WIRE.items():
+        bounds = getattr(rules.wires, field)
+        if bounds is not None and not bounds[0] <= plain <= bounds[1]:
+            problems.append(
+                Problem(
+                    ("constraints", "wires", field),
+                    f"must allow {field} {plain:g}, which every new wire starts with",
+                )
+            )
     return problems

@@ -378,24 +378,99 @@ class GoalSpec(Spec):
     max_collisions: Annotated[int, Field(strict=True, ge=0)] | None = None
 
 
+#: What of a kept node stays as the starting network has it (its id and type always do).
+KeptAspect = Literal["parameters", "inputs", "outputs"]
+KEPT_ASPECTS: tuple[KeptAspect, ...] = ("parameters", "inputs", "outputs")
+#: ``fixed`` keeps these of each node it names.
+FIXED_ASPECTS: tuple[KeptAspect, ...] = ("parameters", "inputs")
+
+
+def _ordered_pair(value: tuple[float, float] | None) -> tuple[float, float] | None:
+    if value is not None and value[1] < value[0]:
+        raise ValueError(f"maximum {value[1]:g} is below minimum {value[0]:g}")
+    return value
+
+
+def _number_as_pair(value: object) -> object:
+    """A number fixes a value: ``1`` is the bounds ``[1, 1]``."""
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return (value, value)
+    return value
+
+
+class WireRules(Spec):
+    """Bounds on the wires the player draws or changes (a wire of the starting network left as
+    it is keeps its values): each of ``scale`` and ``offset`` is a number (fixed) or
+    ``[minimum, maximum]`` (inclusive); left out, it is free."""
+
+    scale: tuple[Number, Number] | None = None
+    offset: tuple[Number, Number] | None = None
+
+    @field_validator("scale", "offset", mode="before")
+    @classmethod
+    def _fixed(cls, value: object) -> object:
+        return _number_as_pair(value)
+
+    @field_validator("scale", "offset")
+    @classmethod
+    def _ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
+        return _ordered_pair(value)
+
+
+class CountRule(Spec):
+    """How many nodes of one type the network has: at least ``at_least`` (default 0) and at
+    most ``at_most`` (default: no limit). In a file a number N means exactly N."""
+
+    at_least: Annotated[int, Field(strict=True, ge=0)] = 0
+    at_most: Annotated[int, Field(strict=True, ge=0)] | None = None
+
+    @model_validator(mode="after")
+    def _ordered(self) -> CountRule:
+        if self.at_most is not None and self.at_most < self.at_least:
+            raise ValueError(f"at_most {self.at_most} is below at_least {self.at_least}")
+        return self
+
+
 class ConstraintSpec(Spec):
     """What the player may change to solve a level: one blueprint's network, within limits.
 
     The blueprint's network in the level is the starting network (empty or partly wired); the
     player rewires it. ``node_types`` lists the node types the player may add (all when left
     out; the starting network's own nodes are always allowed); ``parts`` caps nodes plus
-    connections; ``fixed`` names nodes of the starting network whose type, parameters and
-    inputs the player may not change; ``movable`` names the sensors and effectors the player
-    may move (position and orientation or direction) and ``tunable`` those whose other
-    parameters may be retuned; every other part stays as the level has it.
+    connections; ``counts`` bounds the nodes of each type named (``{ love = 1, random = {
+    at_least = 1 } }``); ``wires`` bounds the scale and offset of every wire the player draws
+    or changes. ``fixed`` names nodes of the starting network whose type, parameters and inputs
+    stay; ``keep`` names nodes that stay and what else of each (``parameters``, ``inputs``,
+    ``outputs``: the wires into or out of it, exactly as given). ``movable`` names the sensors
+    and effectors the player may move (position and orientation or direction) and ``tunable``
+    those whose other parameters may be retuned; every other part stays as the level has it.
     """
 
     blueprint: Name | None = None
     node_types: tuple[Name, ...] | None = None
     parts: Annotated[int, Field(strict=True, ge=0)] | None = None
     fixed: tuple[Name, ...] = ()
+    keep: dict[Name, tuple[KeptAspect, ...]] | None = None
+    counts: dict[Name, CountRule] | None = None
+    wires: WireRules | None = None
     movable: tuple[Name, ...] = ()
     tunable: tuple[Name, ...] = ()
+
+    @field_validator("counts", mode="before")
+    @classmethod
+    def _exactly(cls, value: object) -> object:
+        if not isinstance(value, dict):
+            return value
+        exact = {k: n for k, n in value.items() if isinstance(n, int) and not isinstance(n, bool)}
+        return {**value, **{k: {"at_least": n, "at_most": n} for k, n in exact.items()}}
+
+    def kept(self) -> dict[str, tuple[KeptAspect, ...]]:
+        """Every node that stays, with what of it stays: ``fixed`` and ``keep`` together."""
+        kept: dict[str, tuple[KeptAspect, ...]] = {n: FIXED_ASPECTS for n in self.fixed}
+        for node_id, aspects in (self.keep or {}).items():
+            both = set(kept.get(node_id, ())) | set(aspects)
+            kept[node_id] = tuple(a for a in KEPT_ASPECTS if a in both)
+        return kept
 
 
 class WorldSpec(Spec):
