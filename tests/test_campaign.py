@@ -21,6 +21,7 @@ from vehicles.campaign.report import report_campaign
 from vehicles.errors import InputError
 from vehicles.level.constraints import parts_used, wired_blueprint
 from vehicles.level.io import load_level
+from vehicles.level.tuning import unnamed_changes
 from vehicles.resources import CAMPAIGN_FILE, shipped_levels
 from vehicles.run.runner import steps_for
 from vehicles.world import World
@@ -58,6 +59,15 @@ def test_the_reference_solution_meets_the_goal_within_the_rules(index, pars):
         assert score.collisions == 0
     if goal.max_collisions is not None:
         assert score.collisions <= goal.max_collisions
+
+
+@pytest.mark.parametrize("index", range(len(ENTRIES)), ids=KEYS)
+def test_every_value_the_reference_tunes_is_named_in_the_briefing_or_hint(index):
+    """Solvable from the screen: what the reference sets away from the starting network and
+    the defaults, the level's words name (or the default works, and the reference keeps it)."""
+    entry = ENTRIES[index]
+    unnamed = unnamed_changes(entry.level, entry.solution)
+    assert [c.line() for c in unnamed] == []
 
 
 @pytest.mark.parametrize("index", range(len(ENTRIES)), ids=KEYS)
