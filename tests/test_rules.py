@@ -179,8 +179,14 @@ def _files(level, network, tmp_path):
             ),
             "nodes: 2 avoid nodes is more than this level allows: at most 1",
         ),
+        (
+            HISTORY,
+            "counts = { history = 2 }",
+            lambda n: n,
+            "nodes: this level needs exactly 2 history nodes; the network has none",
+        ),
     ],
-    ids=["wires", "keep", "counts"],
+    ids=["wires", "keep", "counts", "needs"],
 )
 def test_run_refuses_a_solution_breaking_a_rule_with_status_2_and_its_reason(
     level, rules, edit, expected, tmp_path

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Literal, TextIO
 
 from vehicles.errors import InputError, Problem
-from vehicles.level.constraints import check_network, parts_used, wired_blueprint
+from vehicles.level.constraints import check_solution, parts_used, wired_blueprint
 from vehicles.level.schema import LevelSpec
 from vehicles.network.files import load_network
 from vehicles.network.model import Network
@@ -62,7 +62,7 @@ def load_solution(level: LevelSpec, path: str | Path) -> Network:
     Raises:
         InputError: naming the solution file: unreadable, not a network for the wired
             blueprint, or breaking a named rule of the level (a forbidden node type, too many
-            parts).
+            parts, a node type it needs more of).
     """
     blueprint = wired_blueprint(level)
     if blueprint is None:
@@ -75,7 +75,7 @@ def load_solution(level: LevelSpec, path: str | Path) -> Network:
     network = load_network(
         path, [s.name for s in own.sensors], [e.name for e in own.effectors], NODE_TYPES
     )
-    problems = check_network(level, blueprint, network)
+    problems = check_solution(level, blueprint, network)
     if problems:
         raise InputError(str(path), problems)
     return network
