@@ -16,7 +16,9 @@ def test_the_annotated_example_level_is_valid_and_runs():
     world.step(100)
     assert world.pose("scout")[0][0] > 100  # it drove off toward home
     assert {v.name for v in level.vehicles} == {"scout", "loner"}
-    assert level.vehicles[1].network is not None and level.props[0].network.nodes
+    loner = level.vehicles[1]  # its own network, read as a fork named after it
+    assert loner.fork == "loner" and level.forks["loner"].network.nodes
+    assert level.props[0].network.nodes
 
 
 def test_the_documented_limits_are_the_enforced_ones():

@@ -221,7 +221,7 @@ def test_results_of_another_sweep_are_refused(tmp_path):
     assert caught.value.first_line.startswith(f"{path}: line 1: expected the columns")
 
 
-def test_a_solution_drives_every_vehicle_of_the_level():
+def test_a_solution_rewires_the_blueprint_and_a_vehicle_with_its_own_network_keeps_it():
     level = load_level(PATH_FINDING)
     data = level_data(level)
     data["vehicles"][0]["network"] = copy.deepcopy(data["blueprints"]["seeker"]["network"])
@@ -230,7 +230,8 @@ def test_a_solution_drives_every_vehicle_of_the_level():
     check_solution(level, network, "solution.toml")
     solved = apply_solution(level, network)
     assert solved.blueprints["seeker"].network == network
-    assert all(v.network is None for v in solved.vehicles)
+    first = solved.vehicles[0]  # its own network (read as a fork) is its own still
+    assert first.fork == first.name and solved.forks[first.name] == level.forks[first.name]
 
 
 def test_a_solution_that_does_not_fit_names_the_problem():

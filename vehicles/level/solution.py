@@ -6,10 +6,11 @@ puzzles and the audit all use this module, so the same file gives the same run e
 - The network is for the level's *wired blueprint* (:func:`~vehicles.level.constraints.
   wired_blueprint`: the one the constraints name, else the level's only blueprint). A level
   with several blueprints and none named takes no solution.
-- It replaces that blueprint's network, and every vehicle of the blueprint drives it: a
-  vehicle's own network or fork of that blueprint is dropped.
-- When the level has constraints, the network must keep them
-  (:func:`~vehicles.level.constraints.check_network`); a broken rule is refused with its reason.
+- It replaces that blueprint's network: every vehicle of the blueprint drives it, but one the
+  level gives a network of its own (a fork) keeps that one (a level's decoy, say).
+- When the level has constraints, the network must keep them, as a finished network
+  (:func:`~vehicles.level.constraints.check_finished`: what the editor refuses, and what a
+  count needs); a broken rule is refused with its reason.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from vehicles.errors import InputError, Problem
-from vehicles.level.constraints import check_network, parts_used, wired_blueprint
+from vehicles.level.constraints import check_finished, parts_used, wired_blueprint
 from vehicles.level.schema import LevelSpec
 from vehicles.network.files import load_network
 from vehicles.network.model import Network
@@ -60,7 +61,7 @@ def check_solution(
     own = level.blueprints[blueprint]
     sensors, effectors = [s.name for s in own.sensors], [e.name for e in own.effectors]
     problems = PortMap(network, sensors, effectors, registry).problems
-    problems = problems or check_network(level, blueprint, network)
+    problems = problems or check_finished(level, blueprint, network)
     if problems:
         raise InputError(source, problems)
 
@@ -84,22 +85,11 @@ def load_solution(
 
 
 def apply_solution(level: LevelSpec, network: Network) -> LevelSpec:
-    """The level with ``network`` driving every vehicle of the wired blueprint (the level
-    itself is unchanged). The network must have passed :func:`check_solution`."""
+    """The level with ``network`` as the wired blueprint's network (the level itself is
+    unchanged). The network must have passed :func:`check_solution`."""
     blueprint = solution_blueprint(level)
     own = level.blueprints[blueprint].model_copy(update={"network": network})
-    vehicles = tuple(
-        v.model_copy(update={"network": None, "fork": None}) if v.blueprint == blueprint else v
-        for v in level.vehicles
-    )
-    forks = {k: f for k, f in level.forks.items() if f.blueprint != blueprint}
-    return level.model_copy(
-        update={
-            "blueprints": {**level.blueprints, blueprint: own},
-            "vehicles": vehicles,
-            "forks": forks,
-        }
-    )
+    return level.model_copy(update={"blueprints": {**level.blueprints, blueprint: own}})
 
 
 def starting_network(level: LevelSpec) -> Network:

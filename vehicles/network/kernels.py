@@ -644,9 +644,19 @@ def _tick_kernel(fingerprint: str) -> Callable[..., int]:
 tick = _tick_kernel(FINGERPRINT)
 
 
-@kernel
-def _rows(kind, p, values, directions, state, draws, out, out_directions, phase):
-    DISPATCH(kind, p, values, directions, state, draws, out, out_directions, phase)
+def _rows_kernel(fingerprint: str) -> Callable[..., None]:
+    """One node's law over rows of vehicles, outside a network, keyed in numba's cache by
+    ``fingerprint`` like the ticks: the laws are compiled in from the node modules, whose
+    changes numba's own check (this file only) does not see."""
+
+    def rows(kind, p, values, directions, state, draws, out, out_directions, phase):
+        key = fingerprint  # noqa: F841  (the closure's value keys numba's cache)
+        DISPATCH(kind, p, values, directions, state, draws, out, out_directions, phase)
+
+    return kernel(rows)
+
+
+_rows = _rows_kernel(FINGERPRINT)
 
 
 def run_node(
