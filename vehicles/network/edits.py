@@ -157,7 +157,8 @@ class SetWire(Edit):
 
 @dataclass(frozen=True)
 class SetParams(Edit):
-    """Some of a node's parameters, checked against its type's bounds."""
+    """Some of a node's parameters, checked against its type's bounds; a parameter set to
+    None is left out (its default applies: an arbitrate node's ``priority`` cleared)."""
 
     label: ClassVar[str] = "set a node's parameters"
 
@@ -169,12 +170,12 @@ class SetParams(Edit):
             node = network.node(self.id)
         except KeyError:
             raise EditError(f"there is no node {self.id!r}") from None
-        merged = {**node.params, **self.params}
+        merged = {k: v for k, v in {**node.params, **self.params}.items() if v is not None}
         try:
             wiring.registry[node.type].parse(merged)
         except NodeParamsError as exc:
             raise EditError(exc.problems[0].render("").lstrip(": ")) from None
-        return network.with_params(self.id, **self.params)
+        return network.with_node(node.model_copy(update={"params": merged}))
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,1 @@
+"""The play controller: what a player's intents do, without pygame."""
