@@ -142,13 +142,13 @@ def test_the_editor_offers_only_allowed_node_types_and_refuses_going_over_budget
     press(app, screen.loop.card.by_name["wire"])
     editor = screen.editor
     allowed = screen.puzzle.level.constraints.node_types
-    assert set(editor.palette.values()) == set(allowed)  # no button for a forbidden type
+    assert set(editor.toolbar.palette.values()) == set(allowed)  # no button for a forbidden type
     before = editor.network()
-    press(app, editor.locked_button)
+    press(app, editor.toolbar.locked_button)
     assert editor.network() == before
     assert "allows these node types only: transfer" in editor.message.text
     budget = screen.puzzle.level.constraints.parts
-    press(app, next(b for b, name in editor.palette.items() if name == "transfer"))
+    press(app, next(b for b, name in editor.toolbar.palette.items() if name == "transfer"))
     node = editor.network().nodes[0].id
     drag(app, port(editor, "eye", "out"), port(editor, node, "in"))
     assert len(editor.network().nodes) + len(editor.network().connections) == budget
@@ -204,7 +204,7 @@ def test_a_docked_editor_leaves_the_world_in_view_and_a_see_through_one_shows_it
     press(app, screen.loop.card.by_name["wire"])
     light = screen.world.by_name["light"]
     assert screen.editor.view_mode == "overlay"
-    press(app, screen.editor.view_button)
+    press(app, screen.editor.toolbar.view_button)
     assert screen.editor.view_mode == "translucent"
     frame(app)
     editor = screen.editor
@@ -214,7 +214,7 @@ def test_a_docked_editor_leaves_the_world_in_view_and_a_see_through_one_shows_it
     assert editor.area().collidepoint(pixel)
     seen = app.window.get_at(pixel)[:3]
     assert seen[0] > 60 and seen[1] > 60  # the yellow outline shows through the editor
-    press(app, screen.editor.view_button)
+    press(app, screen.editor.toolbar.view_button)
     editor = screen.editor
     assert editor.view_mode == "docked"
     view = pygame.Rect(screen.camera.viewport)

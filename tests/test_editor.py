@@ -15,7 +15,7 @@ from vehicles.autosave import Autosaves
 from vehicles.campaign.entries import load_campaign
 from vehicles.frontend.app import App
 from vehicles.frontend.editor.diagram import BOX_WIDTH, diagram
-from vehicles.frontend.editor.overlay import LOCKED
+from vehicles.frontend.editor.toolbar import LOCKED
 from vehicles.network.files import save_network
 from vehicles.resources import CAMPAIGN_FILE
 
@@ -60,7 +60,7 @@ def wire_up_love(app, editor):
     for node in ("left_wire", "right_wire"):
         click(app, centre(editor, node))
         key(app, pygame.K_DELETE)
-    love_button = next(b for b, t in editor.palette.items() if t == "love")
+    love_button = next(b for b, t in editor.toolbar.palette.items() if t == "love")
     press(app, love_button)
     assert any(n.type == "love" for n in editor.network().nodes)
     love = next(n.id for n in editor.network().nodes if n.type == "love")
@@ -132,23 +132,23 @@ def test_a_selected_wire_gets_a_new_scale_and_offset(app):
     _screen, editor = open_editor(app)
     a, b = port(editor, "left_eye", "out"), port(editor, "left_wire", "in")
     click(app, ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2))
-    assert editor.selected_wire == 0
-    editor.param_fields["scale"][0].set_text("2.5")
-    editor.param_fields["offset"][0].set_text("abc")
-    press(app, editor.apply_button)
+    assert editor.selection.wire == 0
+    editor.fields.entries["scale"].set_text("2.5")
+    editor.fields.entries["offset"].set_text("abc")
+    press(app, editor.fields.apply_button)
     assert "Refused" in editor.message.text
-    editor.param_fields["offset"][0].set_text("-0.5")
-    press(app, editor.apply_button)
+    editor.fields.entries["offset"].set_text("-0.5")
+    press(app, editor.fields.apply_button)
     wire = editor.network().connections[0]
     assert (wire.scale, wire.offset) == (2.5, -0.5)
     assert "Wire set" in editor.message.text
-    type_into(app, editor.param_fields["scale"][0], "3")  # Enter applies too
+    type_into(app, editor.fields.entries["scale"], "3")  # Enter applies too
     assert editor.network().connections[0].scale == 3
 
 
 def test_nodes_added_one_after_another_do_not_hide_each_other(app):
     _screen, editor = open_editor(app)
-    button = next(b for b, t in editor.palette.items() if t == "transfer")
+    button = next(b for b, t in editor.toolbar.palette.items() if t == "transfer")
     for _ in range(3):
         press(app, button)
     added = [b for b in boxes(editor).values() if b.name.startswith("transfer")]
@@ -191,14 +191,14 @@ def test_edits_for_the_whole_blueprint_and_forks(app):
     screen = app.screen
     screen.open_editor("seeker1")
     editor = screen.editor
-    press(app, editor.scope_button)
-    assert editor.scope == "blueprint" and "whole blueprint" in editor.scope_button.text
+    press(app, editor.toolbar.scope_button)
+    assert editor.scope == "blueprint" and "whole blueprint" in editor.toolbar.scope_button.text
     click(app, centre(editor, "avoid"))
     key(app, pygame.K_DELETE)
     w = screen.world
     assert w.sharing("seeker") == ["seeker1", "seeker2", "seeker3"]
     assert "avoid" not in [n.id for n in w.network_of("seeker3").nodes]
-    press(app, editor.fork)
+    press(app, editor.toolbar.fork)
     assert w.network_key_of("seeker1") == "seeker1" and w.sharing("seeker") == [
         "seeker2",
         "seeker3",
@@ -209,12 +209,12 @@ def test_edits_for_the_whole_blueprint_and_forks(app):
 def test_a_network_file_saves_and_a_bad_one_is_refused_keeping_the_network(app, tmp_path):
     _screen, editor = open_editor(app)
     path = tmp_path / "net.toml"
-    editor.path.set_text(str(path))
-    press(app, editor.save_button)
+    editor.toolbar.path.set_text(str(path))
+    press(app, editor.toolbar.save_button)
     assert path.exists() and "Saved" in editor.message.text
     path.write_text(path.read_text().replace('"left_motor"', '"left_eye"'))
     before = editor.network()
-    press(app, editor.load_button)
+    press(app, editor.toolbar.load_button)
     assert "Refused" in editor.message.text and str(path) in editor.message.text
     assert editor.network() is before
 
@@ -262,7 +262,7 @@ def test_the_diagram_and_the_transfer_graph_zoom_and_pan(app):
     screen, editor = open_editor(app)
     camera = screen.camera.centre
     key(app, pygame.K_RIGHT)
-    assert editor.pan[0] > -40 and screen.camera.centre == camera  # the diagram, not the world
+    assert editor.view.pan[0] > -40 and screen.camera.centre == camera  # the diagram, not the world
     click(app, centre(editor, "left_wire"))
     frame(app)
     graph = editor.graph
@@ -287,15 +287,15 @@ def test_a_fork_and_a_loaded_file_are_undone_like_any_edit(app, tmp_path):
     screen.open_editor("seeker1")
     editor = screen.editor
     shared = screen.world.network_of("seeker1")
-    press(app, editor.fork)
+    press(app, editor.toolbar.fork)
     assert screen.world.network_key_of("seeker1") == "seeker1"
     key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
     assert screen.world.network_key_of("seeker1") == "seeker"
     assert screen.world.network_of("seeker1") is shared
     path = tmp_path / "calm.toml"
     save_network(shared.with_params("love", forward_scale=0.25), path)
-    editor.path.set_text(str(path))
-    press(app, editor.load_button)
+    editor.toolbar.path.set_text(str(path))
+    press(app, editor.toolbar.load_button)
     assert screen.world.network_of("seeker1").node("love").params["forward_scale"] == 0.25
     key(app, pygame.K_z, "z", mod=pygame.KMOD_CTRL)
     assert screen.world.network_of("seeker1") is shared
@@ -334,8 +334,8 @@ def test_the_transfer_graph_fits_points_typed_far_outside_it_and_shows_their_sca
     click(app, centre(editor, "left_wire"))
     frame(app)
     step = [[150.0, 0.0], [150.0, 1.0]]  # level 12-springy's threshold
-    type_into(app, editor.param_fields["points"][0], "[[150, 0], [150, 1]]")
-    press(app, editor.apply_button)
+    type_into(app, editor.fields.entries["points"], "[[150, 0], [150, 1]]")
+    press(app, editor.fields.apply_button)
     frame(app)
     assert editor.network().node("left_wire").params["points"] == step
     graph = editor.graph
@@ -355,10 +355,10 @@ def test_the_full_toolbar_has_buttons_for_allowed_types_only_and_says_which(app)
     screen.loop.answer("look")
     screen.open_editor(screen.loop.wired_vehicle())
     editor = screen.editor
-    assert editor.view_mode != "docked" and editor.add_menu is None  # the wide toolbar
-    assert sorted(editor.palette.values()) == ["transfer"]
-    assert editor.locked_button is not None and editor.locked_button.text == LOCKED
+    assert editor.view_mode != "docked" and editor.toolbar.add_menu is None  # the wide toolbar
+    assert sorted(editor.toolbar.palette.values()) == ["transfer"]
+    assert editor.toolbar.locked_button is not None and editor.toolbar.locked_button.text == LOCKED
     before = editor.network()
-    press(app, editor.locked_button)
+    press(app, editor.toolbar.locked_button)
     assert editor.network() == before
     assert editor.message.text == "This level allows these node types only: transfer"

@@ -41,7 +41,7 @@ def docked_springy(app):
     screen.session.do(SetNetwork(vehicle, ENTRIES[SPRINGY].solution, "blueprint"))
     screen.open_editor(vehicle)
     for _ in range(2):
-        press(app, screen.editor.view_button)
+        press(app, screen.editor.toolbar.view_button)
     assert screen.editor.view_mode == "docked"
     frame(app)
     return screen, screen.editor
@@ -79,14 +79,18 @@ def widgets_of(panel):
 
 def test_the_docked_toolbar_is_two_rows_and_leaves_the_diagram_most_of_the_dock(app):
     _screen, editor = docked_springy(app)
-    toolbar = editor.toolbar.rect
+    toolbar = editor.toolbar.panel.rect
     assert toolbar.height <= TWO_ROWS
     assert editor.area().height > editor.rect.height / 2
-    tools = widgets_of(editor.toolbar)
+    tools = widgets_of(editor.toolbar.panel)
     assert tools and all(toolbar.contains(w.rect) for w in tools)
     for a in tools:  # none overlaps another
         assert not any(a is not b and a.rect.colliderect(b.rect) for b in tools)
-    for button in (editor.undo_button, editor.redo_button, editor.view_button):
+    for button in (
+        editor.toolbar.undo_button,
+        editor.toolbar.redo_button,
+        editor.toolbar.view_button,
+    ):
         assert button.tool_tip_text  # short buttons say what they do
 
 
@@ -105,16 +109,16 @@ def pick(app, menu, option):
 
 def test_the_docked_toolbar_menus_add_a_node_and_fork(app):
     screen, editor = docked_springy(app)
-    listed = open_list(app, editor.add_menu)
+    listed = open_list(app, editor.toolbar.add_menu)
     assert pygame.Rect((0, 0), app.window.get_size()).contains(listed.rect)
-    press(app, editor.add_menu)  # closed again
+    press(app, editor.toolbar.add_menu)  # closed again
     before = {n.id for n in editor.network().nodes}
-    pick(app, editor.add_menu, "transfer")
+    pick(app, editor.toolbar.add_menu, "transfer")
     added = {n.id for n in editor.network().nodes} - before
     assert [editor.network().node(n).type for n in added] == ["transfer"]
-    assert editor.add_menu.selected_option[0] == "+ node"  # the menu shows its title again
+    assert editor.toolbar.add_menu.selected_option[0] == "+ node"  # the menu shows its title again
     shared = screen.world.network_of(editor.vehicle)
-    pick(app, editor.more_menu, "Fork vehicle")
+    pick(app, editor.toolbar.more_menu, "Fork vehicle")
     assert "network of its own" in editor.message.text
     assert screen.world.network_of(editor.vehicle) == shared
 
@@ -123,32 +127,32 @@ def test_the_more_menu_options_are_whole_and_switch_whom_edits_touch(app):
     from vehicles.frontend.widgets import STATUS_FONT, STATUS_FONT_SIZE
 
     _screen, editor = docked_springy(app)
-    listed = open_list(app, editor.more_menu)
+    listed = open_list(app, editor.toolbar.more_menu)
     font = pygame.font.Font(STATUS_FONT, STATUS_FONT_SIZE)
     items = listed.item_list_container.elements
     assert all(font.size(item.text)[0] <= item.rect.width for item in items)
-    press(app, editor.more_menu)  # closed again
+    press(app, editor.toolbar.more_menu)  # closed again
     assert editor.scope == "blueprint"  # under a level's rules
-    pick(app, editor.more_menu, "Edit: 1 vehicle")
+    pick(app, editor.toolbar.more_menu, "Edit: 1 vehicle")
     assert editor.scope == "vehicle"
-    pick(app, editor.more_menu, "Edit: blueprint")
+    pick(app, editor.toolbar.more_menu, "Edit: blueprint")
     assert editor.scope == "blueprint"
 
 
 def test_the_node_menu_lists_only_allowed_types_and_says_which_those_are(app):
-    from vehicles.frontend.editor.overlay import LOCKED
+    from vehicles.frontend.editor.toolbar import LOCKED
     from vehicles.frontend.widgets import STATUS_FONT, STATUS_FONT_SIZE
 
     _screen, editor = docked_springy(app)  # the springy level allows transfer nodes only
-    listed = open_list(app, editor.add_menu)
+    listed = open_list(app, editor.toolbar.add_menu)
     items = listed.item_list_container.elements
     assert [item.text for item in items] == ["+ node", "transfer", LOCKED]
     font = pygame.font.Font(STATUS_FONT, STATUS_FONT_SIZE)
     cut = [(i.text, i.rect.width) for i in items if font.size(i.text)[0] > i.rect.width]
     assert not cut, cut
-    press(app, editor.add_menu)  # closed again
+    press(app, editor.toolbar.add_menu)  # closed again
     before = editor.network()
-    pick(app, editor.add_menu, LOCKED)
+    pick(app, editor.toolbar.add_menu, LOCKED)
     assert editor.network() == before
     assert editor.message.text == "This level allows these node types only: transfer"
 

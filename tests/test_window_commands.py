@@ -74,11 +74,11 @@ def test_the_papers_experiment_lengthen_the_avoid_range_reset_and_they_take_the_
     make_active(app, screen, "seeker1")
     key(app, pygame.K_n, "n")
     editor = screen.editor
-    press(app, editor.scope_button)  # edits for the whole blueprint
+    press(app, editor.toolbar.scope_button)  # edits for the whole blueprint
     click(app, centre(editor, "avoid"))
-    field = editor.param_fields["range"][0]
+    field = editor.fields.entries["range"]
     field.set_text(field.get_text().replace("25", "50"))  # as shown: [0, 25]
-    press(app, editor.apply_button)
+    press(app, editor.fields.apply_button)
     assert screen.world.network_of("seeker3").node("avoid").params["range"] == [0, 50]
     key(app, pygame.K_n, "n")  # close the editor
     key(app, pygame.K_SPACE, " ")
@@ -116,10 +116,10 @@ def test_typing_every_shortcut_into_a_text_field_changes_nothing_in_the_world(ap
         screen.inspector.x,
         screen.inspector.colour,
         screen.inspector.value,
-        editor.path,
+        editor.toolbar.path,
     ]
     click(app, centre(editor, "avoid"))
-    fields.append(editor.param_fields["range"][0])
+    fields.append(editor.fields.entries["range"])
     for field in fields:
         press(app, field)
         assert field.is_focused, field
@@ -173,7 +173,7 @@ def test_one_history_undoes_object_parameter_and_network_edits_and_reset(app):
     key(app, pygame.K_ESCAPE)
     make_active(app, screen, "seeker2")
     inspector = screen.inspector
-    assert inspector.value.get_text() == "9, 5"  # the first sensor's first field: its position
+    assert inspector.value.get_text() == "[9, 5]"  # the first sensor's first field: its position
     inspector.value.set_text("9, 4")
     press(app, inspector.set)
     assert screen.world.level.blueprints["seeker"].sensors[0].position == (9, 4)

@@ -231,7 +231,7 @@ def test_pasted_nodes_are_the_selection_near_the_pointer_and_nothing_else_moves(
     key(app, pygame.K_v, "v", mod=pygame.KMOD_CTRL)
     after = boxes(editor)
     (copy,) = set(after) - set(before)
-    assert editor.selected == {copy}
+    assert editor.selection.names == {copy}
     assert {n: (b.x, b.y) for n, b in after.items() if n != copy} == before
     x, y = editor.to_editor(pointer)
     assert after[copy].x + BOX_WIDTH / 2 == pytest.approx(x) and after[copy].y == pytest.approx(y)
@@ -338,11 +338,11 @@ def test_levels_and_networks_go_to_the_data_folder_and_say_where(app, tmp_path):
     screen = play(app)
     screen.open_editor("seeker1")
     editor = screen.editor
-    press(app, editor.save_button)
+    press(app, editor.toolbar.save_button)
     network = data / "networks" / "seeker1.toml"
     assert network.exists() and str(network) in editor.message.text
-    press(app, editor.choose_button)
-    assert editor.file_dialog is not None and editor.file_dialog.alive()
+    press(app, editor.toolbar.choose_button)
+    assert editor.files.file_dialog is not None and editor.files.file_dialog.alive()
 
 
 # -- 11: a paused window waits for input ------------------------------------------------------

@@ -32,7 +32,9 @@ from vehicles.frontend.widgets import (
     Status,
     chosen_option,
     dropdown,
+    over_open_list,
 )
+from vehicles.play.values import show_value
 
 if TYPE_CHECKING:
     from vehicles.frontend.screens.play import PlayScreen
@@ -214,6 +216,10 @@ class ControlPanel:
 
     def handle(self, event: pygame.event.Event) -> bool:
         s = self.screen
+        if event.type == pygame.MOUSEWHEEL and over_open_list(
+            [self.blueprint], pygame.mouse.get_pos()
+        ):
+            return True  # the open list's, never the world's
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
             actions = {
                 self.run: s.toggle_run,
@@ -416,7 +422,7 @@ class Inspector:
     def _choose_field(self, field: str) -> None:
         spec = self.screen.part_spec(self._shown, chosen_option(self.part))
         value = spec.model_dump(mode="json").get(field, "") if spec is not None else ""
-        self.value.set_text("" if value is None else _shown(value))
+        self.value.set_text(show_value(value))
 
     def update(self, seconds: float) -> None:
         self.message.update(seconds)
@@ -443,6 +449,9 @@ class Inspector:
 
     def handle(self, event: pygame.event.Event) -> bool:
         s = self.screen
+        menus = [self.part, self.field]
+        if event.type == pygame.MOUSEWHEEL and over_open_list(menus, pygame.mouse.get_pos()):
+            return True  # the open list's, never the world's
         if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.apply:
             s.edit_pose(
                 self._shown,
@@ -474,11 +483,3 @@ class Inspector:
                 self._choose_field(event.text)
                 return True
         return False
-
-
-def _shown(value: object) -> str:
-    if isinstance(value, list):
-        return ", ".join(_shown(v) for v in value)
-    if isinstance(value, float):
-        return f"{value:g}"
-    return str(value)

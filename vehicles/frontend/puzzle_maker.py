@@ -18,7 +18,15 @@ import pygame_gui
 from pygame_gui.elements import UICheckBox, UIWindow
 
 from vehicles.errors import InputError
-from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, Status, chosen_option, dropdown
+from vehicles.frontend.widgets import (
+    GAP,
+    ROW_HEIGHT,
+    Row,
+    Status,
+    chosen_option,
+    dropdown,
+    over_open_list,
+)
 from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import LevelSpec
 
@@ -175,7 +183,11 @@ class PuzzleMaker:
         self.message.update(seconds)
 
     def handle(self, event: pygame.event.Event) -> bool:
-        """The maker's buttons; returns whether it used the event."""
+        """The maker's buttons; returns whether it used the event (the wheel over its open
+        menu lists too: it is theirs, never the world's)."""
+        menus = [self.region, self.blueprint]
+        if event.type == pygame.MOUSEWHEEL and over_open_list(menus, pygame.mouse.get_pos()):
+            return True
         if event.type != pygame_gui.UI_BUTTON_PRESSED:
             return False
         if event.ui_element is self.save:

@@ -1,6 +1,6 @@
-"""Small helpers over pygame_gui: rows of widgets laid out left to right, numeric entries, a
-drop-down menu that opens where it fits, and the status line that tells the player what
-happened.
+"""Small helpers over pygame_gui: rows of widgets laid out left to right, a drop-down menu that
+opens where it fits (and whose open list keeps the mouse wheel), and the status line that tells
+the player what happened.
 
 The status line is drawn with a plain font into a UIImage rather than with a UILabel (which
 cuts a long text off and warns "Label Rect is too small") or a UITextBox (which re-lays its
@@ -13,13 +13,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Literal, overload
 
 import pygame
 import pygame_gui
 from pygame_gui.core.interfaces import IContainerLikeInterface
 from pygame_gui.elements import UIButton, UIDropDownMenu, UIImage, UILabel, UITextEntryLine
 from pygame_gui.windows import UIFileDialog
+
+from vehicles.play.values import parse_number as parse_number  # the screens' import, for now
 
 ROW_HEIGHT = 30  # pixels
 GAP = 6  # pixels between widgets
@@ -141,6 +142,22 @@ def dropdown(
         object_id=OPEN_UP if up else None,
         expansion_height_limit=max(above if up else below, MENU_ITEM_HEIGHT),
     )
+
+
+def over_open_list(menus: Sequence[UIDropDownMenu | None], pixel: tuple[int, int]) -> bool:
+    """Whether ``pixel`` is over one of the menus while its list is open (the list, or the
+    menu's own button): the mouse wheel there is the list's, never the world's."""
+    for menu in menus:
+        if menu is None or not menu.alive():
+            continue
+        state = menu.current_state
+        if state is not menu.menu_states["expanded"]:
+            continue
+        listed = getattr(state, "options_selection_list", None)
+        over_list = listed is not None and listed.rect.collidepoint(pixel)
+        if over_list or menu.rect.collidepoint(pixel):
+            return True
+    return False
 
 
 def chosen_option(menu: UIDropDownMenu) -> str:
@@ -303,36 +320,3 @@ def file_dialog(
         initial_file_path=str(initial),
         allowed_suffixes={".toml"},
     )
-
-
-@overload
-def parse_number(
-    text: str, low: float | None = None, high: float | None = None, *, whole: Literal[True]
-) -> int: ...
-
-
-@overload
-def parse_number(
-    text: str,
-    low: float | None = None,
-    high: float | None = None,
-    whole: Literal[False] = False,
-) -> float: ...
-
-
-def parse_number(
-    text: str, low: float | None = None, high: float | None = None, whole: bool = False
-) -> float | int:
-    """A number typed by the player, or ValueError with a reason to show them."""
-    try:
-        value = int(text) if whole else float(text)
-    except ValueError:
-        kind = "a whole number" if whole else "a number"
-        raise ValueError(f"{text!r} is not {kind}") from None
-    if value != value or value in (float("inf"), float("-inf")):
-        raise ValueError(f"{text!r} is not a finite number")
-    if low is not None and value < low:
-        raise ValueError(f"{value:g} is below {low:g}")
-    if high is not None and value > high:
-        raise ValueError(f"{value:g} is above {high:g}")
-    return value

@@ -7,6 +7,7 @@ node's ``at``) places is drawn there instead.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from vehicles.network.model import Network
@@ -121,3 +122,20 @@ def diagram(ports: PortMap, network: Network) -> list[Box]:
         boxes.append(box)
         y += box.height + ROW_GAP
     return boxes
+
+
+def free_place(boxes: Iterable[Box], x: float, y: float) -> tuple[float, float]:
+    """Where a new box goes at ``(x, y)`` (editor units): there, or below the boxes that
+    stand there, so boxes added one after another do not hide each other."""
+    boxes = list(boxes)
+    for _ in range(len(boxes)):
+        covering = [
+            b
+            for b in boxes
+            if abs(b.x - x) < BOX_WIDTH
+            and b.y - (HEADER + PORT_SPACING) < y < b.y + b.height + ROW_GAP
+        ]
+        if not covering:
+            break
+        y = max(b.y + b.height for b in covering) + ROW_GAP
+    return x, y

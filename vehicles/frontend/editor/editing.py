@@ -1,0 +1,142 @@
+"""What the panel below the diagram shows for the selection, and what its Apply does.
+
+A wire shows its scale and offset (Apply sets both); a node its parameters (Apply sets those
+that changed); a sensor or an effector its kind and fields (Apply changes it for every vehicle
+of the blueprint, where the level's rules allow); nothing selected, a hint. The panel acts
+through the callbacks it is given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+from vehicles.commands import Command, CommandError
+from vehicles.frontend.editor.fields import FieldsPanel
+from vehicles.frontend.editor.params import changes, node_fields, part_fields, wire_fields
+from vehicles.frontend.editor.parts import Part, PartError, describe_part, part_commands
+from vehicles.frontend.editor.selection import Selection
+from vehicles.level.schema import LevelSpec
+from vehicles.network.edits import Edit, SetParams, SetWire
+from vehicles.network.model import Network
+from vehicles.network.registry import NodeType
+from vehicles.play.values import Value
+
+APPLY_TIP = "Apply the values typed (Enter in a field does too)"
+NOTHING_SELECTED = "Select a node, a wire, a sensor or an effector to edit it"
+
+
+@dataclass(frozen=True)
+class Target:
+    """What the panel edits and how it acts.
+
+    Attributes:
+        network: the network now.
+        registry: the node types.
+        parts: the vehicle's sensors and effectors now.
+        blueprint: the vehicle's blueprint (a part's change is for all of its vehicles).
+        rules: the level whose rules a part's change must keep, or None.
+        apply: apply a network edit (True when applied).
+        do: apply a command (raises CommandError when refused).
+        say: tell the player what happened.
+        refuse: tell the player why something was refused.
+        edited: a part was changed (the play screen autosaves; the panel shows it again).
+    """
+
+    network: Callable[[], Network]
+    registry: Mapping[str, NodeType]
+    parts: Callable[[], Sequence[Part]]
+    blueprint: str
+    rules: Callable[[], LevelSpec | None]
+    apply: Callable[[Edit], bool]
+    do: Callable[[Command], None]
+    say: Callable[[str], None]
+    refuse: Callable[[str], None]
+    edited: Callable[[], None]
+
+
+class SelectionPanel:
+    """Shows the selection in the fields panel and applies what is typed there.
+
+    Args:
+        fields: the panel's widgets.
+        selection: what is selected.
+        target: what is edited and how.
+    """
+
+    def __init__(self, fields: FieldsPanel, selection: Selection, target: Target) -> None:
+        self.fields = fields
+        self.selection = selection
+        self.target = target
+
+    def part(self) -> Part | None:
+        """The one selected sensor or effector, or None."""
+        name = self.selection.single()
+        return next((p for p in self.target.parts() if p.name == name), None)
+
+    def show(self) -> None:
+        """The panel for what is selected: a wire, a node, a sensor or effector, or nothing."""
+        t = self.target
+        network = t.network()
+        wire = self.selection.wire
+        node = self.selection.single_node()
+        part = self.part()
+        if wire is not None and wire < len(network.connections):
+            w = network.connections[wire]
+            self.fields.show(f"wire {w.source} -> {w.target}", wire_fields(w), APPLY_TIP)
+        elif node is not None:
+            kind = t.registry[node.type]
+            described = f"{node.id} ({node.type}): {kind.description}"
+            self.fields.show(described, node_fields(kind, node.params), APPLY_TIP)
+        elif part is not None:
+            described = describe_part(part, t.blueprint, t.rules())
+            self.fields.show(described, part_fields(part), APPLY_TIP)
+        else:
+            self.fields.show(NOTHING_SELECTED, [], None)
+
+    def apply(self) -> None:
+        """Apply the values typed in the panel to what it shows."""
+        t = self.target
+        try:
+            changed = changes(self.fields.fields, self.fields.texts())
+        except ValueError as exc:
+            t.refuse(str(exc))
+            return
+        network = t.network()
+        wire = self.selection.wire
+        node = self.selection.single_node()
+        part = self.part()
+        if wire is not None and wire < len(network.connections):
+            w = network.connections[wire]
+            scale, offset = changed.get("scale", w.scale), changed.get("offset", w.offset)
+            if t.apply(SetWire(wire, scale, offset)):
+                t.say(f"Wire set: scale {scale:g}, offset {offset:g}")
+        elif node is not None:
+            if not changed:
+                t.say(f"Nothing changed: {node.id} already has these values")
+            elif t.apply(SetParams(node.id, changed)):
+                t.say(f"{node.id}: {', '.join(sorted(changed))} set")
+        elif part is not None:
+            self._apply_part(part, changed)
+
+    def _apply_part(self, part: Part, changed: dict[str, Value]) -> None:
+        """Change a sensor or effector, for every vehicle of the blueprint."""
+        t = self.target
+        if not changed:
+            t.say(f"Nothing changed: {part.name} already has these values")
+            return
+        try:
+            commands = part_commands(t.blueprint, part, changed, t.rules())
+        except PartError as exc:
+            t.refuse(str(exc))
+            return
+        for done, command in enumerate(commands):
+            try:
+                t.do(command)
+            except CommandError as exc:
+                if done:
+                    t.edited()
+                t.refuse(exc.reason)
+                return
+        t.edited()
+        t.say(f"{part.name}: {', '.join(sorted(changed))} set for every {t.blueprint}")
