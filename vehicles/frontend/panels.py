@@ -34,8 +34,10 @@ from vehicles.frontend.widgets import (
     Status,
     chosen_option,
     dropdown,
+    over_open_list,
 )
 from vehicles.play.describe import describe, part_spec
+from vehicles.play.values import show_value
 
 if TYPE_CHECKING:
     from vehicles.frontend.view import DisplayOptions
@@ -289,6 +291,10 @@ class ControlPanel:
         self.message.say(text, refused, hold)
 
     def handle(self, event: pygame.event.Event) -> bool:
+        if event.type == pygame.MOUSEWHEEL and over_open_list(
+            [self.blueprint], pygame.mouse.get_pos()
+        ):
+            return True  # the open list's, never the world's
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
             buttons = {
                 self.run: "run",
@@ -506,7 +512,7 @@ class Inspector:
     def _choose_field(self, field: str) -> None:
         spec = part_spec(self._world(), self._shown, chosen_option(self.part))
         value = spec.model_dump(mode="json").get(field, "") if spec is not None else ""
-        self.value.set_text("" if value is None else _shown(value))
+        self.value.set_text(show_value(value))
 
     def update(self, seconds: float) -> None:
         self.message.update(seconds)
@@ -532,6 +538,9 @@ class Inspector:
         self.info.set_image(image)
 
     def handle(self, event: pygame.event.Event) -> bool:
+        menus = [self.part, self.field]
+        if event.type == pygame.MOUSEWHEEL and over_open_list(menus, pygame.mouse.get_pos()):
+            return True  # the open list's, never the world's
         if self._shown is None:
             return False
         if event.type == pygame_gui.UI_BUTTON_PRESSED and event.ui_element is self.apply:
@@ -565,11 +574,3 @@ class Inspector:
                 self._choose_field(event.text)
                 return True
         return False
-
-
-def _shown(value: object) -> str:
-    if isinstance(value, list):
-        return ", ".join(_shown(v) for v in value)
-    if isinstance(value, float):
-        return f"{value:g}"
-    return str(value)

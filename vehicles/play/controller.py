@@ -41,8 +41,9 @@ from vehicles.level.io import level_from_data, save_level
 from vehicles.level.schema import ControlMode, LevelSpec
 from vehicles.network.model import Network
 from vehicles.play.describe import part_spec
+from vehicles.play.params import part_fields
 from vehicles.play.puzzle import Puzzle
-from vehicles.play.values import parse_number, parse_value
+from vehicles.play.values import parse_number
 from vehicles.replay.store import Recordings
 from vehicles.run.service import Run
 from vehicles.run.summary import Summary
@@ -267,8 +268,11 @@ class PlayController:
         obj = self.world.by_name.get(name or "")
         if spec is None or obj is None or obj.blueprint is None:
             return Reply("Only a vehicle's sensors and effectors can be set", refused=True)
+        typed = next((f for f in part_fields(spec) if f.name == field), None)
+        if typed is None:
+            return Reply.no(f"a {part.partition(':')[0]} has no field {field!r}")
         try:
-            value = parse_value(text, spec.model_dump(mode="json").get(field))
+            value = typed.read(text)
         except ValueError as exc:
             return Reply.no(str(exc))
         if self.puzzle is not None and self.rules_apply:
