@@ -1,11 +1,13 @@
 """The command line as a new user meets it: shipped levels, no display, bad levels."""
 
 import os
+import re
 import subprocess
 import sys
 
 from tests.conftest import LEVELS, ROOT
-from vehicles.run.cli import EXIT_BAD_INPUT, no_display
+from vehicles.limits import WORK_BUDGET
+from vehicles.run.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, main, no_display
 
 
 def command(*args, env=None, cwd=ROOT):
@@ -20,7 +22,27 @@ def test_check_with_no_file_checks_every_shipped_level_one_line_each(tmp_path):
     lines = out.stdout.strip().splitlines()
     levels = sorted(p for p in LEVELS.glob("*.toml") if p.name != "campaign.toml")
     shipped = [*levels, LEVELS / "campaign.toml", *sorted(LEVELS.glob("campaign/*.toml"))]
-    assert lines == [f"{path}: ok" for path in shipped]
+    campaign = LEVELS / "campaign.toml"
+    work = re.compile(r"^ok, work per step about [\d,]+ units of " + f"{WORK_BUDGET:,}$")
+    assert [line.rpartition(": ")[0] for line in lines] == [str(p) for p in shipped]
+    for path, line in zip(shipped, lines, strict=True):
+        note = line.rpartition(": ")[2]
+        assert note == "ok" if path == campaign else work.match(note), line
+
+
+def test_ctrl_c_in_the_window_closes_it_and_says_so_in_one_line(monkeypatch, capsys):
+    import pygame
+
+    from vehicles.frontend import app as app_module
+
+    def interrupted(self, seconds, events):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(app_module.App, "frame", interrupted)
+    assert main(["play", str(LEVELS / "braitenberg-2a.toml")]) == EXIT_INTERRUPTED
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and lines[0].endswith(" play: interrupted (Ctrl+C)"), lines
+    assert not pygame.display.get_init()  # the window was closed as on leaving
 
 
 def test_the_window_commands_without_a_display_say_so_and_exit_2():

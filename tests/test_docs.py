@@ -20,10 +20,21 @@ def test_the_annotated_example_level_is_valid_and_runs():
 
 
 def test_the_documented_limits_are_the_enforced_ones():
-    from vehicles.level import schema
+    from vehicles import limits as run_limits
+    from vehicles.campaign.progress import MAX_ATTEMPTS
+    from vehicles.errors import MAX_SHOWN
+    from vehicles.frontend.export import MAX_FPS, MAX_FRAMES
+    from vehicles.level import budget, schema
     from vehicles.network import model, signals
     from vehicles.network.nodes.transfer import MAX_POINTS
-    from vehicles.reading import MAX_DEPTH, MAX_FILE_BYTES, MAX_STRING, MAX_VALUES
+    from vehicles.reading import (
+        MAX_DEPTH,
+        MAX_FILE_BYTES,
+        MAX_REPLAY_BYTES,
+        MAX_REPLAY_VALUES,
+        MAX_STRING,
+        MAX_VALUES,
+    )
 
     text = (LEVELS / "README.md").read_text()
     limits = text[text.index("## Limits") :]
@@ -41,6 +52,17 @@ def test_the_documented_limits_are_the_enforced_ones():
         f"| vertices of a polygon | {schema.MAX_POLYGON_VERTICES} |",
         f"| {schema.MAX_PULSES_LIMIT} / {schema.MAX_TICKS_PER_STEP} |",
         f"±{signals.SIGNAL_LIMIT:,.0f}",
+        f"| {run_limits.WORK_BUDGET:,} units |",
+        f"a replay's end) | {run_limits.MAX_STEPS:,} |",
+        f"| {MAX_REPLAY_BYTES // 2**20} MiB ({MAX_REPLAY_BYTES:,} bytes) |",
+        f"| values in one replay | {MAX_REPLAY_VALUES:,} |",
+        f"| {run_limits.MAX_COMMANDS:,} / {run_limits.MAX_HASHES:,} |",
+        f"| {run_limits.MAX_RUNS:,} |",
+        f"| {MAX_FRAMES:,} / {MAX_FPS} |",
+        f"`progress.json` | {MAX_ATTEMPTS} |",
+        f"prints the first {MAX_SHOWN} and a count",
+        f"within its range, {budget.SENSE_UNITS} units each",
+        f"each moving body costs {budget.BODY_UNITS} units",
     ]
     missing = [e for e in expected if e not in limits]
     assert missing == []

@@ -19,6 +19,7 @@ from vehicles.campaign.progress import (
     with_attempt,
 )
 from vehicles.network.model import Connection, Network
+from vehicles.reading import MAX_FILE_BYTES
 
 ONE_WIRE = Network(connections=(Connection(source="eye", target="motor"),))
 TWO_WIRES = Network(
@@ -128,3 +129,21 @@ def test_progress_survives_a_kill_at_any_moment(tmp_path):
         assert total >= seen
         seen = total
     assert not list(tmp_path.glob("*.corrupt"))
+
+
+def test_the_history_stays_within_what_the_reader_reads(tmp_path):
+    """40 levels of 200 attempts each, every one met: bests and recent attempts are kept, and
+    the file reads back (unbounded, it took 966 KB, over the reader's limit)."""
+    store = ProgressStore(tmp_path / "progress.json")
+    progress = Progress()
+    for level in range(40):
+        for i in range(200):
+            score = _score(time=200.0 - i * 0.37 - level, parts=1 + i % 7, collisions=i % 3)
+            progress = with_attempt(progress, f"levels/campaign/{level:02d}.toml", score, TWO_WIRES)
+    store.save(progress)
+    assert store.path.stat().st_size <= MAX_FILE_BYTES
+    again, message = store.load()
+    assert message == "" and again == progress
+    level = again.of("levels/campaign/07.toml")
+    assert level.attempted == 200 and len(level.attempts) == MAX_ATTEMPTS
+    assert level.best["time"].value == 200.0 - 199 * 0.37 - 7

@@ -137,3 +137,36 @@ def test_the_paper_path_finding_level_is_solved_by_its_transfer_function_wiring(
     assert outcome.goal == "met"
     assert set(world.goal_status.reached) == {"seeker1", "seeker2", "seeker3"}
     assert outcome.time < 60
+
+
+def test_a_trace_given_its_file_is_written_as_the_run_goes(tmp_path):
+    from vehicles.run.trace import TraceRecorder
+
+    level = load_level(LEVELS / "braitenberg-2b.toml")
+    kept, streamed = World(level), World(level)
+    out = tmp_path / "run.json"
+    memory = TraceRecorder(kept, "level.toml", 5)
+    written = TraceRecorder(streamed, "level.toml", 5, out=out)
+    sizes = []
+    for _ in range(200):
+        for world, recorder in ((kept, memory), (streamed, written)):
+            world.step()
+            recorder.after_step()
+        sizes.append(sum(p.stat().st_size for p in tmp_path.iterdir()))
+    assert not out.exists() and written.data["steps"] == []  # nothing held, nothing final
+    assert sizes[-1] > sizes[0]
+    memory.finish({"goal": "none"})
+    written.finish({"goal": "none"})
+    assert json.loads(out.read_text()) == memory.data
+    assert [p.name for p in tmp_path.iterdir()] == ["run.json"]
+
+
+def test_a_trace_cut_short_leaves_nothing(tmp_path):
+    from vehicles.run.trace import TraceRecorder
+
+    world = World(load_level(LEVELS / "braitenberg-2b.toml"))
+    recorder = TraceRecorder(world, "level.toml", out=tmp_path / "run.json")
+    world.step()
+    recorder.after_step()
+    recorder.abort()
+    assert list(tmp_path.iterdir()) == []

@@ -12,8 +12,11 @@ import pytest
 
 from tests.conftest import DATA, LEVELS, ROOT
 from tests.study_util import wander_level
+from vehicles.limits import MAX_RUNS
 from vehicles.network.files import save_network
 from vehicles.run.cli import main
+from vehicles.study.command import worker_count
+from vehicles.study.pool import default_workers
 
 PATH_FINDING = LEVELS / "paper-path-finding.toml"
 LAST_LINE = re.compile(
@@ -22,6 +25,8 @@ LAST_LINE = re.compile(
 RUN_LINE = re.compile(r"^(.*): (\d+) steps, ([\d.]+) s simulated, (\d+) collisions$")
 INTERRUPT_TIMEOUT_S = 60  # seconds for an interrupted sweep to stop
 INTERRUPTED_SEEDS = 4  # runs of the interrupted sweep, about a second each, two at a time
+VARY_AVOID = "seeker.avoid.range=[0, 40]"
+SPEEDUP_SLACK = 0.25  # of the clocks: processor and wall seconds are not read at one instant
 
 
 def command(*args, **kwargs):
@@ -249,7 +254,7 @@ def test_ctrl_c_stops_the_workers_keeps_finished_rows_and_resume_runs_the_rest(t
     sweep.send_signal(signal.SIGINT)
     stdout, stderr = sweep.communicate(timeout=INTERRUPT_TIMEOUT_S)
     assert sweep.returncode == 130, stderr
-    assert "Traceback" not in stderr
+    assert "Traceback" not in stderr and "leaked semaphore" not in stderr
     assert "interrupted" in stderr
     kept = rows(out)
     assert 1 <= len(kept) < INTERRUPTED_SEEDS
@@ -322,3 +327,100 @@ def test_a_missing_extra_exits_2_with_what_to_install(
     assert code == 2
     assert stderr.startswith(hint)
     assert not (tmp_path / "r.csv").exists() and "sweep:" not in stdout
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="reads /proc")
+def test_kill_9_of_the_sweep_ends_its_workers_fork_server_and_resource_tracker(tmp_path):
+    out = tmp_path / "results.csv"
+    args = ["sweep", str(PATH_FINDING), "--vary", VARY_AVOID, "--seeds", "40", "--workers", "2"]
+    sweep = subprocess.Popen(
+        [sys.executable, "main.py", *args, "--out", str(out)],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + INTERRUPT_TIMEOUT_S
+    while len(_descendants(sweep.pid)) < 4:  # two workers, the fork server, the tracker
+        assert sweep.poll() is None and time.monotonic() < deadline, "the pool did not start"
+        time.sleep(0.02)
+    processes = _descendants(sweep.pid)
+    sweep.kill()
+    sweep.wait()
+    deadline = time.monotonic() + INTERRUPT_TIMEOUT_S
+    while any(_alive(pid) for pid in processes):
+        assert time.monotonic() < deadline, "a pool process outlived the sweep"
+        time.sleep(0.05)
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs named pipes")
+def test_results_that_are_not_a_regular_file_are_refused_without_reading(tmp_path, capsys):
+    fifo = tmp_path / "results.csv"
+    os.mkfifo(fifo)
+    for extra in ([], ["--resume"]):
+        code, _, stderr = sweep_in_process(
+            capsys, str(PATH_FINDING), "--vary", "world.seed=1", "--out", str(fifo), *extra
+        )
+        assert code == 2
+        assert stderr.strip() == f"{fifo}: cannot write it: it exists and is not a regular file"
+
+
+def test_workers_are_capped_at_the_runs_and_the_cores_with_a_note(tmp_path, capsys):
+    cores = default_workers()
+    code, stdout, stderr = sweep_in_process(
+        capsys,
+        str(wander_level(tmp_path)),
+        "--vary",
+        "wanderer.left_kick.probability=0.2;0.4;0.6",
+        "--out",
+        str(tmp_path / "r.csv"),
+        "--workers",
+        "64",
+    )
+    assert code == 0, stderr
+    workers = min(3, cores)
+    limits = "3 runs" + (f" and {cores} core{'s' if cores > 1 else ''}")
+    assert f"sweep: --workers 64: starting {workers} ({limits})" in stderr
+    last = LAST_LINE.match(stdout.strip().splitlines()[-1])
+    assert int(last.group(3)) == workers
+    # processor seconds over wall seconds: never more runs at once than the workers
+    assert float(last.group(5)) <= workers + SPEEDUP_SLACK
+
+
+@pytest.mark.parametrize("workers", ["-1", "0", "many"])
+def test_one_message_gives_the_allowed_number_of_workers(workers, tmp_path):
+    out = command(
+        "sweep",
+        str(PATH_FINDING),
+        "--vary",
+        "world.seed=1",
+        "--out",
+        str(tmp_path / "r.csv"),
+        "--workers",
+        workers,
+    )
+    assert out.returncode == 2
+    assert f"argument --workers: expected a whole number above 0, got '{workers}'" in out.stderr
+
+
+def test_a_sweep_of_more_runs_than_allowed_is_refused_before_any_run(tmp_path, capsys):
+    code, _, stderr = sweep_in_process(
+        capsys,
+        str(PATH_FINDING),
+        "--vary",
+        "world.seed=1",
+        "--seeds",
+        str(MAX_RUNS + 1),
+        "--out",
+        str(tmp_path / "r.csv"),
+    )
+    assert code == 2
+    assert f"a sweep makes at most {MAX_RUNS:,} runs" in stderr
+    assert not (tmp_path / "r.csv").exists()
+
+
+def test_worker_count_is_what_was_asked_within_the_runs_and_the_cores(capsys):
+    assert worker_count(None, 16, 2) == 2 and capsys.readouterr().err == ""
+    assert worker_count(None, 1, 8) == 1 and capsys.readouterr().err == ""
+    assert worker_count(64, 16, 2) == 2
+    assert capsys.readouterr().err == "sweep: --workers 64: starting 2 (16 runs and 2 cores)\n"
+    assert worker_count(8, 100, None) == 8  # a cluster's workers are not this machine's cores

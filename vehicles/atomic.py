@@ -1,10 +1,12 @@
 """Writing files whole or not at all: write a temporary file beside the target, then rename.
 
-The temporary file is named ``.{target}.{pid}.{random}.tmp``. A writer killed before the rename
-(``kill -9``, a power cut) leaves it behind; the next write into the same folder removes every
-such file whose process is gone, so crashes never pile up temporaries. Only regular files (or
-new ones) are ever replaced: a path naming a device, a pipe, a folder or a symlink is refused,
-since renaming over it would silently put a regular file in its place.
+The temporary file is named ``.{target}.{pid}.{random}.tmp`` and created anew (never opened if
+something, a symlink say, is already there). A writer killed before the rename (``kill -9``, a
+power cut) leaves it behind; the next write into the same folder removes every such file whose
+process is gone, so crashes never pile up temporaries. Only regular files (or new ones) are ever
+replaced: a path naming a device, a pipe, a folder or a symlink is refused, since renaming over
+it would silently put a regular file in its place. :func:`write_atomic` writes bytes it has
+whole; :func:`atomic_output` gives a file to write as one goes (an animation, frame by frame).
 """
 
 from __future__ import annotations
@@ -12,7 +14,10 @@ from __future__ import annotations
 import os
 import stat
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import BinaryIO
 
 FILE_MODE = 0o666  # before the umask, as open() would create it
 TEMP_SUFFIX = ".tmp"
@@ -53,11 +58,27 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
         NotWritableError: if ``path`` exists and is not a regular file (see :func:`check_writable`).
         OSError: if the folder cannot be written.
     """
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    with atomic_output(path) as handle:
+        handle.write(raw)
+
+
+@contextmanager
+def atomic_output(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
+    """A new temporary file beside ``path``, open for writing; when the block ends it is
+    flushed, synced and renamed over ``path``; on any error (Ctrl+C included) it is removed and
+    the old file is left as it was. Stale temporaries of dead writers in the folder are removed
+    first. Another process may write the temporary too, through ``/dev/fd/N`` of the handle's
+    descriptor (:func:`descriptor_path`).
+
+    Raises:
+        NotWritableError: if ``path`` exists and is not a regular file (see :func:`check_writable`).
+        OSError: if the folder cannot be written.
+    """
     check_writable(path)
     target = Path(path)
     folder = target.parent
     remove_stale_temporaries(folder)
-    raw = data.encode("utf-8") if isinstance(data, str) else data
     umask = os.umask(0)
     os.umask(umask)
     fd, tmp = tempfile.mkstemp(
@@ -66,13 +87,21 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
     try:
         os.chmod(tmp, FILE_MODE & ~umask)
         with os.fdopen(fd, "wb") as handle:
-            handle.write(raw)
+            yield handle
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def descriptor_path(handle: BinaryIO) -> str | None:
+    """A path by which a child process given the handle's descriptor (``pass_fds``) opens the
+    very same file, whatever is renamed or planted in the folder meanwhile, or None where the
+    system has no ``/dev/fd``."""
+    path = f"/dev/fd/{handle.fileno()}"
+    return path if os.path.exists(path) else None
 
 
 def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 PathPart = str | int
+MAX_SHOWN = 10  # problems printed for one file, at most; a last line counts the others
 
 
 def printable(text: str) -> str:
@@ -67,7 +68,14 @@ class InputError(Exception):
         super().__init__(self.render())
 
     def render(self) -> str:
-        return "\n".join(p.render(self.source) for p in self.problems)
+        """One line per problem, at most :data:`MAX_SHOWN` of them and a line counting the
+        rest, so a file full of errors is still a few lines."""
+        lines = [p.render(self.source) for p in self.problems[:MAX_SHOWN]]
+        hidden = len(self.problems) - MAX_SHOWN
+        if hidden > 0:
+            more = "problem" if hidden == 1 else "problems"
+            lines.append(f"{printable(self.source)}: and {hidden:,} more {more}")
+        return "\n".join(lines)
 
     @property
     def first_line(self) -> str:

@@ -7,9 +7,11 @@ specs (``model_copy(update=...)``).
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, StrictBool
+
+from vehicles.limits import steps_problem
 
 #: Every number a schema accepts is at most this in size, and every positive one at least
 #: MIN_POSITIVE, so that products and quotients of them (force over mass, gain times signal)
@@ -39,15 +41,44 @@ PositiveNumber = Annotated[
 ]
 NonNegativeNumber = Annotated[float, _Finite, Field(ge=0), AfterValidator(_not_huge)]
 PositiveInt = Annotated[int, Field(strict=True, gt=0)]
+#: A whole number of 0 or more (not a boolean, not 1.0).
+Count = Annotated[int, Field(strict=True, ge=0)]
+#: true or false, nothing else (not 0 or 1).
+Flag = StrictBool
+
+
+def _at_most_max_steps(value: int) -> int:
+    problem = steps_problem(value)
+    if problem:
+        raise ValueError(problem)
+    return value
+
+
+#: A motion step or a number of them, within a run's limit (:data:`vehicles.limits.MAX_STEPS`).
+Step = Annotated[int, Field(strict=True, ge=0), AfterValidator(_at_most_max_steps)]
+
+
+def _whole_number(value: Any) -> Any:
+    """Only a whole number can be a format version: ``true`` and ``1.0`` are not ``1``."""
+    if type(value) is not int:
+        shown = "a table" if isinstance(value, dict) else repr(value)
+        raise ValueError(f"expected a whole number, got {shown}")
+    return value
+
+
+#: A file format's version 1, as a whole number.
+Version1 = Annotated[Literal[1], BeforeValidator(_whole_number)]
 #: A point or vector ``[x, y]`` in world units.
 Vec2 = tuple[Number, Number]
 NAME_PATTERN = r"^[A-Za-z_][A-Za-z0-9_\-]*$"
 COLOUR_PATTERN = r"^#[0-9a-fA-F]{6}$"
+HASH_PATTERN = r"^[0-9a-f]{64}$"  # a SHA-256 hex digest (World.state_hash)
 #: What to type, in a player's words, where a text does not match a pattern.
 PATTERN_HINTS = {
     NAME_PATTERN: "use letters, digits, _ and -, starting with a letter or _ (for example"
     " left_eye)",
     COLOUR_PATTERN: "use #rrggbb, for example #ff8800",
+    HASH_PATTERN: "expected a state hash, 64 hexadecimal digits (0-9, a-f)",
 }
 #: An identifier: a sensor, effector, node, object or blueprint name.
 Name = Annotated[str, Field(pattern=NAME_PATTERN, max_length=64)]

@@ -27,7 +27,7 @@ from vehicles.level.schema import LevelSpec
 from vehicles.network.model import Network
 from vehicles.network.registry import problems_from_validation
 from vehicles.reading import load_toml
-from vehicles.schema_types import Spec
+from vehicles.schema_types import Spec, Version1
 
 CAMPAIGN_FORMAT = "vehicles-campaign"
 
@@ -39,7 +39,7 @@ class EntrySpec(Spec):
 
 class CampaignSpec(Spec):
     format: Literal["vehicles-campaign"]
-    version: Literal[1]
+    version: Version1
     levels: tuple[EntrySpec, ...]
 
     @field_validator("levels")

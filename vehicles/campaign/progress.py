@@ -1,12 +1,15 @@
 """The player's progress through the campaign, kept in the user's data folder.
 
 Per level (keyed by its campaign entry's ``key``): the best result per measure among the
-attempts that met the goal, with the solution that made it, and the earlier attempts (the last
-:data:`MAX_ATTEMPTS`, for the result card's histogram). The file is JSON
-(``vehicles-progress`` version 1, validated by the models below) written atomically after
-every attempt, so a game killed at any moment leaves the previous file or the new one whole.
-A file that cannot be read is set aside (``.corrupt`` added to its name) and reported, and the
-player starts afresh.
+attempts that met the goal, with the solution that made it, the recent attempts (the last
+:data:`MAX_ATTEMPTS`, for the result card's histogram) and how many there were in all. The
+history is bounded so that the file never outgrows its reader: compact JSON
+(``vehicles-progress`` version 1, validated by the models below), and should it still pass the
+guarded reader's :data:`~vehicles.reading.MAX_FILE_BYTES` (a campaign of very many levels),
+the oldest attempts are dropped, never a best. It is written atomically after every attempt,
+so a game killed at any moment leaves the previous file or the new one whole. A file that
+cannot be read is set aside (``.corrupt`` added to its name) and reported, and the player
+starts afresh.
 """
 
 from __future__ import annotations
@@ -23,11 +26,11 @@ from vehicles.campaign.attempt import MEASURES, Measure, Score
 from vehicles.errors import InputError
 from vehicles.network.model import Network
 from vehicles.network.registry import problems_from_validation
-from vehicles.reading import load_json
-from vehicles.schema_types import NonNegativeNumber, Spec
+from vehicles.reading import MAX_FILE_BYTES, load_json
+from vehicles.schema_types import Flag, NonNegativeNumber, Spec, Version1
 
 PROGRESS_FILE = "progress.json"
-MAX_ATTEMPTS = 200  # earlier attempts kept per level
+MAX_ATTEMPTS = 50  # recent attempts kept per level
 LevelState = Literal["locked", "open", "solved"]
 Count = Annotated[int, Field(strict=True, ge=0)]
 
@@ -35,7 +38,7 @@ Count = Annotated[int, Field(strict=True, ge=0)]
 class AttemptRecord(Spec):
     """One attempt's figures: met or not, seconds, parts and collisions."""
 
-    met: bool
+    met: Flag
     time: NonNegativeNumber
     parts: Count
     collisions: Count
@@ -53,17 +56,26 @@ class Best(Spec):
 
 
 class LevelProgress(Spec):
+    """One level's bests, its recent attempts and how many attempts there were in all."""
+
     best: dict[Measure, Best] = Field(default_factory=dict)
-    attempts: tuple[AttemptRecord, ...] = ()
+    attempts: tuple[AttemptRecord, ...] = ()  # older files hold up to 200: trimmed when next kept
+    tries: Count = 0
 
     @property
     def solved(self) -> bool:
         return bool(self.best)
 
+    @property
+    def attempted(self) -> int:
+        """Attempts made in all (files written before ``tries`` was kept hold their recent
+        attempts only)."""
+        return max(self.tries, len(self.attempts))
+
 
 class Progress(Spec):
     format: Literal["vehicles-progress"] = "vehicles-progress"
-    version: Literal[1] = 1
+    version: Version1 = 1
     levels: dict[str, LevelProgress] = Field(default_factory=dict)
 
     def of(self, key: str) -> LevelProgress:
@@ -80,8 +92,23 @@ def with_attempt(progress: Progress, key: str, score: Score, solution: Network) 
             if measure not in best or value < best[measure].value:
                 best[measure] = Best(value=value, solution=solution)
     attempts = (*level.attempts, AttemptRecord.of(score))[-MAX_ATTEMPTS:]
-    updated = LevelProgress(best=best, attempts=attempts)
+    updated = LevelProgress(best=best, attempts=attempts, tries=level.attempted + 1)
     return progress.model_copy(update={"levels": {**progress.levels, key: updated}})
+
+
+def progress_text(progress: Progress) -> str:
+    """The file's text: compact JSON within :data:`MAX_FILE_BYTES`, the oldest attempts of
+    every level dropped (by halves) while it would not be."""
+    keep = MAX_ATTEMPTS
+    text = progress.model_dump_json()
+    while len(text.encode("utf-8")) > MAX_FILE_BYTES and keep > 0:
+        keep //= 2
+        levels = {
+            key: level.model_copy(update={"attempts": level.attempts[len(level.attempts) - keep :]})
+            for key, level in progress.levels.items()
+        }
+        text = progress.model_copy(update={"levels": levels}).model_dump_json()
+    return text
 
 
 def level_states(keys: Sequence[str], progress: Progress) -> list[LevelState]:
@@ -118,7 +145,7 @@ class ProgressStore:
 
     def save(self, progress: Progress) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(self.path, progress.model_dump_json(indent=1))
+        write_atomic(self.path, progress_text(progress))
 
     def record(self, key: str, score: Score, solution: Network) -> Progress:
         """Add an attempt to the stored progress and write it; returns the new progress."""

@@ -14,6 +14,7 @@ from vehicles.commands.objects import object_of
 from vehicles.level.checks import KEYFRAME_SLACK, shape_extent
 from vehicles.level.schema import Controlled, ControlMode, KeyframeSpec
 from vehicles.network.registry import problems_from_validation
+from vehicles.schema_types import Flag, Name, Number
 
 if TYPE_CHECKING:
     from vehicles.world.world import World
@@ -27,7 +28,7 @@ class SetControl(Command):
 
     name = "control"
     mode: ControlMode
-    object: str | None = None
+    object: Name | None = None
 
     def apply(self, world: World) -> list[Command]:
         if self.object is None:
@@ -57,7 +58,7 @@ class SetKeyframes(Command):
     present time, in increasing time. An object following its keyframes keeps at least one."""
 
     name = "keyframes"
-    object: str
+    object: Name
     keyframes: tuple[KeyframeSpec, ...]
 
     def apply(self, world: World) -> list[Command]:
@@ -91,8 +92,8 @@ class SetPresent(Command):
     (the undo of a change: it puts the old lead back)."""
 
     name = "present"
-    time: float
-    relative: bool = False
+    time: Number
+    relative: Flag = False
 
     def apply(self, world: World) -> list[Command]:
         present = world.time + self.time if self.relative else self.time

@@ -18,6 +18,7 @@ from vehicles.commands.objects import object_of
 from vehicles.errors import InputError
 from vehicles.network.edits import Edit, EditError, Wiring, edit_from_data, edit_to_data
 from vehicles.network.model import Network
+from vehicles.schema_types import Name
 
 if TYPE_CHECKING:
     from vehicles.world.world import World
@@ -50,7 +51,7 @@ class SetNetwork(Command):
     vehicle sharing its network (``"blueprint"``) a whole network."""
 
     name = "network"
-    object: str
+    object: Name
     network: Network
     scope: Scope = "vehicle"
 
@@ -73,7 +74,7 @@ class EditNetwork(Command):
     (it gets a fork of its own) or for every vehicle sharing its network."""
 
     name = "edit"
-    object: str
+    object: Name
     edit: EditField
     scope: Scope = "vehicle"
 
@@ -101,9 +102,9 @@ class AssignNetwork(Command):
     ``members`` (which leave the network they ran; a fork no one runs any more is dropped)."""
 
     name = "share"
-    key: str
+    key: Name
     network: Network
-    members: tuple[str, ...] = ()
+    members: tuple[Name, ...] = ()
 
     def apply(self, world: World) -> list[Command]:
         objs = [_controlled(world, m) for m in self.members]
@@ -139,8 +140,8 @@ class Fork(Command):
     own name)."""
 
     name = "fork"
-    object: str
-    fork: str | None = None
+    object: Name
+    fork: Name | None = None
 
     def apply(self, world: World) -> list[Command]:
         obj = _controlled(world, self.object)

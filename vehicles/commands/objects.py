@@ -13,10 +13,11 @@ import pymunk
 from pydantic import ValidationError
 
 from vehicles.commands.base import Command, CommandError, reasons
+from vehicles.level.budget import growth_refusal
 from vehicles.level.checks import shape_extent
-from vehicles.level.edit import SPEC_TYPES, TABLES, ObjectKind, Placeable, find_object
+from vehicles.level.edit import SPEC_TYPES, TABLES, ObjectKind, Placeable, find_object, with_object
 from vehicles.network.registry import problems_from_validation
-from vehicles.schema_types import Colour, Spec
+from vehicles.schema_types import Colour, Count, Flag, Name, Number, Spec, Vec2
 from vehicles.world.objects import make_shape
 
 if TYPE_CHECKING:
@@ -53,10 +54,10 @@ class AddObject(Command):
     name = "add"
     kind: ObjectKind
     spec: dict[str, Any]
-    index: int | None = None
-    velocity: tuple[float, float] | None = None
-    angular_velocity: float | None = None
-    live_pose: tuple[float, float, float] | None = None
+    index: Count | None = None
+    velocity: Vec2 | None = None
+    angular_velocity: Number | None = None
+    live_pose: tuple[Number, Number, Number] | None = None
 
     def apply(self, world: World) -> list[Command]:
         spec = self._validated(world)
@@ -93,6 +94,9 @@ class AddObject(Command):
                 f"({spec.position[0]:g}, {spec.position[1]:g}) puts {spec.name} outside the"
                 f" world, which is {width:g} by {height:g}"
             )
+        refusal = growth_refusal(world.level, with_object(world.level, self.kind, spec, self.index))
+        if refusal:
+            raise CommandError(refusal)
         return spec
 
     def describe(self) -> str:
@@ -104,7 +108,7 @@ class RemoveObject(Command):
     """Take an object out of the running world and out of the level."""
 
     name = "remove"
-    object: str
+    object: Name
 
     def apply(self, world: World) -> list[Command]:
         obj = object_of(world, self.object)
@@ -153,9 +157,9 @@ class Move(Command):
     rest. Before the first step it also moves where the object starts."""
 
     name = "move"
-    object: str
-    position: tuple[float, float]
-    heading: float | None = None
+    object: Name
+    position: Vec2
+    heading: Number | None = None
 
     def apply(self, world: World) -> list[Command]:
         obj = object_of(world, self.object, moving=True)
@@ -163,6 +167,8 @@ class Move(Command):
         x, y = self.position
         if not (math.isfinite(x) and math.isfinite(y)):
             raise CommandError("a position needs two finite numbers")
+        if self.heading is not None and not math.isfinite(self.heading):
+            raise CommandError("a heading is a finite number of degrees")
         if not (0 <= x <= width and 0 <= y <= height):
             raise CommandError(
                 f"({x:g}, {y:g}) is outside the world: x 0 to {width:g}, y 0 to {height:g}"
@@ -185,9 +191,9 @@ class SetColour(Command):
     """Change a moving object's colour quality (``#rrggbb``), which others' sensors see."""
 
     name = "colour"
-    object: str
+    object: Name
     colour: str
-    live_only: bool = False  # the run alone (undo of a removal), not the level
+    live_only: Flag = False  # the run alone (undo of a removal), not the level
 
     def apply(self, world: World) -> list[Command]:
         obj = object_of(world, self.object, moving=True)
@@ -211,8 +217,8 @@ class SetBehaviour(Command):
     free body, its sensors still read and its effectors push nothing."""
 
     name = "behaviour"
-    object: str
-    on: bool
+    object: Name
+    on: Flag
 
     def apply(self, world: World) -> list[Command]:
         obj = object_of(world, self.object, moving=True)

@@ -9,7 +9,9 @@ from pydantic import ValidationError
 
 from vehicles.commands.base import Command, CommandError, reasons
 from vehicles.errors import InputError
+from vehicles.level.budget import growth_refusal
 from vehicles.network.registry import problems_from_validation
+from vehicles.schema_types import Name, Number, PositiveInt
 
 if TYPE_CHECKING:
     from vehicles.world.world import World
@@ -44,6 +46,15 @@ def _set_field(world: World, blueprint: str, table: str, part: str, field: str, 
     if field not in data:
         raise CommandError(f"{old.name} has no field {field!r}")
     new = revalidated(old, {field: value})
+    if table == "sensors":  # what a sensor reaches is part of the work per step
+        spec = world.level.blueprints[blueprint]
+        sensors = list(spec.sensors)
+        sensors[index] = new
+        changed = {blueprint: spec.model_copy(update={"sensors": tuple(sensors)})}
+        after = world.level.model_copy(update={"blueprints": {**world.level.blueprints, **changed}})
+        refusal = growth_refusal(world.level, after)
+        if refusal:
+            raise CommandError(refusal)
     replace = world.replace_sensor if table == "sensors" else world.replace_effector
     replace(blueprint, index, new)
     return data[field]
@@ -54,9 +65,9 @@ class SetSensor(Command):
     """Change one field of a blueprint's sensor, for every vehicle of that blueprint."""
 
     name = "sensor"
-    blueprint: str
-    sensor: str
-    field: str
+    blueprint: Name
+    sensor: Name
+    field: Name
     value: Any
 
     def apply(self, world: World) -> list[Command]:
@@ -72,9 +83,9 @@ class SetEffector(Command):
     """Change one field of a blueprint's effector, for every vehicle of that blueprint."""
 
     name = "effector"
-    blueprint: str
-    effector: str
-    field: str
+    blueprint: Name
+    effector: Name
+    field: Name
     value: Any
 
     def apply(self, world: World) -> list[Command]:
@@ -93,9 +104,9 @@ class Retime(Command):
     largest number of pulses per network tick."""
 
     name = "clock"
-    time_step: float | None = None
-    ticks_per_step: int | None = None
-    max_pulses: int | None = None
+    time_step: Number | None = None
+    ticks_per_step: PositiveInt | None = None
+    max_pulses: PositiveInt | None = None
 
     def apply(self, world: World) -> list[Command]:
         spec = world.spec

@@ -272,15 +272,19 @@ class App:
         return [first, *pygame.event.get()]
 
     def run(self) -> int:
+        """Run the window until it is closed; Ctrl+C in the terminal closes it the same way
+        (the screen keeps what it must) and is raised again for the command line's one line."""
         clock = pygame.time.Clock()
-        while self.running:
-            events = self.events()
-            seconds = clock.tick(FRAME_RATE) / 1000.0
-            self.frame(seconds, events)
-            pygame.display.flip()
-        self.screen.close()  # a screen keeps what it must (a play screen: its replays)
-        self.stop_background()
-        pygame.quit()
+        try:
+            while self.running:
+                events = self.events()
+                seconds = clock.tick(FRAME_RATE) / 1000.0
+                self.frame(seconds, events)
+                pygame.display.flip()
+        finally:
+            self.screen.close()  # a screen keeps what it must (a play screen: its replays)
+            self.stop_background()
+            pygame.quit()
         return 0
 
 

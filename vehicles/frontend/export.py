@@ -6,7 +6,13 @@ game's own :class:`~vehicles.frontend.view.WorldView` (intensity lines, trails) 
 surface, so no window or display is needed (SDL's dummy video driver is used when no display
 is set). Frames are paced by simulated time: frame ``k`` shows the world once the run has
 reached ``start + k * speed / fps`` seconds, so an animation of ``D`` simulated seconds has
-``round(D * fps / speed)`` frames whatever the motion time step.
+``round(D * fps / speed)`` frames whatever the motion time step, at most :data:`MAX_FRAMES`.
+
+Each frame goes to its writer as it is drawn (:mod:`vehicles.frontend.gif`,
+:mod:`vehicles.frontend.video`), so memory stays flat however many frames there are, and the
+file is written through :func:`vehicles.atomic.atomic_output`: a new temporary beside it, put in
+place at the end, removed on an error or Ctrl+C and, after a crash, by the next write into the
+folder; ffmpeg ends with the export.
 """
 
 from __future__ import annotations
@@ -16,22 +22,26 @@ import os
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
+from vehicles.atomic import atomic_output
 from vehicles.commands.objects import AddObject
 from vehicles.errors import InputError, Problem
+from vehicles.frontend.gif import GifStream
+from vehicles.frontend.video import video_stream
 from vehicles.replay.format import Replay
 
 FORMATS = {".gif": "gif", ".mp4": "libx264", ".webm": "libvpx-vp9"}  # suffix: encoder
 FOLLOW_ZOOM = 2.5  # a followed vehicle's view, times the zoom that fits the world
 GIF_TICK_MS = 10  # GIF frame delays are whole hundredths of a second
 GIF_COLOURS = 64  # palette entries per GIF frame
+MAX_FPS = 120  # frames per second, at most
+MAX_FRAMES = 100_000  # frames of one animation, at most (83 minutes at 20 per second)
 MAX_SIDE = 4096  # pixels: the largest frame side accepted
 MIN_SIDE = 64  # pixels: the smallest
 VIDEO_BLOCK = 16  # pixels: MP4 and WebM frame sides are rounded to a multiple of this
-VIDEO_QUALITY = 7  # imageio's ffmpeg quality, 0 to 10
 
 
 @dataclass(frozen=True)
@@ -101,8 +111,18 @@ class ExportOptions:
             problems.append(
                 Problem(("--stop",), f"expected a step up to {replay.end_step}, got {self.stop}")
             )
+        if not 1 <= self.fps <= MAX_FPS:
+            problems.append(Problem(("--fps",), f"expected 1 to {MAX_FPS} frames a second"))
         if not (math.isfinite(self.speed) and self.speed > 0):
             problems.append(Problem(("--speed",), f"expected a number above 0, got {self.speed}"))
+        elif 0 <= self.start < stop and self.frame_count(replay) > MAX_FRAMES:
+            problems.append(
+                Problem(
+                    ("--speed",),
+                    f"{self.frame_count(replay):,} frames; an animation has at most"
+                    f" {MAX_FRAMES:,}: raise --speed, lower --fps or export fewer steps",
+                )
+            )
         kind, _, name = self.camera.partition(":")
         known = {o.name for o in replay.level.vehicles} | {p.name for p in replay.level.props}
         added = {
@@ -155,13 +175,13 @@ def export(
         raise InputError("export", problems)
     frames = _render(replay, options, progress)
     try:
-        if suffix == ".gif":
-            count = _write_gif(frames, out, options.fps)
-        else:
-            count = _write_video(frames, out, options.fps, FORMATS[suffix])
+        with atomic_output(out) as handle:
+            if suffix == ".gif":
+                return _write_gif(frames, handle, options.fps)
+            return _write_video(frames, handle, options, FORMATS[suffix])
     except OSError as exc:
-        raise InputError(str(out), [Problem((), f"cannot write it: {exc}")]) from None
-    return count
+        reason = exc.strerror if exc.strerror else str(exc)
+        raise InputError(str(out), [Problem((), f"cannot write it: {reason}")]) from None
 
 
 def _render(
@@ -211,44 +231,19 @@ def _render(
             progress(k + 1)
 
 
-def _write_gif(frames: Iterable[np.ndarray], out: str | Path, fps: int) -> int:
-    from PIL import Image
-
-    images = [
-        Image.fromarray(f).quantize(GIF_COLOURS, method=Image.Quantize.MEDIANCUT) for f in frames
-    ]
+def _write_gif(frames: Iterable[np.ndarray], handle: BinaryIO, fps: int) -> int:
     delay = max(GIF_TICK_MS, round(1000 / fps / GIF_TICK_MS) * GIF_TICK_MS)
-    tmp = Path(out).with_name(f".{Path(out).name}.tmp.gif")
-    try:
-        images[0].save(
-            tmp, save_all=True, append_images=images[1:], duration=delay, loop=0, optimize=True
-        )
-        os.replace(tmp, out)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return len(images)
+    gif = GifStream(handle, delay, GIF_COLOURS)
+    for frame in frames:
+        gif.add(frame)
+    gif.close()
+    return gif.count
 
 
-def _write_video(frames: Iterable[np.ndarray], out: str | Path, fps: int, codec: str) -> int:
-    import imageio.v2 as imageio
-
-    count = 0
-    tmp = Path(out).with_name(f".{Path(out).name}.tmp{Path(out).suffix}")
-    try:
-        writer = imageio.get_writer(
-            tmp,
-            format="FFMPEG",
-            fps=fps,
-            codec=codec,
-            quality=VIDEO_QUALITY,
-            macro_block_size=VIDEO_BLOCK,
-            ffmpeg_log_level="error",
-        )
-        with writer:
-            for frame in frames:
-                writer.append_data(frame)
-                count += 1
-        os.replace(tmp, out)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return count
+def _write_video(
+    frames: Iterable[np.ndarray], handle: BinaryIO, options: ExportOptions, codec: str
+) -> int:
+    with video_stream(handle, options.size, options.fps, codec, VIDEO_BLOCK) as video:
+        for frame in frames:
+            video.add(frame)
+    return video.count

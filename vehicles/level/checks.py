@@ -1,4 +1,5 @@
-"""Checks that span several tables of a level: names, ports, bounds and the speed limit.
+"""Checks that span several tables of a level: names, ports, bounds, the speed limit and the
+work per step (:mod:`vehicles.level.budget`).
 
 :func:`check_level` returns every problem it finds, each with the path of the key to fix.
 """
@@ -9,6 +10,7 @@ import math
 from collections.abc import Iterable, Mapping
 
 from vehicles.errors import PathPart, Problem
+from vehicles.level.budget import work_problems
 from vehicles.level.constraints import check_constraints
 from vehicles.level.schema import LevelSpec, Placed, ShapeSpec
 from vehicles.network.model import Network
@@ -32,6 +34,7 @@ def check_level(
     problems += check_constraints(level, registry)
     problems += check_speed(level)
     problems += _check_keyframes(level)
+    problems += work_problems(level)
     return problems
 
 

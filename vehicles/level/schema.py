@@ -19,6 +19,7 @@ from pydantic import Field, field_validator, model_validator
 from vehicles.network.model import Network
 from vehicles.schema_types import (
     Colour,
+    Flag,
     Name,
     NonNegativeNumber,
     Number,
@@ -26,6 +27,7 @@ from vehicles.schema_types import (
     PositiveNumber,
     Spec,
     Vec2,
+    Version1,
 )
 
 LEVEL_FORMAT = "vehicles-level"
@@ -286,7 +288,7 @@ class Controlled(Spec):
     ``control``, ``behaviour = false`` means ``free``. Keyframe times must increase.
     """
 
-    behaviour: bool = True
+    behaviour: Flag = True
     control: ControlMode | None = None
     keyframes: Annotated[tuple[KeyframeSpec, ...], Field(max_length=MAX_KEYFRAMES)] | None = None
 
@@ -374,7 +376,7 @@ class GoalSpec(Spec):
     blueprint: Name | None = None
     require: Literal["all", "any"] = "all"
     time_limit: PositiveNumber | None = None
-    allow_collisions: bool = True
+    allow_collisions: Flag = True
     max_collisions: Annotated[int, Field(strict=True, ge=0)] | None = None
 
 
@@ -422,10 +424,10 @@ class LevelSpec(Spec):
     """A whole level file."""
 
     format: Literal["vehicles-level"]
-    version: Literal[1]
+    version: Version1
     name: Annotated[str, Field(max_length=MAX_TEXT)] = ""
     description: Annotated[str, Field(max_length=MAX_TEXT)] = ""
-    editable: bool = True  # whether the player may add and delete objects while playing
+    editable: Flag = True  # whether the player may add and delete objects while playing
     world: WorldSpec
     obstacles: Annotated[tuple[ObstacleSpec, ...], Field(max_length=MAX_OBJECTS)] = ()
     props: Annotated[tuple[PropSpec, ...], Field(max_length=MAX_OBJECTS)] = ()

@@ -17,7 +17,10 @@ from pydantic import ConfigDict, TypeAdapter, ValidationError
 
 from vehicles.network.model import Connection, Network, Node, split_port
 from vehicles.network.ports import PortMap
-from vehicles.network.registry import NodeParamsError, NodeType
+from vehicles.network.registry import NodeParamsError, NodeType, problems_from_validation
+from vehicles.schema_types import Count, Number, Vec2
+
+SHOWN_REASONS = 3  # problems of one refused edit named in its one line, at most
 
 
 class EditError(Exception):
@@ -51,7 +54,11 @@ class Edit:
     label: ClassVar[str] = "edit the network"
 
     def apply(self, network: Network, wiring: Wiring) -> Network:
-        return wiring.check(self.change(network, wiring))
+        try:
+            changed = self.change(network, wiring)
+        except ValidationError as exc:  # a node or wire the network's schema refuses
+            raise EditError(_reasons(exc)) from None
+        return wiring.check(changed)
 
     def change(self, network: Network, wiring: Wiring) -> Network:
         raise NotImplementedError
@@ -81,7 +88,7 @@ class AddNode(Edit):
 
     type: str
     id: str = ""
-    at: tuple[float, float] | None = None
+    at: Vec2 | None = None
     params: dict[str, Any] = field(default_factory=dict)
 
     def change(self, network: Network, wiring: Wiring) -> Network:
@@ -116,8 +123,8 @@ class Connect(Edit):
 
     source: str
     target: str
-    scale: float = 1.0
-    offset: float = 0.0
+    scale: Number = 1.0
+    offset: Number = 0.0
 
     def change(self, network: Network, wiring: Wiring) -> Network:
         wire = Connection(
@@ -130,7 +137,7 @@ class Connect(Edit):
 class Disconnect(Edit):
     label: ClassVar[str] = "remove a wire"
 
-    index: int
+    index: Count
 
     def change(self, network: Network, wiring: Wiring) -> Network:
         return network.without_connection(_wire(network, self.index))
@@ -142,9 +149,9 @@ class SetWire(Edit):
 
     label: ClassVar[str] = "set a wire's scale and offset"
 
-    index: int
-    scale: float
-    offset: float
+    index: Count
+    scale: Number
+    offset: Number
 
     def change(self, network: Network, wiring: Wiring) -> Network:
         _wire(network, self.index)
@@ -184,7 +191,7 @@ class MoveIcon(Edit):
     label: ClassVar[str] = "move a node"
 
     name: str
-    at: tuple[float, float]
+    at: Vec2
 
     def change(self, network: Network, wiring: Wiring) -> Network:
         at = (float(self.at[0]), float(self.at[1]))
@@ -204,7 +211,7 @@ class Paste(Edit):
 
     nodes: tuple[Node, ...]
     connections: tuple[Connection, ...]
-    offset: tuple[float, float] = (40.0, 40.0)
+    offset: Vec2 = (40.0, 40.0)
 
     def change(self, network: Network, wiring: Wiring) -> Network:
         renamed: dict[str, str] = {}
@@ -222,6 +229,11 @@ class Paste(Edit):
         wires = list(network.connections)
         for wire in self.connections:
             (sn, sp), (tn, tp) = split_port(wire.source), split_port(wire.target)
+            if sn not in renamed or tn not in renamed:
+                raise EditError(
+                    f"the wire from {wire.source} to {wire.target} leaves the pasted nodes;"
+                    " a paste copies only the wires between its nodes"
+                )
             wires.append(
                 wire.model_copy(
                     update={
@@ -294,9 +306,15 @@ def edit_from_data(data: Any) -> Edit:
     try:
         return _edit_adapter(cast(Any, cls)).validate_python(fields)
     except ValidationError as exc:
-        first = exc.errors(include_url=False)[0]
-        where = ".".join(str(p) for p in first["loc"])
-        raise ValueError(f"{name}: {where}: {first['msg']}") from None
+        raise ValueError(f"{name}: {_reasons(exc)}") from None
+
+
+def _reasons(exc: ValidationError) -> str:
+    """pydantic's errors as one line in the file's words (the first few)."""
+    problems = problems_from_validation(exc)
+    shown = "; ".join(p.render("").lstrip(": ") for p in problems[:SHOWN_REASONS])
+    more = len(problems) - SHOWN_REASONS
+    return shown + (f"; and {more} more" if more > 0 else "")
 
 
 @cache

@@ -27,13 +27,14 @@ from vehicles.network.model import Network
 from vehicles.network.ports import PortMap
 from vehicles.network.registry import NodeType, problems_from_validation
 from vehicles.reading import load_toml
+from vehicles.schema_types import Version1
 
 NETWORK_FORMAT = "vehicles-network"
 
 
 class NetworkFile(Network):
     format: Literal["vehicles-network"]
-    version: Literal[1]
+    version: Version1
 
 
 def save_network(network: Network, path: str | Path) -> None:

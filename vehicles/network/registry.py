@@ -210,7 +210,7 @@ def _expected(error: Any) -> str:
         "less_than_equal": "of at most {le}",
     }
     if kind in bounds:
-        limits = {k: f"{v:g}" if isinstance(v, int | float) else v for k, v in ctx.items()}
+        limits = {k: f"{v:g}" if isinstance(v, float) else v for k, v in ctx.items()}
         return f"expected a number {bounds[kind].format(**limits)}, got {_shown(got)}"
     simple = {
         "extra_forbidden": "unknown key",
@@ -225,6 +225,12 @@ def _expected(error: Any) -> str:
         "dict_type": "expected a table",
         "model_type": "expected a table",
         "model_attributes_type": "expected a table",
+        "dataclass_type": "expected a table",
+        "dataclass_args_type": "expected a table",
+        "int_from_float": "expected a whole number",
+        "int_parsing": "expected a whole number",
+        "float_parsing": "expected a number",
+        "bool_parsing": "expected true or false",
     }
     if kind in simple:
         return simple[kind] + (
@@ -235,6 +241,15 @@ def _expected(error: Any) -> str:
     if kind == "string_pattern_mismatch":
         hint = PATTERN_HINTS.get(str(ctx.get("pattern")), "not in the form expected here")
         return f"{hint}; got {_shown(got)}"
+    sizes = {
+        "string_too_short": "expected at least {min_length} characters",
+        "string_too_long": "expected at most {max_length} characters",
+        "too_short": "expected at least {min_length} entries",
+        "too_long": "expected at most {max_length} entries",
+    }
+    if kind in sizes:
+        shown = f"{len(got):,}" if isinstance(got, str | list | tuple | dict) else "?"
+        return sizes[kind].format(**ctx) + f", got {shown}"
     message = error["msg"]
     if message.startswith("Value error, "):
         message = message[len("Value error, ") :]

@@ -22,60 +22,96 @@ step, with no change to the world between them, so the step alone places a comma
 step ``s`` is the state right after that step, before the commands of step ``s``; the end hash
 is taken after them.
 
-Every part is validated on the way in (pydantic and the level's own checks); a problem names
-the file and the path inside it (:class:`~vehicles.errors.InputError`). Gzip is recognised by
-its first bytes, whatever the file's name; a truncated or corrupt file is reported, never run.
+Every part is validated on the way in; a problem names the file and the path inside it
+(:class:`~vehicles.errors.InputError`). The file is read by the guarded reader
+(:mod:`vehicles.reading`): a regular file of at most :data:`~vehicles.reading.MAX_REPLAY_BYTES`,
+gzip recognised by its first bytes whatever the file's name and unpacked a chunk at a time to at
+most as many bytes, JSON with at most :data:`~vehicles.reading.MAX_REPLAY_VALUES` values and the
+limits of every file (digits, nesting, strings, control characters); numbers are typed strictly
+(``true`` is not ``1`` and ``1.0`` is no step), names are checked as names, and the run is held
+to the limits of :mod:`vehicles.limits` (its steps, commands and hashes). The level in it is
+held to every limit of a level file, its cost per step included. A truncated or corrupt file is
+reported, never run.
 """
 
 from __future__ import annotations
 
 import gzip
 import json
-import zlib
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from vehicles.atomic import write_atomic
 from vehicles.commands.files import Timed, commands_data, parse_commands
-from vehicles.errors import InputError, Problem
+from vehicles.errors import InputError, PathPart, Problem
 from vehicles.level.io import level_from_data
 from vehicles.level.schema import LevelSpec
+from vehicles.limits import MAX_COMMANDS, MAX_HASHES
 from vehicles.network.registry import problems_from_validation
+from vehicles.reading import (
+    MAX_REPLAY_BYTES,
+    MAX_REPLAY_VALUES,
+    check_document,
+    decode_text,
+    parse_json,
+    read_bytes,
+    unpack_gzip,
+)
+from vehicles.schema_types import (
+    HASH_PATTERN,
+    PATTERN_HINTS,
+    Count,
+    NonNegativeNumber,
+    Step,
+    Version1,
+)
 
 FORMAT = "vehicles-replay"
 VERSION = 1
-GZIP_MAGIC = b"\x1f\x8b"
-HASH_PATTERN = r"^[0-9a-f]{64}$"  # a SHA-256 hex digest (World.state_hash)
 COMMAND_FIELDS = ("format", "version", "commands")  # what a command file's data holds
+PROGRAM_PATTERN = r"^[0-9A-Za-z][0-9A-Za-z.+_\-]*$"  # a version such as 0.1.0
+RECORDED_PATTERN = r"^[0-9T:.+\-Z ]*$"  # an ISO 8601 moment, or empty
+MAX_LABEL = 64  # characters of the program version and the moment recorded, at most
+MAX_SOURCE = 4096  # characters of the level's source label, at most
+MAX_REASON = 1000  # characters of the outcome's reason, at most
+NOT_A_REPLAY = "a replay (expected JSON, gzipped or not)"
+_HASH = re.compile(HASH_PATTERN)
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+class _Outcome(_Strict):
+    """How the recorded run ended, as the runner reports it."""
+
+    goal: Literal["met", "failed", "running", "none"]
+    reason: str = Field(max_length=MAX_REASON)
+    steps: Step
+    time: NonNegativeNumber
+    collisions: Count
+
+
 class _ReplayModel(_Strict):
-    """The file's top level; ``level`` and ``commands`` are checked by their own readers."""
+    """The file's top level; ``level``, ``commands`` and ``hashes`` are checked by their own
+    readers."""
 
     format: Literal["vehicles-replay"]
-    version: Literal[1]
-    program: str = Field(max_length=64)
-    recorded: str = Field(default="", max_length=64)
-    source: str = Field(default="", max_length=4096)
+    version: Version1
+    program: str = Field(max_length=MAX_LABEL, pattern=PROGRAM_PATTERN)
+    recorded: str = Field(default="", max_length=MAX_LABEL, pattern=RECORDED_PATTERN)
+    source: str = Field(default="", max_length=MAX_SOURCE)
     level: dict[str, Any]
-    seed: int = Field(ge=0)
-    every: int = Field(gt=0)
-    commands: list[dict[str, Any]]
-    hashes: list[tuple[int, str]]
-    end: tuple[int, str]
-    outcome: dict[str, Any] | None = None
-
-
-class _Hash(_Strict):
-    step: int = Field(ge=0)
-    hash: str = Field(pattern=HASH_PATTERN)
+    seed: Count
+    every: Annotated[Step, Field(gt=0)]
+    commands: list[Any]
+    hashes: list[Any]
+    end: tuple[Step, str]
+    outcome: _Outcome | None = None
 
 
 @dataclass(frozen=True)
@@ -152,31 +188,16 @@ def load_replay(path: str | Path) -> Replay:
 
     Raises:
         InputError: the file cannot be read, is truncated or corrupt, is another kind of
-            file or a newer version, or any part of it breaks its schema.
+            file or a newer version, or any part of it breaks its schema or a limit.
     """
     source = str(path)
-    try:
-        raw = Path(path).read_bytes()
-    except OSError as exc:
-        raise InputError(source, [Problem((), f"cannot read the file: {exc.strerror}")]) from None
-    return parse_replay(raw, source)
+    return parse_replay(read_bytes(source, MAX_REPLAY_BYTES), source)
 
 
 def parse_replay(raw: bytes, source: str) -> Replay:
-    """Validate a replay file's bytes; ``source`` names it in errors."""
-    if raw.startswith(GZIP_MAGIC):
-        try:
-            raw = gzip.decompress(raw)
-        except (EOFError, OSError, zlib.error) as exc:
-            reason = "it is cut short" if isinstance(exc, EOFError) else str(exc)
-            raise InputError(source, [Problem((), f"not a readable gzip file: {reason}")]) from None
-    try:
-        data = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InputError(
-            source, [Problem((), f"not a replay (expected JSON, gzipped or not): {exc}")]
-        ) from None
-    return replay_from_data(data, source)
+    """Validate a replay file's bytes (gzipped or not); ``source`` names it in errors."""
+    text = decode_text(unpack_gzip(raw, source, MAX_REPLAY_BYTES), source)
+    return replay_from_data(parse_json(text, source, MAX_REPLAY_VALUES, NOT_A_REPLAY), source)
 
 
 def replay_from_data(data: Any, source: str) -> Replay:
@@ -184,30 +205,23 @@ def replay_from_data(data: Any, source: str) -> Replay:
     if not isinstance(data, dict):
         raise InputError(source, [Problem((), "expected a table (a JSON object)")])
     _check_kind(data, source)
+    _check_counts(data, source)
     try:
         model = _ReplayModel.model_validate(data)
     except ValidationError as exc:
         raise InputError(source, problems_from_validation(exc)) from None
     problems: list[Problem] = []
-    hashes: dict[int, str] = {}
-    for i, (step, digest) in enumerate(model.hashes):
-        problems += _hash_problems(step, digest, ("hashes", i))
-        if step in hashes:
-            problems.append(Problem(("hashes", i), f"step {step} is hashed twice"))
-        hashes[step] = digest
+    hashes = _hashes(model.hashes, problems)
     end_step, end_hash = model.end
-    problems += _hash_problems(end_step, end_hash, ("end",))
+    if not _HASH.match(end_hash):
+        problems.append(Problem(("end", 1), f"{PATTERN_HINTS[HASH_PATTERN]}; got {end_hash!r}"))
     late = [s for s in hashes if s > end_step]
     if late:
         problems.append(Problem(("hashes",), f"step {min(late)} is after the end ({end_step})"))
-    try:
-        level = level_from_data(model.level, source, pairs=False)
-    except InputError as exc:
-        problems += [Problem(("level", *p.path), p.message) for p in exc.problems]
-        level = None
+    level = _level(model.level, source, problems)
     try:
         commands = parse_commands(
-            {"format": "vehicles-commands", "version": 1, "commands": model.commands}, source
+            {"format": "vehicles-commands", "version": VERSION, "commands": model.commands}, source
         )
     except InputError as exc:
         problems += exc.problems
@@ -229,9 +243,57 @@ def replay_from_data(data: Any, source: str) -> Replay:
         program=model.program,
         recorded=model.recorded,
         source=model.source,
-        outcome=model.outcome,
+        outcome=None if model.outcome is None else model.outcome.model_dump(),
         path=source,
     )
+
+
+def _check_counts(data: dict[str, Any], source: str) -> None:
+    """Refuse more commands or hashes than a run may have, before reading any of them."""
+    limits = (("commands", MAX_COMMANDS), ("hashes", MAX_HASHES))
+    for key, limit in limits:
+        items = data.get(key)
+        if isinstance(items, list) and len(items) > limit:
+            message = f"{len(items):,} entries; a replay holds at most {limit:,}"
+            raise InputError(source, [Problem((key,), message)])
+
+
+def _level(data: dict[str, Any], source: str, problems: list[Problem]) -> LevelSpec | None:
+    """The level the run started from, held to every limit of a level file."""
+    found = check_document(data)
+    if not found:
+        try:
+            return level_from_data(data, source, pairs=False)
+        except InputError as exc:
+            found = exc.problems
+    problems += [Problem(("level", *p.path), p.message) for p in found]
+    return None
+
+
+def _hashes(entries: list[Any], problems: list[Problem]) -> dict[int, str]:
+    """The stored hashes by step: each ``[step, digest]``, steps rising, none twice."""
+    hashes: dict[int, str] = {}
+    last = -1
+    for i, entry in enumerate(entries):
+        path: tuple[PathPart, ...] = ("hashes", i)
+        if not (isinstance(entry, list) and len(entry) == 2):
+            problems.append(Problem(path, "expected [step, hash]"))
+            continue
+        step, digest = entry
+        if type(step) is not int or step < 0:
+            problems.append(Problem((*path, "step"), f"expected a step of 0 or more, got {step!r}"))
+            continue
+        if not (isinstance(digest, str) and _HASH.match(digest)):
+            shown = repr(digest) if isinstance(digest, str | int | float) else "a table or list"
+            problems.append(Problem((*path, "hash"), f"{PATTERN_HINTS[HASH_PATTERN]}; got {shown}"))
+            continue
+        if step in hashes:
+            problems.append(Problem((*path, "step"), f"step {step} is hashed twice"))
+        elif step < last:
+            problems.append(Problem((*path, "step"), f"steps must rise ({last} before)"))
+        hashes[step] = digest
+        last = max(last, step)
+    return hashes
 
 
 def _check_kind(data: dict[str, Any], source: str) -> None:
@@ -252,11 +314,3 @@ def _check_kind(data: dict[str, Any], source: str) -> None:
                 )
             ],
         )
-
-
-def _hash_problems(step: int, digest: str, path: tuple[str | int, ...]) -> list[Problem]:
-    try:
-        _Hash(step=step, hash=digest)
-    except ValidationError as exc:
-        return problems_from_validation(exc, path)
-    return []

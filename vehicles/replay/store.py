@@ -8,6 +8,7 @@ a file of its own, named after the level and the moment the run began, written a
 
 from __future__ import annotations
 
+import os
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -27,12 +28,22 @@ def replay_folder() -> Path:
 
 
 def saved_replays(folder: Path | None = None) -> list[Path]:
-    """The replays kept, newest first."""
+    """The replays kept, newest first: regular files named as replays (a link, a pipe or a
+    folder of that name is left out; so is a file gone while the folder is read)."""
     folder = folder or replay_folder()
-    if not folder.is_dir():
+    found: list[tuple[float, Path]] = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
         return []
-    found = [p for p in folder.iterdir() if p.name.endswith(REPLAY_SUFFIX) and p.is_file()]
-    return sorted(found, key=lambda p: p.stat().st_mtime, reverse=True)[:LISTED]
+    for entry in entries:
+        try:
+            if entry.name.endswith(REPLAY_SUFFIX) and entry.is_file(follow_symlinks=False):
+                found.append((entry.stat(follow_symlinks=False).st_mtime, Path(entry.path)))
+        except OSError:
+            continue
+    found.sort(key=lambda item: item[0], reverse=True)
+    return [path for _, path in found[:LISTED]]
 
 
 class Recordings:

@@ -25,6 +25,7 @@ from typing import NoReturn
 from vehicles.atomic import check_writable
 from vehicles.errors import InputError, Problem, printable
 from vehicles.level.io import load_level
+from vehicles.limits import MAX_STEPS
 from vehicles.resources import shipped_files
 from vehicles.run.replay_cli import (
     add_replay_commands,
@@ -35,7 +36,7 @@ from vehicles.run.replay_cli import (
 )
 from vehicles.study.command import add_sweep_arguments
 
-EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -60,8 +61,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("level", help="a level file (TOML)")
     run.add_argument(
         "--steps",
-        type=_positive_int,
-        help="motion steps (default: the goal's time limit, else 3000)",
+        type=_steps,
+        help=f"motion steps, at most {MAX_STEPS:,} (default: the goal's time limit, else 3000)",
     )
     run.add_argument("--seed", type=_non_negative_int, help="override the level's seed")
     run.add_argument("--trace", metavar="FILE", help="write a JSON trace of the run")
@@ -94,26 +95,43 @@ def build_parser() -> argparse.ArgumentParser:
     play.add_argument("level", help="a level file (TOML)")
     commands.add_parser("sandbox", help="open an empty world to build in")
     sweep = commands.add_parser("sweep", help="run a level over varied parameters and seeds")
-    add_sweep_arguments(sweep, _positive_int, _non_negative_int)
+    add_sweep_arguments(sweep, _positive_int, _non_negative_int, _steps)
     add_replay_commands(commands, _positive_int)
     return parser
 
 
 def _positive_int(text: str) -> int:
-    value = _non_negative_int(text)
-    if value == 0:
+    value = _whole_number(text, "above 0")
+    if value < 1:
         raise argparse.ArgumentTypeError(f"expected a whole number above 0, got {text!r}")
     return value
 
 
 def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    value = _whole_number(text, "of 0 or more")
     if value < 0:
         raise argparse.ArgumentTypeError(f"expected a whole number of 0 or more, got {text!r}")
     return value
+
+
+def _steps(text: str) -> int:
+    """A number of motion steps: a whole number from 1 to :data:`MAX_STEPS`."""
+    value = _whole_number(text, f"from 1 to {MAX_STEPS:,}")
+    if not 1 <= value <= MAX_STEPS:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number from 1 to {MAX_STEPS:,} (a run's length), got {text!r}"
+        )
+    return value
+
+
+def _whole_number(text: str, allowed: str) -> int:
+    """``text`` as an integer; the message of a refusal says what is ``allowed``."""
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number {allowed}, got {text!r}"
+        ) from None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -152,6 +170,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         print(exc.render(), file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:  # Ctrl+C: one line, whatever was running
+        print(f"{parser.prog} {args.command or 'play'}: interrupted (Ctrl+C)", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 def no_display(environ: Mapping[str, str], platform: str) -> str:
@@ -257,18 +278,21 @@ def _write(path: str, what: str, write: Callable[[], None]) -> None:
 
 
 def _check(paths: Sequence[str]) -> int:
+    """Check each file; a level's line gives its estimated work per step."""
     from vehicles.campaign.entries import is_campaign, load_campaign
+    from vehicles.level.budget import estimate
 
     failed = False
     for path in paths:
         try:
             if is_campaign(path):
                 load_campaign(path)
+                note = ""
             else:
-                load_level(path)
+                note = f", {estimate(load_level(path)).summary()}"
         except InputError as exc:
             print(exc.render(), file=sys.stderr)
             failed = True
         else:
-            print(f"{printable(path)}: ok")
+            print(f"{printable(path)}: ok{note}")
     return EXIT_BAD_INPUT if failed else EXIT_OK

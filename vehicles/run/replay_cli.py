@@ -94,18 +94,24 @@ def run_replay(args: argparse.Namespace) -> int:
     from vehicles.run.trace import TraceRecorder
     from vehicles.world.world import World
 
+    if args.trace:
+        _check_writable(args.trace, "trace")
     traces: list[TraceRecorder] = []
 
     def watch(world: World) -> Callable[[], None]:
-        traces.append(TraceRecorder(world, args.file, args.trace_every))
+        traces.append(TraceRecorder(world, args.file, args.trace_every, out=args.trace))
         return traces[0].after_step
 
-    with _progress(replay.end_step, args.quiet) as advance:
-        verdict = verify(replay, advance, watch if args.trace else None)
+    try:
+        with _progress(replay.end_step, args.quiet) as advance:
+            verdict = verify(replay, advance, watch if args.trace else None)
+    except BaseException:
+        for trace in traces:  # the trace of a run cut short is not kept
+            trace.abort()
+        raise
     if traces:
         recorder = traces[0]
         recorder.finish(goal_outcome(recorder.world))
-        recorder.save(args.trace)
     print(verdict.line(args.file), file=sys.stdout if verdict.ok else sys.stderr)
     return EXIT_OK if verdict.ok else EXIT_DIVERGED
 
@@ -115,6 +121,7 @@ def run_export(args: argparse.Namespace) -> int:
     from vehicles.replay.format import load_replay
 
     replay = load_replay(args.file)
+    _check_writable(args.out, "animation")
     from vehicles.frontend.export import ExportOptions, export
 
     options = ExportOptions.from_args(args, replay)
@@ -158,6 +165,18 @@ def run_keyframes(args: argparse.Namespace) -> int:
         raise InputError(args.out, [Problem((), f"cannot write it: {exc.strerror}")]) from None
     print(f"{args.out}: {new} follows {len(frames)} keyframes of {args.object}")
     return EXIT_OK
+
+
+def _check_writable(path: str, what: str) -> None:
+    """Refuse an output that is not a regular file or a new one, before any work."""
+    from vehicles.atomic import check_writable
+
+    try:
+        check_writable(path)
+    except OSError as exc:
+        raise InputError(
+            path or what, [Problem((), f"cannot write the {what}: {exc.strerror}")]
+        ) from None
 
 
 def _progress(

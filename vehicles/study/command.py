@@ -9,8 +9,12 @@ the last line follow::
     sweep: runs=80 met=30 workers=2 wall_s=61.20 speedup=1.93
 
 ``runs`` and ``met`` count the runs made by this command (not those kept by ``--resume``),
-``wall_s`` is the wall-clock seconds from starting the workers to the last result, and
-``speedup`` is the summed wall-clock seconds of the runs over ``wall_s``.
+``workers`` the processes that ran them: ``--workers`` (default every core), but never more
+than the runs, nor, on this machine, than its cores (a note says when it is fewer than asked:
+more processes than cores only take turns); ``wall_s`` is the wall-clock seconds from starting
+the workers to the last result, and ``speedup`` the processor seconds the runs took, summed,
+over ``wall_s``: how many runs went on at once, on average (at most the cores; wall-clock
+seconds of runs that wait for a core would count the waiting).
 
 Exit status: 0 every run done, 1 some run failed with an error (its row says why), 2 bad input,
 130 interrupted (Ctrl+C; the finished rows are kept).
@@ -36,6 +40,7 @@ def add_sweep_arguments(
     parser: argparse.ArgumentParser,
     positive: Callable[[str], int],
     non_negative: Callable[[str], int],
+    steps: Callable[[str], int],
 ) -> None:
     """The sweep's options, on its sub-command parser.
 
@@ -43,6 +48,7 @@ def add_sweep_arguments(
         parser: the ``sweep`` sub-command's parser.
         positive: parses a whole number above 0 (the command line's own checker).
         non_negative: parses a whole number of 0 or more.
+        steps: parses a number of motion steps, within a run's limit.
     """
     from vehicles.study.paths import PathError, parse_vary
 
@@ -69,7 +75,7 @@ def add_sweep_arguments(
     seeds.add_argument("--seeds", type=positive, metavar="N", help="run seeds 0 to N-1")
     seeds.add_argument("--seed-list", type=seed_list, metavar="S1,S2,...", help="run these seeds")
     parser.add_argument(
-        "--steps", type=positive, help="motion steps (default: the goal's time limit, else 3000)"
+        "--steps", type=steps, help="motion steps (default: the goal's time limit, else 3000)"
     )
     parser.add_argument("--solution", metavar="FILE", help="a network file to apply first")
     parser.add_argument("--out", required=True, metavar="RESULTS.csv", help="the results file")
@@ -91,8 +97,10 @@ def add_sweep_arguments(
 
 def sweep(args: argparse.Namespace) -> int:
     """Run the sweep the arguments describe (see the module docstring)."""
+    from vehicles.atomic import check_writable
     from vehicles.errors import InputError, Problem
     from vehicles.level.io import load_level
+    from vehicles.limits import MAX_RUNS
     from vehicles.study.execute import run_tasks
     from vehicles.study.measures import RunResult
     from vehicles.study.plan import make_plan
@@ -110,16 +118,25 @@ def sweep(args: argparse.Namespace) -> int:
     if args.seed_list is not None:
         seeds = list(dict.fromkeys(args.seed_list))
     elif args.seeds is not None:
+        if args.seeds > MAX_RUNS:
+            message = f"{args.seeds:,} seeds; a sweep makes at most {MAX_RUNS:,} runs"
+            raise InputError("--seeds", [Problem((), message)])
         seeds = list(range(args.seeds))
     plan = make_plan(level, args.level, args.vary, seeds, args.steps)
     if args.plot:
         require_matplotlib(args.plot)
     if args.scheduler and args.backend != "dask":
         raise InputError("--scheduler", [Problem((), "goes with --backend dask")])
-    backend = _backend(args.backend, args.scheduler, args.workers or default_workers())
+    local = args.backend == "pool" or args.scheduler is None
+    cores = default_workers() if local else None
+    backend = _backend(args.backend, args.scheduler, args.workers or cores or 1)
     out = Path(args.out)
     if not out.parent.is_dir():
         raise InputError(args.out, [Problem((), "cannot write it: no such folder")])
+    try:
+        check_writable(out)  # before reading it back: a pipe or a device is never opened
+    except OSError as exc:
+        raise InputError(args.out, [Problem((), f"cannot write it: {exc.strerror}")]) from None
     results = ResultsFile(out, plan, read_results(out, plan.paths) if args.resume else [])
     try:
         results.save()
@@ -132,8 +149,9 @@ def sweep(args: argparse.Namespace) -> int:
             f" {args.out}; running {len(todo)}",
             file=sys.stderr,
         )
-    backend.workers = min(backend.workers, max(len(todo), 1))
+    backend.workers = worker_count(args.workers, len(todo), cores)
     progress = _progress(len(todo), args.quiet)
+    cpu: list[float] = []
 
     def on_result(result: RunResult) -> None:
         results.add(result)
@@ -145,7 +163,7 @@ def sweep(args: argparse.Namespace) -> int:
     try:
         if progress is not None:
             progress.start()
-        run_tasks(todo, backend, on_result)
+        run_tasks(todo, backend, on_result, cpu.append)
     except KeyboardInterrupt:
         interrupted = True
     finally:
@@ -167,7 +185,7 @@ def sweep(args: argparse.Namespace) -> int:
     for r in made:
         if r.error:
             print(f"{args.out}: seed {r.seed}, {', '.join(r.values)}: {r.error}", file=sys.stderr)
-    speedup = sum(r.run_s for r in made) / wall if wall > 0 and made else 0.0
+    speedup = sum(cpu) / wall if wall > 0 and made else 0.0
     print(
         f"sweep: runs={len(made)} met={sum(r.met for r in made)} workers={backend.workers}"
         f" wall_s={wall:.2f} speedup={speedup:.2f}",
@@ -176,6 +194,23 @@ def sweep(args: argparse.Namespace) -> int:
     if interrupted:
         return EXIT_INTERRUPTED
     return EXIT_RUN_ERRORS if any(r.error for r in made) else EXIT_OK
+
+
+def worker_count(asked: int | None, runs: int, cores: int | None) -> int:
+    """The processes to start: as ``asked`` (default: the cores), at most one per run and at
+    most ``cores`` (None: a remote cluster's workers, not this machine's cores). A note on
+    stderr says when that is fewer than asked."""
+    wanted = asked or cores or 1
+    workers = max(1, min(wanted, runs, cores or wanted))
+    if asked is not None and workers < asked:
+        limits = [f"{runs} run{'' if runs == 1 else 's'}"]
+        if cores is not None:
+            limits.append(f"{cores} core{'' if cores == 1 else 's'}")
+        print(
+            f"sweep: --workers {asked}: starting {workers} ({' and '.join(limits)})",
+            file=sys.stderr,
+        )
+    return workers
 
 
 def _backend(name: str, scheduler: str | None, workers: int) -> Backend:

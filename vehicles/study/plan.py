@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import copy
 import itertools
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from vehicles.errors import InputError, Problem
 from vehicles.level.io import level_from_data, level_to_toml
 from vehicles.level.schema import LevelSpec
+from vehicles.limits import MAX_RUNS
 from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import NodeType
 from vehicles.study.measures import Task
@@ -56,9 +58,15 @@ def make_plan(
         registry: node types by name.
 
     Raises:
-        InputError: a path names nothing in the level, a path is given twice, or a combination
-            breaks the level's schema or checks; the first line names the path and the reason.
+        InputError: a path names nothing in the level, a path is given twice, a combination
+            breaks the level's schema or checks (the first line names the path and the
+            reason), or there are more than :data:`MAX_RUNS` runs.
     """
+    runs = math.prod(len(v.values) for v in varies) * (1 if seeds is None else len(seeds))
+    if runs > MAX_RUNS:
+        raise InputError(
+            source, [Problem((), f"{runs:,} runs; a sweep makes at most {MAX_RUNS:,}")]
+        )
     paths = [v.path for v in varies]
     twice = sorted({p for p in paths if paths.count(p) > 1})
     if twice:

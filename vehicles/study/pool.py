@@ -8,6 +8,14 @@ Workers ignore SIGINT: Ctrl+C reaches the sweep's own process, which stops the w
 terminated, not waited for) and keeps the rows already finished. Python 3.14's
 ``ProcessPoolExecutor.terminate_workers`` does that; before it there is no public way, so the
 pool's worker processes are terminated one by one.
+
+Workers end when the sweep's process ends, however it ends (``kill -9`` included): each watches
+it (:func:`vehicles.lifeline.watch_process`; the fork server is their parent, not the sweep) and
+exits when it is gone, after which the fork server and the resource tracker, which live as long
+as any worker holds their pipes, end too. A worker's start method is set to spawn: numba takes a
+start method with "fork" in its name as a reason to make a named semaphore for its threading
+layer's start-up, which a terminated worker cannot remove (the resource tracker then warns of
+leaked semaphores after a Ctrl+C); a worker starts no processes of its own.
 """
 
 from __future__ import annotations
@@ -19,6 +27,7 @@ from concurrent.futures import Executor, ProcessPoolExecutor
 from types import TracebackType
 
 from vehicles.jit import one_thread
+from vehicles.lifeline import watch_process
 
 PRELOAD = ["vehicles.study.measures"]  # imported once by the fork server, shared by workers
 
@@ -31,9 +40,12 @@ def _context() -> multiprocessing.context.BaseContext:
     return multiprocessing.get_context()
 
 
-def _start_worker() -> None:
-    """Ignore SIGINT, and run the kernels on one thread: the workers already share the cores."""
+def _start_worker(master: int) -> None:
+    """Ignore SIGINT, end with the sweep's process ``master``, and run the kernels on one thread:
+    the workers already share the cores."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    watch_process(master)
+    multiprocessing.set_start_method("spawn", force=True)  # before numba starts (module doc)
     one_thread()
 
 
@@ -60,7 +72,10 @@ class PoolBackend:
 
     def __enter__(self) -> Executor:
         self._executor = ProcessPoolExecutor(
-            self.workers, mp_context=_context(), initializer=_start_worker
+            self.workers,
+            mp_context=_context(),
+            initializer=_start_worker,
+            initargs=(os.getpid(),),
         )
         return self._executor
 

@@ -10,21 +10,29 @@ precision (``repr``), so rows from two sweeps compare exactly.
 
 The file is written atomically (:mod:`vehicles.atomic`) after each run, in plan order, so an
 interrupted sweep leaves every finished row and never half a file. ``--resume`` reads it back
-and runs only what is missing (rows with an error are run again).
+and runs only what is missing (rows with an error are run again), through the guarded reader
+(:func:`vehicles.reading.read_text`): a regular file of at most :data:`MAX_RESULTS_BYTES`, never
+a pipe or a device.
 """
 
 from __future__ import annotations
 
 import csv
 import io
+import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 from vehicles.atomic import write_atomic
 from vehicles.errors import InputError, Problem
+from vehicles.limits import MAX_RUNS
+from vehicles.reading import read_text
 from vehicles.study.measures import RunResult, Task
 from vehicles.study.plan import Plan
 
+MAX_ROW_BYTES = 640  # bytes of one row, at most, with a few varied values
+MAX_RESULTS_BYTES = MAX_RUNS * MAX_ROW_BYTES  # bytes of a results file read back, at most
 MEASURE_COLUMNS = (
     "seed",
     "met",
@@ -90,14 +98,18 @@ def read_results(path: str | Path, paths: Sequence[str]) -> list[RunResult]:
             row cannot be read (the row's line is named).
     """
     source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
+    if not os.path.lexists(path):
         return []
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-        raise InputError(source, [Problem((), f"cannot read the file: {reason}")]) from None
+    text = read_text(path, MAX_RESULTS_BYTES)
     reader = csv.reader(io.StringIO(text))
+    try:
+        return _rows(reader, paths, source)
+    except csv.Error as exc:  # a cell too long, a stray quote
+        problem = Problem((f"line {reader.line_num}",), f"not a results row: {exc}")
+        raise InputError(source, [problem]) from None
+
+
+def _rows(reader: Any, paths: Sequence[str], source: str) -> list[RunResult]:
     header = next(reader, None)
     expected = columns(paths)
     if header != expected:

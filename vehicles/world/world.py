@@ -34,7 +34,8 @@ import numpy as np
 import pymunk
 from pydantic import ValidationError
 
-from vehicles.errors import InputError
+from vehicles.errors import InputError, Problem
+from vehicles.level.budget import network_refusal, network_size, work_problems
 from vehicles.level.checks import check_speed
 from vehicles.level.edit import (
     ObjectKind,
@@ -513,12 +514,17 @@ class World:
         already running ``key``). A vehicle that leaves a fork no one else runs drops it.
 
         Raises:
-            InputError: the network does not fit the members' blueprint; nothing changes.
+            InputError: the network does not fit the members' blueprint, or running it would
+                put the world's work per step over the budget; nothing changes.
         """
         sharers = self.sharing(key)
         already = set(sharers)
         joining = [n for n in members or () if n not in already]
         names = sharers + joining
+        added = sum(network_size(network) - network_size(self.by_name[n].network) for n in names)
+        refusal = network_refusal(self.level, len(names), network_size(network), added)
+        if refusal:
+            raise InputError("<world>", [Problem((), refusal)])
         rows = [self.by_name[n].controller for n in names]
         if rows:
             self.evaluator.set_network(rows, network, key)
@@ -620,7 +626,7 @@ class World:
         except ValidationError as exc:
             raise InputError("<world>", problems_from_validation(exc, ("world",))) from None
         level = self.level.model_copy(update={"world": spec})
-        problems = check_speed(level)
+        problems = check_speed(level) + work_problems(level)
         if problems:
             raise InputError("<world>", problems)
         elapsed = self.time

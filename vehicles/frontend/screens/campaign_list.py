@@ -39,7 +39,7 @@ PLAY_WIDTH = 160  # pixels of the button that plays the level shown
 def best_line(progress: LevelProgress) -> str:
     """The player's bests on a level, or what is still to do."""
     if not progress.solved:
-        tries = len(progress.attempts)
+        tries = progress.attempted
         return f"not solved yet ({tries} attempt{'s' if tries != 1 else ''})" if tries else ""
     best = progress.best
     parts = []

@@ -1,4 +1,8 @@
-"""The replays kept in the user's data folder, newest first, to watch again."""
+"""The replays kept in the user's data folder, newest first, to watch again.
+
+A file that cannot be read (corrupt, hand-edited, over a limit, gone since the folder was
+listed) is listed as one that cannot be read; listing never raises.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +13,7 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UIButton, UILabel, UISelectionList
 
-from vehicles.errors import InputError
+from vehicles.errors import InputError, printable
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.widgets import item_list
 from vehicles.replay.format import Replay, load_replay
@@ -28,15 +32,19 @@ def replay_title(path: Path, detailed: bool = True) -> str:
     each title unique)."""
     import datetime
 
-    when = datetime.datetime.fromtimestamp(path.stat().st_mtime).strftime("%Y-%m-%d %H:%M")
-    name = path.name.removesuffix(REPLAY_SUFFIX)
+    name = printable(path.name.removesuffix(REPLAY_SUFFIX))
+    try:
+        moment = datetime.datetime.fromtimestamp(path.stat().st_mtime)
+    except (OSError, ValueError, OverflowError):  # gone since listed, a time out of range
+        return f"cannot be read  -  {name}"
+    when = moment.strftime("%Y-%m-%d %H:%M")
     if not detailed:
         return f"{when}  -  {name}"
     try:
         replay = load_replay(path)
     except InputError:
         return f"{when}  -  cannot be read  -  {name}"
-    return f"{when}  -  {replay.level.name}: {_result(replay)}  -  {name}"
+    return f"{when}  -  {printable(replay.level.name)}: {_result(replay)}  -  {name}"
 
 
 def _result(replay: Replay) -> str:
