@@ -29,7 +29,7 @@ from vehicles.network.model import Network
 from vehicles.network.registry import problems_from_validation
 from vehicles.reading import load_toml
 from vehicles.run.summary import Summary
-from vehicles.schema_types import Spec
+from vehicles.schema_types import Spec, Version1
 
 CAMPAIGN_FORMAT = "vehicles-campaign"
 
@@ -41,7 +41,7 @@ class EntrySpec(Spec):
 
 class CampaignSpec(Spec):
     format: Literal["vehicles-campaign"]
-    version: Literal[1]
+    version: Version1
     levels: tuple[EntrySpec, ...]
 
     @field_validator("levels")

@@ -30,6 +30,7 @@ from vehicles.commands.base import Command
 from vehicles.commands.script import Script, Timed
 from vehicles.commands.session import Session
 from vehicles.level.schema import LevelSpec
+from vehicles.limits import MAX_STEPS
 from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import NodeType
 from vehicles.run.progressbar import progress_bar
@@ -80,7 +81,9 @@ class Run:
         earlier: state hashes known for the session's world before now (a replay taken over).
         observers: called with the world after every motion step.
         stop_at_decision: stop stepping at the step the goal is met or failed.
-        end: stop stepping at this motion step (a replay's end), if given.
+        end: stop stepping at this motion step (a replay's end); a run never goes past
+            :data:`vehicles.limits.MAX_STEPS` (a window left running included), so its
+            replay always reads back.
 
     Raises:
         ScriptRefusedError: a command due at the start is refused.
@@ -107,7 +110,7 @@ class Run:
         #: Called before every motion step (the window's trails).
         self.before_step: list[Callable[[], None]] = []
         self.stop_at_decision = stop_at_decision
-        self.end = end
+        self.end = MAX_STEPS if end is None else min(end, MAX_STEPS)
         if record:
             from vehicles.replay.recorder import Recorder
 
@@ -145,8 +148,8 @@ class Run:
 
     @property
     def at_end(self) -> bool:
-        """Whether the run has reached its ``end`` step (never, without one)."""
-        return self.end is not None and self.world.step_count >= self.end
+        """Whether the run has reached its ``end`` step."""
+        return self.world.step_count >= self.end
 
     @property
     def stopped(self) -> bool:
