@@ -62,9 +62,12 @@ class Builder:
 
     def tool(self, which: str) -> None:
         """A building tool by name: ``obstacle``, ``prop``, ``vehicle``, ``delete``,
-        ``save``, ``open``, ``choose``. Nothing where the level is not editable."""
+        ``save``, ``open``, ``choose``. Nothing where the level is not editable, but Save
+        says why not."""
         h, play = self.hooks, self.play
         if not play.editable:
+            if which == "save":
+                h.tell(play.save(""))
             return
         if which in PLACEABLE:
             self.start_placing(PLACEABLE[which])

@@ -43,6 +43,11 @@ class SimulationClock:
     def toggle(self) -> None:
         self.paused = not self.paused
 
+    def step_once(self) -> None:
+        """Pause, then run exactly one motion step at the next frame."""
+        self.paused = True
+        self.request_step()
+
     def request_step(self) -> None:
         """Run exactly one motion step at the next frame (used while paused)."""
         self._step_requests += 1

@@ -51,7 +51,7 @@ class DockHooks:
     editing: Callable[[], Editing]
     area: Callable[[], pygame.Rect]
     world_size: Callable[[], tuple[float, float]]
-    autosave: Callable[[], None]
+    autosave: Callable[[], object]
     refusals: Callable[[str, Network], list[str]] | None
     view_narrowed: Callable[[], None]
     mode_chosen: Callable[[str], None]

@@ -264,6 +264,10 @@ class ControlPanel:
         if self.blueprint is not None:
             self.blueprint.kill()
 
+    def chosen_blueprint(self) -> str:
+        """The blueprint + Vehicle places (``""`` where the panel has no such menu)."""
+        return chosen_option(self.blueprint) if self.blueprint is not None else ""
+
     def show_clock(self, spec: WorldSpec) -> None:
         """Show the world's clock settings (after a refused change)."""
         self.time_step.set_text(f"{spec.time_step:g}")

@@ -187,8 +187,8 @@ class PlayLoop:
             self.hinted = True
             self.show("briefing")
             return
-        if name == "watch":  # the result card waits for the player to come back
-            s.watch_replay()
+        if name == "watch":  # the replay player; its Back comes back to this card as it was
+            s.app.watch(s.play.run.replay(), s.play.source, back=lambda: s.app.switch(s))
             return
         self.show(None)
         if name == "start":

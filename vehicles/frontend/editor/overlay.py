@@ -93,7 +93,7 @@ class NetworkEditor:
         vehicle: str,
         manager: pygame_gui.UIManager,
         rect: pygame.Rect,
-        on_edit: Callable[[], None],
+        on_edit: Callable[[], object],
         refusals: Callable[[str, Network], list[str]] | None = None,
         view_mode: str = "overlay",
     ) -> None:

@@ -3,8 +3,9 @@
 The screen is input mapping and layout over a :class:`~vehicles.play.controller.
 PlayController`, which decides what every intent does (commands, the one history, Reset and
 Restore, autosave, replays, a puzzle's rules and result) and answers in words; the screen
-shows the answer on the panel the intent came from. Keys are one table (:data:`KEYS`, and
-:data:`CTRL_KEYS` for Ctrl combinations).
+shows the answer on the panel the intent came from. Keys are one table
+(:data:`vehicles.frontend.keys.PLAY_KEYS`) of the same actions the control panel's buttons do
+(:meth:`PlayScreen.act`).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from vehicles.frontend.questions import Answer, Questions
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
-from vehicles.frontend.widgets import GAP, chosen_option
+from vehicles.frontend.widgets import GAP
 from vehicles.level.schema import LevelSpec
 from vehicles.play.controller import DEFAULT_SAVE, PlayController, Reply
 from vehicles.play.puzzle import Puzzle
@@ -97,7 +98,7 @@ class PlayScreen(Screen):
                 editing=lambda: self.play.run,
                 area=self.world_area,
                 world_size=lambda: self.world.spec.size,
-                autosave=self.autosave,
+                autosave=lambda: self.tell(self.play.autosave()),
                 refusals=self.play.network_refusals if self.play.rules_apply else None,
                 view_narrowed=self._fit_messages,
                 mode_chosen=lambda mode: setattr(app, "editor_mode", mode),
@@ -135,11 +136,7 @@ class PlayScreen(Screen):
                 select=self.select,
                 path_text=lambda: self.control.save_path.get_text(),
                 set_path=lambda text: self.control.save_path.set_text(text),
-                blueprint=lambda: (
-                    chosen_option(self.control.blueprint)
-                    if self.control.blueprint is not None
-                    else ""
-                ),
+                blueprint=lambda: self.control.chosen_blueprint(),
                 choose_file=self.questions.choose_file,
                 open_level=self.app.open_level,
                 open_maker=self.open_maker,
@@ -233,10 +230,6 @@ class PlayScreen(Screen):
     def _fit_messages(self) -> None:
         """Messages over the world view wrap to its width (narrower beside a docked editor)."""
         self.control.message.width = max(int(self.camera.viewport[2]) - 2 * GAP, MIN_AREA)
-
-    def autosave(self) -> None:
-        """Keep the player's work after every edit (the editor calls this too)."""
-        self.tell(self.play.autosave())
 
     def offer_autosave(self) -> None:
         """If earlier work on this level was autosaved, offer it back."""
@@ -389,7 +382,7 @@ class PlayScreen(Screen):
         """What each action (a key's, a control panel button's) does."""
         return {
             "run": self.clock.toggle,
-            "step": self.single_step,
+            "step": self.clock.step_once,
             "reset": self.reset,
             "restore": self.restore_level,
             "undo": lambda: self.step_history(redo=False),
@@ -402,50 +395,31 @@ class PlayScreen(Screen):
             "fit": lambda: self.camera.fit(self.world.spec.size),
             "keep_replay": lambda: self.tell(self.play.keep_replay()),
             "editor": self.open_editor,
-            "escape": self.escape,
-            "save": self.save_shortcut,
+            "escape": self.back_to_menu,  # Esc with nothing open (_close_topmost)
+            "save": lambda: self.builder.tool("save"),
             "puzzle": self.open_maker,
             "briefing": self.reopen_briefing,
         }
 
     def reopen_briefing(self) -> None:
         """A puzzle's briefing card (and hint, once asked for) again, mid-level."""
-        if self.loop is None:
-            self.control.say("This level has no briefing: it is not a puzzle", refused=True)
-        else:
+        if self.loop is not None:
             self.loop.reopen_briefing()
+        else:
+            self.control.say("This level has no briefing: it is not a puzzle", refused=True)
 
     def act(self, name: str) -> None:
         """Do an action by name (:mod:`vehicles.frontend.keys`); a tool's name uses it."""
         kind, _, arg = name.partition(":")
-        if kind == "toggle":
-            self.toggle_option(arg)
+        if kind == "toggle":  # a display option: trails, lines, ranges, labels
+            options = self.view.options
+            setattr(options, arg, not getattr(options, arg))
         elif kind == "pan":
             self.camera.pan_pixels(*PAN_STEPS[arg])
         elif name in self.actions:
             self.actions[name]()
         else:
             self.builder.tool(name)
-
-    def toggle_option(self, name: str) -> None:
-        """Switch one of the view's display options (trails, lines, ranges, labels)."""
-        options = self.view.options
-        setattr(options, name, not getattr(options, name))
-
-    def single_step(self) -> None:
-        self.clock.paused = True
-        self.clock.request_step()
-
-    def save_shortcut(self) -> None:
-        """Ctrl+S: save the level, or say why not (a level that is not editable)."""
-        if self.play.editable:
-            self.builder.tool("save")
-        else:
-            self.tell(self.play.save(""))
-
-    def escape(self) -> None:
-        """Esc with nothing open: back to the level list."""
-        self.back_to_menu()
 
     def toggle_help(self) -> None:
         self.help = toggle_help(self.help, self.app.manager, self._size)
@@ -501,12 +475,6 @@ class PlayScreen(Screen):
         """Start the run again from t = 0 with the player's edits."""
         self._after_new_run(self.play.reset())
 
-    def watch_replay(self) -> None:
-        """The run just had, in the replay player (scrub bar, Take over); its Back comes back
-        here, as the screen was."""
-        replay = self.play.run.replay()
-        self.app.watch(replay, self.play.source, back=lambda: self.app.switch(self))
-
     def restore_level(self) -> None:
         """Ask, then go back to the level as shipped."""
         if not self.play.edited:
@@ -516,8 +484,7 @@ class PlayScreen(Screen):
 
     def _after_new_run(self, reply: Reply) -> None:
         self.stop_placing()
-        self._follow_world()
-        self.view.trails.clear()
+        self._follow_world()  # a new world: a new view, its trails empty
         self.clock.paused = True
         self.tell(reply)
 
