@@ -3,8 +3,9 @@ closes the topmost thing first, and the puzzle maker keeps what was typed in it.
 
 import pygame
 import pytest
-from frontend_util import click, frame, key, press
+from frontend_util import click, frame, key, press, type_into
 
+from tests.conftest import LEVELS
 from vehicles.campaign.progress import ProgressStore
 from vehicles.frontend.app import App
 from vehicles.frontend.screens.title import SANDBOX_LEVEL, TitleScreen
@@ -102,3 +103,33 @@ def test_the_puzzle_maker_keeps_what_was_typed_across_placing_a_goal(app):
     assert again.region.selected_option[0] == "goal1"  # the new region chosen
     assert (again.title.get_text(), again.parts.get_text()) == ("Round the block", "7")
     assert again.time_limit.get_text() == "42" and not again.types["love"].is_checked
+
+
+def test_a_refused_field_gives_the_keyboard_back(app):
+    app.open_level(SANDBOX_LEVEL, sandbox=True)
+    screen = app.screen
+    frame(app)
+    type_into(app, screen.control.ticks, "0")
+    frame(app)  # the entry's Enter arrives as an event of its own
+    assert "Refused" in screen.control.message.text
+    assert not screen.control.ticks.is_focused
+    before = screen.control.ticks.get_text()
+    key(app, pygame.K_SPACE, " ")  # a shortcut, not typing
+    assert not screen.clock.paused and screen.control.ticks.get_text() == before
+
+
+def test_the_scope_starts_afresh_when_the_run_starts_again(app):
+    app.open_level(LEVELS / "paper-path-finding.toml")
+    screen = app.screen
+    frame(app)
+    screen.open_editor("seeker1")
+    editor = screen.editor
+    editor.selection.choose({"avoid"})
+    key(app, pygame.K_SPACE, " ")
+    for _ in range(30):
+        frame(app)
+    before = len(editor.plot.trace)
+    assert before > 10
+    key(app, pygame.K_r, "r")  # Reset (Retry on a result card is the same)
+    frame(app)
+    assert len(screen.editor.plot.trace) <= 3 < before  # only the frames since the Reset

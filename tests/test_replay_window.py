@@ -4,6 +4,7 @@ network read-only, and Take over plays on from there."""
 import subprocess
 import sys
 
+import numpy as np
 import pygame
 import pytest
 from pygame_gui.elements import UITextBox
@@ -17,6 +18,7 @@ from vehicles.frontend.screens.play import PlayScreen
 from vehicles.frontend.screens.replay import ReplayScreen
 from vehicles.frontend.screens.replays import ReplayListScreen
 from vehicles.frontend.screens.title import TitleScreen
+from vehicles.frontend.trails import TRAIL_EVERY, TRAIL_POINTS
 from vehicles.level import load_level, save_level
 from vehicles.level.io import level_from_data
 from vehicles.network.edits import AddNode
@@ -215,8 +217,7 @@ def test_the_control_panel_switches_keyframe_control_and_sets_the_present_time(a
     type_into(app, screen.control.present, "-1")
     assert screen.control.message.text.startswith("Refused:")
     assert screen.world.present_time == 2.0
-    key(app, pygame.K_ESCAPE)  # leave the field
-    key(app, pygame.K_PERIOD, ".")
+    key(app, pygame.K_PERIOD, ".")  # Enter gave the keyboard back: a shortcut again
     key(app, pygame.K_F5)
     [kept] = saved_replays()
     names = [c.name for _, c in load_replay(kept).commands]
@@ -315,3 +316,23 @@ def test_the_replays_long_file_name_wraps_inside_its_panel(app):
     w, _ = window.get_size()
     edge = [window.get_at((x, y))[:3] for x in range(w - 4, w) for y in range(0, 60)]
     assert set(edge) == {(26, 28, 38)}  # the panel's colour only: no text ran past its edge
+
+
+def test_trails_are_drawn_as_they_were_after_a_seek(app):
+    played(app)
+    key(app, pygame.K_F5)
+    [path] = saved_replays()
+    app.open_replay(path)
+    screen = app.screen
+    screen.playback.build_index()  # what a while of playing does
+    middle = screen.playback.end // 2
+    screen.seek_to = middle
+    frame(app)
+    assert screen.playback.step == middle
+    trails = screen.view.trails
+    kept = min(middle // TRAIL_EVERY + 1, TRAIL_POINTS)  # the path that led here
+    assert trails.filled == kept > 2
+    names = [o.name for o in screen.world.moving]
+    last = trails.ordered()[-1]
+    here = np.array([screen.world.pose(n)[0] for n in names])
+    assert np.abs(last - here).max() < 30.0  # the trail ends where the vehicles are

@@ -235,10 +235,19 @@ class App:
             if self._typing(event):
                 continue
             self.screen.handle(event)
+            if event.type == pygame_gui.UI_TEXT_ENTRY_FINISHED:
+                self._done_typing(event.ui_element)
         self.manager.update(seconds)
         self.screen.update(seconds)
         self.screen.draw(self.window)
         self.manager.draw_ui(self.window)
+
+    def _done_typing(self, entry: object) -> None:
+        """Enter in a field ends typing there, taken or refused: the keyboard is the game's
+        again (a refused value kept the field, and the next shortcut typed into it)."""
+        if isinstance(entry, UITextEntryLine) and entry.is_focused:
+            entry.unfocus()
+            self.manager.set_focus_set(None)
 
     def _typing(self, event: pygame.event.Event) -> bool:
         """While a text field has focus, keys are the field's: no shortcut fires. Esc leaves

@@ -57,6 +57,16 @@ class Trails:
         self.filled = 0
         self.head = 0
 
+    def fill(self, path: np.ndarray) -> None:
+        """Start again from ``path``: ``(k, objects, 2)`` kept positions, oldest first (the
+        last :data:`TRAIL_POINTS` are kept)."""
+        path = path[-TRAIL_POINTS:]
+        self.clear()
+        self.points[: len(path)] = path
+        self.filled = len(path)
+        self.head = len(path) % TRAIL_POINTS
+        self.kept += len(path)
+
     def ordered(self) -> np.ndarray:
         """``(kept, objects, 2)`` oldest first."""
         if self.filled < TRAIL_POINTS:

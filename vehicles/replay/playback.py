@@ -22,6 +22,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import numpy as np
+
 from vehicles.commands.script import Script, ScriptRefusedError
 from vehicles.commands.session import Session
 from vehicles.internals import cached_contacts
@@ -80,15 +82,26 @@ class Playback:
     Args:
         replay: the recorded run.
         snapshot_seconds: simulated seconds between kept copies of the world.
+        positions_every: keep every moving object's position every this many motion steps
+            as the run is simulated (:meth:`path`; a window draws trails from them after a
+            seek), or None.
 
     Raises:
         DivergenceError: a command at step 0 is refused.
     """
 
-    def __init__(self, replay: Replay, snapshot_seconds: float = SNAPSHOT_SECONDS) -> None:
+    def __init__(
+        self,
+        replay: Replay,
+        snapshot_seconds: float = SNAPSHOT_SECONDS,
+        positions_every: int | None = None,
+    ) -> None:
         self.replay = replay
         self.snapshot_every = max(1, round(snapshot_seconds / replay.level.world.time_step))
         self.snapshots: dict[int, _Snapshot] = {}
+        self.positions_every = positions_every
+        # each moving object's world position (world units), by name, at the steps kept
+        self._positions: dict[int, dict[str, tuple[float, float]]] = {}
         self.run = self._watched(replay_run(replay))
         self._keep(self.run)
         self._indexed = False
@@ -177,10 +190,28 @@ class Playback:
         run.observers.append(lambda _world: self._keep(run))
         return run
 
+    def path(self, names: list[str], points: int) -> np.ndarray:
+        """``(k, len(names), 2)``: the objects' kept positions (world units) at the last
+        ``k <= points`` kept steps up to the current one, oldest first; an object not there
+        at a step is where it is now."""
+        now = self.world.bodies.position
+        here = {o.name: now[o.body_index] for o in self.world.moving}
+        kept = sorted(s for s in self._positions if s <= self.step)[-points:]
+        path = np.empty((len(kept), len(names), 2))
+        for k, step in enumerate(kept):
+            at = self._positions[step]
+            path[k] = [at.get(name, here[name]) for name in names]
+        return path
+
     def _keep(self, run: Run) -> None:
-        """Keep a copy of the run's world if one is due (and it can be copied exactly)."""
+        """Keep a copy of the run's world if one is due (and it can be copied exactly), and
+        its positions if they are kept and due."""
         world = run.world
         step = world.step_count
+        every = self.positions_every
+        if every is not None and step % every == 0 and step not in self._positions:
+            at = world.bodies.position
+            self._positions[step] = {o.name: tuple(at[o.body_index]) for o in world.moving}
         last = max((s for s in self.snapshots if s <= step), default=None)
         due = last is None or step - last >= self.snapshot_every
         if due and step not in self.snapshots and copies_exactly(world):

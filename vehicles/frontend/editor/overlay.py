@@ -132,6 +132,7 @@ class NetworkEditor:
         font = pygame.font.Font(None, HOVER_FONT_SIZE)
         self.painter = Painter(self.view, font)
         self.plot = ScopePlot()
+        self._plotted = session.world  # the run the scope's trace is of
         self.fit()
 
     # -- what is being edited --------------------------------------------------------------
@@ -473,6 +474,9 @@ class NetworkEditor:
         node = self.selection.single_node()
         slots = next((s for s in ports.nodes if node is not None and s.node_id == node.id), None)
         if slots is not None:
+            if self.session.world is not self._plotted:  # Reset, Retry: a new run
+                self.plot.clear()
+                self._plotted = self.session.world
             self.plot.draw_node(surface, self.painter.font, area, slots, outputs)
         if node is not None and slots is not None and node.type == "transfer":
             signals = (outputs, inputs)

@@ -26,6 +26,7 @@ from vehicles.frontend.editor.overlay import NetworkEditor
 from vehicles.frontend.hud import Hud
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import REPLAY_SHORTCUTS, toggle_help
+from vehicles.frontend.trails import TRAIL_EVERY, TRAIL_POINTS
 from vehicles.frontend.view import WorldView
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, wrap
 from vehicles.play.describe import describe
@@ -106,7 +107,7 @@ class ReplayScreen(Screen):
         self.replay = replay
         self.source = source
         self._back = back or app.show_title
-        self.playback = Playback(replay)
+        self.playback = Playback(replay, positions_every=TRAIL_EVERY)
         self.hud = Hud()  # marks the goal region, as in play
         self.camera = Camera()
         self.view = WorldView(self.world, self.camera)
@@ -218,6 +219,8 @@ class ReplayScreen(Screen):
             if self.message == END_MESSAGE and not self.playback.at_end:
                 self.say("")  # scrubbed back from the end: no longer true
         self._follow_world(force=True)
+        names = [o.name for o in self.world.moving]  # the trails as they were at that step
+        self.view.trails.fill(self.playback.path(names, TRAIL_POINTS))
 
     def _follow_world(self, force: bool = False) -> None:
         """After a seek or an added or removed object, draw the world as it is now."""
