@@ -6,6 +6,12 @@ input slot ``i``, and the offset row sums their offsets. The inputs of every nod
 of every vehicle in a group are then one matrix product, ``outputs @ scale + offset``, which is
 exactly the paper's sum of scaled, offset connections (paper 2.3).
 
+Muting (:mod:`vehicles.network.model`) changes only what the wires carry, never the order the
+nodes settle in or what a steering node learns of its motors: those come from every wire, muted
+or not, while the tables the kernel reads leave a muted connection out and keep only the offset
+of a wire leaving a muted node (its source held at 0; the node itself runs on). A network that
+mutes nothing gets exactly the tables it got before muting existed.
+
 For the network kernel (:mod:`vehicles.network.kernels`) the same wiring is kept as flat
 tables: per node input (and per effector) the list of its source slots with their scales, in
 ascending slot order (compressed rows: ``ptr``, ``src``, ``scale``), one row per node in the node
@@ -23,7 +29,7 @@ import numpy as np
 
 from vehicles.errors import InputError
 from vehicles.network import kernels
-from vehicles.network.model import Network
+from vehicles.network.model import Network, split_port
 from vehicles.network.ports import NodeSlots, PortMap
 from vehicles.network.registry import NodeContext, NodeType
 
@@ -49,7 +55,13 @@ class CompiledNetwork:
     Raises:
         InputError: if the network does not fit the blueprint (the level checks prevent this for
             loaded files; a live edit is checked here too).
+
+    Nothing changes a compiled network once it is made, so a deep copy (a world's copy) is the
+    network itself.
     """
+
+    def __deepcopy__(self, memo: dict[int, Any] | None = None) -> CompiledNetwork:
+        return self
 
     def __init__(
         self,
@@ -74,11 +86,8 @@ class CompiledNetwork:
         self.output_count = ports.output_count
         self.node_input_count = ports.node_input_count
         self.output_names = ports.output_names()
-        scale = np.zeros((ports.output_count, ports.input_count))
-        offset = np.zeros(ports.input_count)
-        for source, target, s, o in ports.wires:
-            scale[source, target] += s
-            offset[target] += o
+        scale, _ = _wiring(ports, network, heard=False)
+        heard, offset = _wiring(ports, network, heard=True)
         n = ports.node_input_count
         node_scale = scale[:, :n]
         self.node_offset = offset[:n].copy()
@@ -102,7 +111,7 @@ class CompiledNetwork:
             )
         self.uses_directions = any(n.slots.node_type.uses_directions for n in self.nodes)
         self.order, self.depth = _topological(self.nodes)
-        self._tables(node_scale, scale[:, n:])
+        self._tables(heard[:, :n], heard[:, n:])
 
     def _tables(self, node_scale: np.ndarray, effector_scale: np.ndarray) -> None:
         """The flat tables the network kernel reads (see the module docstring)."""
@@ -153,6 +162,23 @@ class CompiledNetwork:
             self.effector_offset,
             self.params,
         )
+
+
+def _wiring(ports: PortMap, network: Network, heard: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The summed scale of the wires from each output slot to each input slot, ``(outputs,
+    inputs)``, and each input's summed offset: of every wire, or (``heard``) of what the wires
+    carry once muting is applied (module docstring)."""
+    scale = np.zeros((ports.output_count, ports.input_count))
+    offset = np.zeros(ports.input_count)
+    held = {node.id for node in network.nodes if node.muted} if heard else set()
+    for (source, target, s, o), index in zip(ports.wires, ports.wire_connections, strict=True):
+        connection = network.connections[index]
+        if heard and connection.muted:
+            continue
+        if split_port(connection.source)[0] not in held:
+            scale[source, target] += s
+        offset[target] += o
+    return scale, offset
 
 
 def _rows(scale: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

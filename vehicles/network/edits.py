@@ -246,6 +246,32 @@ def copy_nodes(network: Network, ids: Sequence[str]) -> Paste:
 
 
 @dataclass(frozen=True)
+class Mute(Edit):
+    """Hold a node's output (``node``, its id) or a wire's value (``wire``, its index) at 0, or
+    with ``muted = False`` let it through again (see :mod:`vehicles.network.model`)."""
+
+    label: ClassVar[str] = "mute or unmute"
+
+    node: str | None = None
+    wire: int | None = None
+    muted: bool = True
+
+    def change(self, network: Network, wiring: Wiring) -> Network:
+        if (self.node is None) == (self.wire is None):
+            raise EditError("name either a node or a wire to mute")
+        if self.wire is not None:
+            wires = list(network.connections)
+            index = _wire(network, self.wire)
+            wires[index] = wires[index].model_copy(update={"muted": bool(self.muted)})
+            return network.model_copy(update={"connections": tuple(wires)})
+        try:
+            node = network.node(str(self.node))
+        except KeyError:
+            raise EditError(f"there is no node {self.node!r}") from None
+        return network.with_node(node.model_copy(update={"muted": bool(self.muted)}))
+
+
+@dataclass(frozen=True)
 class Replace(Edit):
     """The whole network exchanged for another (a fork, a loaded file)."""
 
@@ -267,6 +293,7 @@ EDITS: dict[str, type[Edit]] = {
     "set_params": SetParams,
     "move_icon": MoveIcon,
     "paste": Paste,
+    "mute": Mute,
     "replace": Replace,
 }
 EDIT_KEY = "edit"

@@ -13,19 +13,31 @@ A connection carries ``scale * value + offset`` from its source to its target (p
 connections may leave one output (fan-out) and many may enter one input (fan-in, summed).
 
 In a file a node is one inline table: ``{ id = "excite", type = "transfer", points = [[0, 0],
-[1, 1]] }``; every key besides ``id``, ``type`` and ``at`` is a parameter of its type, checked
-against the type's parameter schema (see :mod:`vehicles.network.registry`).
+[1, 1]] }``; every key besides ``id``, ``type``, ``at`` and ``muted`` is a parameter of its
+type, checked against the type's parameter schema (see :mod:`vehicles.network.registry`).
+
+A node or a connection may be *muted* (``muted = true``): a muted node still runs (its state
+goes on), but its output is held at 0 for every wire leaving it, which then carries only its
+offset; a muted connection carries 0. Unmuted is the default and is not written out, so a
+network that mutes nothing reads, writes and runs exactly as before muting existed
+(:mod:`vehicles.network.compiled` says how the evaluator treats it).
 """
 
 from __future__ import annotations
 
 from typing import Annotated, Any
 
-from pydantic import Field, model_serializer, model_validator
+from pydantic import (
+    Field,
+    SerializerFunctionWrapHandler,
+    StrictBool,
+    model_serializer,
+    model_validator,
+)
 
 from vehicles.schema_types import Name, Number, Spec, Vec2
 
-NODE_FIXED_KEYS = ("id", "type", "at")
+NODE_FIXED_KEYS = ("id", "type", "at", "muted")
 MAX_NODES = 512  # nodes in one network, at most
 MAX_CONNECTIONS = 2048  # connections in one network, at most
 MAX_PARAMS = 32  # parameters of one node, at most
@@ -35,13 +47,14 @@ class Node(Spec):
     """One node: an id unique in its blueprint, a registered type and its parameters.
 
     ``at`` is where the network editor draws the node (editor units); it does not affect
-    behaviour.
+    behaviour. ``muted``: its output is held at 0 (module docstring).
     """
 
     id: Name
     type: Name
     params: dict[str, Any] = Field(default_factory=dict, max_length=MAX_PARAMS)
     at: Vec2 | None = None
+    muted: StrictBool = False
 
     @model_validator(mode="before")
     @classmethod
@@ -57,16 +70,27 @@ class Node(Spec):
         out: dict[str, Any] = {"id": self.id, "type": self.type, **self.params}
         if self.at is not None:
             out["at"] = list(self.at)
+        if self.muted:
+            out["muted"] = True
         return out
 
 
 class Connection(Spec):
-    """A wire from an output port to an input port; it sends ``scale * value + offset``."""
+    """A wire from an output port to an input port; it sends ``scale * value + offset``, or 0
+    when ``muted`` (module docstring)."""
 
     source: str = Field(alias="from", min_length=1)
     target: str = Field(alias="to", min_length=1)
     scale: Number = 1.0
     offset: Number = 0.0
+    muted: StrictBool = False
+
+    @model_serializer(mode="wrap")
+    def _unmuted_unwritten(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        out: dict[str, Any] = handler(self)
+        if not self.muted:
+            out.pop("muted", None)
+        return out
 
 
 class Network(Spec):

@@ -108,7 +108,10 @@ class PortMap:
         self.node_input_count = n_in
         self.output_count = n_out
         self.input_count = n_in + len(self.effectors)
+        #: ``(source slot, target slot, scale, offset)`` of each connection that resolves.
         self.wires: list[tuple[int, int, float, float]] = []
+        #: The index in ``network.connections`` of each of ``wires``.
+        self.wire_connections: list[int] = []
         for i, connection in enumerate(network.connections):
             conn_path = (*path, "connections", i)
             ends = {split_port(connection.source)[0], split_port(connection.target)[0]}
@@ -118,6 +121,7 @@ class PortMap:
             target = self._input_slot(connection.target, (*conn_path, "to"))
             if source is not None and target is not None:
                 self.wires.append((source, target, connection.scale, connection.offset))
+                self.wire_connections.append(i)
         if pairs:
             self._check_pairs(network, path)
         self._check_steering_routes(network, path)
