@@ -1,6 +1,8 @@
 """What the goal monitor measures for a result card: when the goal was decided, and how many
 times the counted vehicles touched a solid, with ``max_collisions`` failing at one too many."""
 
+import pytest
+
 from tests.conftest import TWO_MOTORS, make_world, vehicle
 from vehicles.world.collisions import CollisionEvent
 
@@ -71,3 +73,31 @@ def test_only_the_counted_vehicles_collisions_with_solids_count():
     others = [CollisionEvent(1, "rock", "stranger"), CollisionEvent(1, "car1", "home")]
     status = monitor.update(world.shapes, world.bodies.position, 0.02, others, world.solid_names)
     assert (status.state, status.collisions) == ("running", 0)
+
+
+@pytest.mark.parametrize("cars", [3, 10])  # plain Python and numpy
+def test_a_vehicle_is_tested_against_the_region_whenever_it_could_be_in_it(cars):
+    """The monitor skips the exact region test only for centres outside the region's bounding
+    circle: never for one inside the region, on its edge or at a corner."""
+    import numpy as np
+
+    world = make_world(
+        blueprints={"car": {"shape": {"circle": 10}, "effectors": TWO_MOTORS}},
+        vehicles=[vehicle(f"car{i}", "car", (100 + 30 * i, 100)) for i in range(cars)],
+        regions=[
+            {"name": "home", "shape": {"box": [80, 40]}, "position": [500, 500], "heading": 30}
+        ],
+        goal={"region": "home"},
+    )
+    monitor, shapes = world.goal, world.shapes
+    rng = np.random.default_rng(5)
+    corners = shapes.vertices[monitor.region_row]
+    for trial in range(400):
+        position = world.bodies.position.copy()
+        k = trial % 4
+        if trial % 3 == 0:  # at a corner, nudged by rounding or a little more
+            position[monitor.bodies] = corners[k] + rng.normal(0, 1e-9 * 10 ** (trial % 7), 2)
+        else:
+            position[monitor.bodies] = rng.uniform(440, 560, (len(monitor.bodies), 2))
+        inside = (monitor.distances(shapes, position) <= 0.0).any()
+        assert monitor._near(shapes, position) or not inside

@@ -94,3 +94,75 @@ def test_numbas_cache_index_names_a_compiled_kernel_by_its_code():
     assert index, "a cached kernel has an index entry"
     assert all(len(key) == 3 and len(key[2]) == 2 for key in index)
     assert is_cached(_unpack)
+
+
+class Touches:
+    """Counts a space's contacts beginning and ending (its methods are the space's callbacks)."""
+
+    def __init__(self, space):
+        self.begun = self.ended = 0
+        space.on_collision(0, 0, begin=self.begin, separate=self.separate)
+
+    def begin(self, arbiter, space, data):
+        self.begun += 1
+
+    def separate(self, arbiter, space, data):
+        self.ended += 1
+
+
+def pressed_pair(overlap=4.0, speed=30.0):
+    """Two circles driven into each other, overlapping: their contact has bias velocities."""
+    space, bodies = two_bodies(gap=20.0 - overlap)
+    bodies[0].velocity, bodies[1].velocity = (speed, 0.0), (-speed, 0.0)
+    return space, bodies, Touches(space)
+
+
+def state(space):
+    return [(tuple(b.position), tuple(b.velocity), b.angle) for b in space.bodies]
+
+
+def test_cpbody_is_laid_out_as_the_bias_copy_reads_it():
+    assert internals.bias_layout_holds()
+    space, bodies, _ = pressed_pair()
+    space.step(0.02)
+    bias = [internals._doubles(b)[k] for b in bodies for k in internals.BODY_BIAS]
+    assert any(v != 0.0 for v in bias)  # the solver pushes the overlap apart through them
+
+
+def test_a_copied_space_goes_on_as_the_original_during_a_contact():
+    space, bodies, touches = pressed_pair()
+    for _ in range(3):
+        space.step(0.02)
+    assert internals.cached_arbiters(space)
+    memo = {}
+    twin = internals.copy_space(space, memo)
+    theirs = memo[id(touches)]
+    assert theirs is not touches and memo[id(bodies[0])] in twin.bodies
+    plain = space.copy()  # pymunk's own copy leaves the bias velocities out
+    for s in (space, twin, plain):
+        for _ in range(20):
+            s.step(0.02)
+    assert state(twin) == state(space)
+    assert state(plain) != state(space)
+    assert (theirs.begun, theirs.ended) == (touches.begun, touches.ended) == (1, 0)
+
+
+def test_a_contact_that_just_ended_is_not_reported_again_by_a_copy():
+    space, _, touches = pressed_pair(overlap=0.5, speed=200.0)
+    for shape in space.shapes:
+        shape.elasticity = 1.0
+    for _ in range(40):
+        space.step(0.02)
+        if any(a.state == internals.ARBITER_CACHED for a in internals.cached_arbiters(space)):
+            break
+    else:
+        raise AssertionError("the contact never ended")
+    memo = {}
+    twin = internals.copy_space(space, memo)
+    theirs = memo[id(touches)]
+    before = touches.ended
+    for s in (space, twin):
+        for _ in range(10):
+            s.step(0.02)
+    assert state(twin) == state(space)
+    assert touches.ended == before and theirs.ended == before  # no second separation

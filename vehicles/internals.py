@@ -21,6 +21,20 @@ pymunk 7:
 - Contacts (``Space._get_arbiters``, ``Arbiter._arbiter``, ``Shape._shape``): which contacts
   a space has cached (a world copy goes on exactly only without them), and the two shapes of
   a contact read as C pointers (``Arbiter.shapes`` costs about 8 us a contact).
+- Copying a space (:func:`copy_space`): pymunk's own ``__getstate__`` and ``__setstate__``, in
+  the order ``copy.deepcopy`` calls them, but the state's values (numbers, vectors, filters:
+  all immutable) are shared instead of deep-copied, which was most of a world copy's time; and
+  each body's *bias velocities* (chipmunk's ``cpBody.v_bias`` and ``w_bias``, the pseudo
+  velocities by which the contact solver pushes overlapping bodies apart, applied at the next
+  step), which pymunk's state leaves out, are copied too, read in the C struct at
+  :data:`BODY_BIAS` (checked against the fields pymunk does read, :func:`bias_layout_holds`).
+  Without them a copy made during a contact did not go on as the original. A contact whose
+  shapes have just separated (kept by chipmunk for ``collision_persistence`` steps in case they
+  touch again) is left out of the copy: pymunk restores every cached contact as one of the
+  last step's, which would make the copy report its separation twice and treat its shapes
+  touching again as a contact going on rather than a new one; left out, the copy differs from
+  the original only if they touch again within those steps (it starts their contact afresh,
+  without the impulses of the one before).
 
 numba 0.6x:
 
@@ -30,8 +44,11 @@ numba 0.6x:
 
 from __future__ import annotations
 
+import copy
 import weakref
 from collections.abc import Iterable
+from functools import cache
+from types import MethodType
 from typing import Any
 
 import numpy as np
@@ -143,6 +160,103 @@ def cached_contacts(space: pymunk.Space) -> Iterable[tuple[pymunk.Shape, pymunk.
     shapes = {shape_pointer(s): s for s in space.shapes}
     for arbiter in arbiters:
         yield shapes[arbiter.a], shapes[arbiter.b]
+
+
+# -- copying a space -------------------------------------------------------------------------
+
+#: Where chipmunk 7's ``cpBody`` keeps ``v_bias.x``, ``v_bias.y`` and ``w_bias``, in doubles
+#: from the start of the struct (two function pointers, mass, its inverse, moment, its
+#: inverse, centre of gravity, position, velocity, force, angle, angular velocity, torque, a
+#: transform of six, the user data pointer, then the biases).
+BODY_BIAS = (24, 25, 26)
+#: chipmunk's ``CP_ARBITER_STATE_CACHED``: a contact whose shapes separated in the last
+#: ``collision_persistence`` steps, kept in case they touch again.
+ARBITER_CACHED = 3
+#: Fields pymunk reads, at their places in the same count: how the layout is checked.
+BODY_KNOWN = {"mass": (2,), "position": (8, 9), "velocity": (10, 11), "angle": (14,)}
+BODY_KNOWN_TOO = {"angular_velocity": (15,), "torque": (16,)}
+
+
+def _doubles(body: pymunk.Body) -> Any:
+    return ffi.cast("double *", body._body)
+
+
+@cache
+def bias_layout_holds() -> bool:
+    """Whether ``cpBody`` is laid out as :data:`BODY_BIAS` assumes: a probe body's fields that
+    pymunk reads sit where the layout puts them."""
+    probe = pymunk.Body(3.5, 7.25)
+    probe.position, probe.velocity, probe.angle = (11.5, -2.25), (0.125, 9.0), 0.75
+    probe.angular_velocity, probe.torque = -1.5, 4.0
+    raw = _doubles(probe)
+    for field, places in {**BODY_KNOWN, **BODY_KNOWN_TOO}.items():
+        value = getattr(probe, field)
+        values = tuple(value) if isinstance(value, tuple) else (value,)
+        if tuple(raw[k] for k in places) != values:
+            return False
+    return True
+
+
+#: Types of pymunk state values that are immutable: shared by a copy as they are.
+_KEPT = frozenset({float, int, bool, str, type(None), pymunk.Vec2d, pymunk.ShapeFilter})
+
+
+def _shared(value: Any, memo: dict[int, Any]) -> Any:
+    """A pymunk state value for a copy: bodies and shapes as their copies (made on first
+    meeting), callbacks through ``copy.deepcopy`` (their owners are copied with ``memo``),
+    containers rebuilt, everything else (numbers, vectors, filters) shared as it is."""
+    if type(value) in _KEPT:
+        return value
+    if isinstance(value, pymunk.Body | pymunk.Shape):
+        found = memo.get(id(value))
+        return found if found is not None else _copied(value, memo)
+    if isinstance(value, list):
+        return [_shared(v, memo) for v in value]
+    if isinstance(value, dict):
+        return {k: _shared(v, memo) for k, v in value.items()}
+    if type(value) is tuple:
+        return tuple(_shared(v, memo) for v in value)
+    if isinstance(value, MethodType):
+        return copy.deepcopy(value, memo)
+    return value
+
+
+def _state(state: dict[str, list[tuple[str, Any]]], memo: dict[int, Any]) -> dict[str, Any]:
+    """A pymunk object's state (``{part: [(name, value), ...]}``) for its copy."""
+    return {
+        part: [(name, _shared(value, memo)) for name, value in entries]
+        for part, entries in state.items()
+    }
+
+
+def _copied(obj: pymunk.Body | pymunk.Shape, memo: dict[int, Any]) -> Any:
+    """A copy of a pymunk body or shape, by its own state (as ``copy.deepcopy`` makes it)."""
+    state = obj.__getstate__()
+    kind = type(obj)
+    twin = kind.__new__(kind)
+    memo[id(obj)] = twin
+    twin.__setstate__(_state(state, memo))
+    return twin
+
+
+def copy_space(space: pymunk.Space, memo: dict[int, Any]) -> pymunk.Space:
+    """A copy of ``space`` that goes on as the original does (see the module docstring): its
+    bodies and shapes, and the owners of its collision callbacks, copied with ``memo`` (so a
+    ``copy.deepcopy(..., memo)`` after it shares them)."""
+    state = space.__getstate__()
+    special = state["special"]
+    for k, (name, value) in enumerate(special):
+        if name == "arbiters":  # a separated contact is left out (module docstring)
+            special[k] = (name, [d for d in value if d["state"] != ARBITER_CACHED])
+    twin = pymunk.Space.__new__(pymunk.Space)
+    memo[id(space)] = twin
+    twin.__setstate__(_state(state, memo))
+    if bias_layout_holds():
+        for body in space.bodies:  # (a static body's biases stay 0: it takes no impulse)
+            source, target = _doubles(body), _doubles(memo[id(body)])
+            for k in BODY_BIAS:
+                target[k] = source[k]
+    return twin
 
 
 # -- numba -----------------------------------------------------------------------------------

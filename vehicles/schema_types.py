@@ -7,7 +7,7 @@ specs (``model_copy(update=...)``).
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any, Self
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
@@ -56,11 +56,19 @@ Colour = Annotated[str, Field(pattern=COLOUR_PATTERN)]
 
 
 class Spec(BaseModel):
-    """Base of every schema model: frozen, no unknown keys, finite numbers."""
+    """Base of every schema model: frozen, no unknown keys, finite numbers.
+
+    A frozen spec is never changed, so a deep copy of it is the spec itself: a copy of a world
+    (:meth:`vehicles.world.world.World.copy`) shares its level, blueprints and networks with
+    the original instead of copying them (most of the time such a copy took).
+    """
 
     model_config = ConfigDict(
         extra="forbid", frozen=True, allow_inf_nan=False, populate_by_name=True
     )
+
+    def __deepcopy__(self, memo: dict[int, Any] | None = None) -> Self:
+        return self
 
 
 def colour_rgb(colour: str) -> tuple[float, float, float]:

@@ -9,12 +9,13 @@ first simulated; a seek starts from the nearest copy at or before the step and r
 "The world at step ``s``" is the state after ``s`` motion steps and after the commands given
 at step ``s`` (what the player saw when they stopped there).
 
-A copy is only kept at a step where no two solid shapes touch: pymunk copies a space with its
-cached contacts, but a copy made during a contact does not go on exactly as the original does
-(the contact solver's result differs in the last digits, seen with pymunk 7.4; two copies agree
-with each other), while one made without contacts does. Overlapping a region (a sensor shape,
-which the solver leaves alone) does not count. During a long contact the copies wait for it to
-end, and a seek there simulates further.
+A copy is only kept at a step where no two solid shapes touch: a copy made during a contact
+goes on exactly as the original does in most cases but not in all (when a body then touches
+several things in one step, the contact solver's result may differ in the last digits; see
+:func:`vehicles.internals.copy_space`; two copies agree with each other), while one made
+without contacts always does. Overlapping a region (a sensor shape, which the solver leaves
+alone) does not count. During a long contact the copies wait for it to end, and a seek there
+simulates further; :meth:`Playback.run_at` gives a run of its own at any step that way.
 """
 
 from __future__ import annotations
@@ -162,6 +163,20 @@ class Playback:
         if self.indexed:
             return self.end
         return min(self.indexed_to + self.snapshot_every, self.end)
+
+    def run_at(self, step: int) -> Run:
+        """A re-run of its own at ``step`` (clamped to the recording), made from the nearest
+        kept copy at or before it and run forward: exact even where a copy of the world at
+        ``step`` would not be (during a contact), and independent of :attr:`world`.
+
+        Raises:
+            DivergenceError: a recorded command is refused.
+        """
+        step = max(0, min(step, self.end))
+        run = self._from_snapshot(max(s for s in self.snapshots if s <= step))
+        run.observers.clear()  # it keeps no copies for the playback
+        _step(run, step - run.world.step_count)
+        return run
 
     def take_over(self) -> Session:
         """A session that goes on from the current step as a normal run: its world is a copy

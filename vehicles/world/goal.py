@@ -14,6 +14,10 @@ from vehicles.sensing.shapes import CIRCLE, ShapeTable
 from vehicles.world.collisions import CollisionEvent
 
 GoalState = Literal["running", "met", "failed"]
+#: Relative (and absolute, world units) widening of a region's bounding circle within which a
+#: vehicle is tested against the region itself: far more than rounding of its vertices.
+NEAR_SLACK = 1e-6
+FEW_VEHICLES = 8  # up to this many counted vehicles, the nearness test is plain Python
 
 
 @dataclass(frozen=True)
@@ -47,6 +51,7 @@ class GoalMonitor:
         self.names = [n for n, _ in vehicles]
         self._counted = set(self.names)
         self.bodies = np.array([b for _, b in vehicles], dtype=np.intp)
+        self._body_list = [int(b) for _, b in vehicles]
         self.region_row = region_row
         self.reached = np.zeros(len(vehicles), dtype=bool)
         self.collisions = 0  # counted vehicles' collisions with solids so far
@@ -81,7 +86,8 @@ class GoalMonitor:
                 limit = "" if allowed == 0 else f" (collision {self.collisions}, {allowed} allowed)"
                 self.status = self._decided("failed", f"{mine} collided with {other}{limit}", time)
                 return self.status
-        self.reached |= self.distances(shapes, body_position) <= 0.0
+        if self._near(shapes, body_position):
+            self.reached |= self.distances(shapes, body_position) <= 0.0
         done = self.reached.all() if spec.require == "all" else self.reached.any()
         if done:
             self.status = self._decided("met", f"reached {spec.region}", time)
@@ -96,6 +102,23 @@ class GoalMonitor:
         elif self.collisions != self.status.collisions:
             self.status = GoalStatus("running", collisions=self.collisions)
         return self.status
+
+    def _near(self, shapes: ShapeTable, body_position: np.ndarray) -> bool:
+        """Whether some counted vehicle's centre may be in the region: it lies within the
+        region's bounding circle, widened by :data:`NEAR_SLACK` (one outside it is surely
+        outside the region, so the exact test of :meth:`distances`, which costs a hundred
+        times more for a polygon, is left out)."""
+        j = self.region_row
+        bound = float(shapes.radius[j]) * (1.0 + NEAR_SLACK) + NEAR_SLACK
+        if len(self.bodies) > FEW_VEHICLES:
+            offset = body_position[self.bodies] - shapes.centre[j]
+            return bool((np.einsum("ij,ij->i", offset, offset) <= bound * bound).any())
+        cx, cy = float(shapes.centre[j, 0]), float(shapes.centre[j, 1])
+        for b in self._body_list:
+            dx, dy = float(body_position[b, 0]) - cx, float(body_position[b, 1]) - cy
+            if not dx * dx + dy * dy > bound * bound:  # NaN positions are tested in full
+                return True
+        return False
 
     def distances(self, shapes: ShapeTable, body_position: np.ndarray) -> np.ndarray:
         """Distance from each counted vehicle's centre to the region, world units; 0 or less

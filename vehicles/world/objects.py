@@ -12,9 +12,10 @@ Friction is the world's for every contact (each shape carries its square root).
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import pymunk
 
@@ -88,6 +89,17 @@ class WorldObject:
     own_restitution: float | None = None  # set when the object overrides the world's response
     control: ControlMode = "behaviour"
     keyframes: tuple[KeyframeSpec, ...] = ()
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> WorldObject:
+        """A copy for a copy of its world: its pymunk body and shape copied through ``memo``
+        (a world's copy has made them already) and its tags, the one mutable field, anew; the
+        rest (names, numbers, specs) is shared."""
+        twin = copy.copy(self)
+        memo[id(self)] = twin
+        twin.pm_body = copy.deepcopy(self.pm_body, memo)
+        twin.pm_shape = copy.deepcopy(self.pm_shape, memo)
+        twin.tags = dict(self.tags)
+        return twin
 
     @property
     def behaviour(self) -> bool:

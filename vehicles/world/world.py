@@ -35,6 +35,7 @@ import pymunk
 from pydantic import ValidationError
 
 from vehicles.errors import InputError
+from vehicles.internals import copy_space
 from vehicles.level.checks import check_speed
 from vehicles.level.edit import (
     ObjectKind,
@@ -775,11 +776,20 @@ class World:
         return (float(p[0]), float(p[1])), math.degrees(float(self.bodies.angle[obj.body_index]))
 
     def copy(self) -> World:
-        """An independent copy of the whole world (space, signals, node states, generator): the
-        copy and the original, given the same commands, run the same from here on, when no
-        two solid shapes touch (a copy made during a contact differs in the last digits of
-        the contact solver's result; see vehicles.replay.playback)."""
-        twin = copy.deepcopy(self)
+        """An independent copy of the whole world (space, signals, node states, generator).
+
+        The copy and the original, given the same commands, run the same from here on: exactly
+        when no two solid shapes touch, and during a contact too unless, after the copy, a body
+        touches several things in one step (chipmunk solves those contacts in the order of its
+        shape index, which a copy builds anew) or two shapes that have just separated touch
+        again within the space's collision persistence; then they differ in the last digits
+        of the contact solver's result at first (:func:`vehicles.internals.copy_space`, and
+        the measured difference in :mod:`vehicles.explain.ghost`). Specs, networks and
+        compiled networks are shared: they never change.
+        """
+        memo: dict[int, object] = {}
+        copy_space(self.space, memo)  # pymunk's own copy, cheaper (vehicles.internals)
+        twin = copy.deepcopy(self, memo)
         weakref.finalize(twin, release, twin.space)  # freed with the copy (collisions.release)
         for obj in twin.moving:  # a copied pymunk body has an id of its own
             if obj.pm_body is not None:
