@@ -1,7 +1,7 @@
 """The command line: the game (``python main.py``, ``play LEVEL``, ``sandbox``), and headless
 ``run LEVEL [--solution FILE]``, ``check LEVEL...``, ``campaign`` and ``sweep LEVEL``
 (:mod:`vehicles.study.command`); replays (``replay FILE``, ``export FILE OUT``) are in
-:mod:`vehicles.run.replay_cli`.
+:mod:`vehicles.run.replay_cli`, ``whatif REPLAY`` in :mod:`vehicles.run.whatif_cli`.
 
 Exit status: 0 goal met (or no goal, or every file valid, or every campaign level's reference
 solution meets its goal), 1 goal not met, 2 bad input (a solution breaking a rule of the level
@@ -33,6 +33,7 @@ from vehicles.run.replay_cli import (
     run_keyframes,
     run_replay,
 )
+from vehicles.run.whatif_cli import add_whatif_command
 from vehicles.study.command import add_sweep_arguments
 
 EXIT_OK, EXIT_NOT_MET, EXIT_BAD_INPUT = 0, 1, 2
@@ -96,6 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep = commands.add_parser("sweep", help="run a level over varied parameters and seeds")
     add_sweep_arguments(sweep, _positive_int, _non_negative_int)
     add_replay_commands(commands, _positive_int)
+    add_whatif_command(commands)
     return parser
 
 
@@ -138,6 +140,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_export(args)
         if args.command == "keyframes":
             return run_keyframes(args)
+        if args.command == "whatif":
+            from vehicles.run.whatif_cli import run_whatif
+
+            return run_whatif(args)
         missing = no_display(os.environ, sys.platform)
         if missing:
             print(f"{parser.prog}: {missing}", file=sys.stderr)

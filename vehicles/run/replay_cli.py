@@ -1,8 +1,10 @@
-"""The command line's replay commands: ``replay FILE`` (the window, ``--verify``, ``--trace``)
-and ``export FILE OUT``.
+"""The command line's replay commands: ``replay FILE`` (the window, ``--verify``, ``--trace``,
+``--explain STEP --object NAME``) and ``export FILE OUT``.
 
 Exit status of ``replay FILE --verify``: 0 every state hash matches, 1 the re-run diverges
-(the first step that does is named), 2 the file cannot be read.
+(the first step that does is named), 2 the file cannot be read. ``--explain`` prints one
+vehicle's motion step (:mod:`vehicles.explain.why`; JSON with ``--json``) and exits 0, or 2 on
+a step outside the replay, an object it does not have, or a replay it cannot follow.
 """
 
 from __future__ import annotations
@@ -11,8 +13,12 @@ import argparse
 import sys
 from collections.abc import Callable
 from contextlib import AbstractContextManager, nullcontext
+from typing import TYPE_CHECKING
 
 from vehicles.errors import InputError, Problem
+
+if TYPE_CHECKING:
+    from vehicles.replay.format import Replay
 
 EXIT_OK, EXIT_DIVERGED, EXIT_BAD_INPUT = 0, 1, 2
 CAMERAS_HELP = "fit (the whole world) or follow:NAME (centred on a vehicle)"
@@ -50,6 +56,14 @@ def add_replay_commands(commands: argparse._SubParsersAction, number: Callable) 
     )
     replay.add_argument("--trace", metavar="OUT", help="write the run's JSON trace (headless)")
     add_trace_every(replay, number)
+    replay.add_argument(
+        "--explain",
+        type=int,
+        metavar="STEP",
+        help="print why --object did what it did in motion step STEP (headless)",
+    )
+    replay.add_argument("--object", metavar="NAME", help="the vehicle --explain is about")
+    replay.add_argument("--json", action="store_true", help="--explain prints JSON")
     replay.add_argument("--quiet", action="store_true", help="no progress bar")
     export = commands.add_parser("export", help="render a replay to a GIF, MP4 or WebM file")
     export.add_argument("file", help="a replay file")
@@ -85,6 +99,8 @@ def run_replay(args: argparse.Namespace) -> int:
     from vehicles.replay.format import load_replay
 
     replay = load_replay(args.file)
+    if args.explain is not None or args.object is not None:
+        return _explain(args, replay)
     if not (args.verify or args.trace):
         from vehicles.frontend.app import play_replay
 
@@ -108,6 +124,43 @@ def run_replay(args: argparse.Namespace) -> int:
         recorder.save(args.trace)
     print(verdict.line(args.file), file=sys.stdout if verdict.ok else sys.stderr)
     return EXIT_OK if verdict.ok else EXIT_DIVERGED
+
+
+def _explain(args: argparse.Namespace, replay: Replay) -> int:
+    """``replay FILE --explain STEP --object NAME [--json]``."""
+    import json
+
+    from vehicles.explain.at_step import why_at
+    from vehicles.replay.playback import DivergenceError, Playback
+
+    if args.explain is None or args.object is None:
+        missing = "--object NAME" if args.object is None else "--explain STEP"
+        raise InputError(args.file, [Problem((missing.split()[0],), f"needs {missing} too")])
+    if not 0 <= args.explain <= replay.end_step:
+        raise InputError(
+            args.file, [Problem(("--explain",), f"expected a step from 0 to {replay.end_step}")]
+        )
+    try:
+        why = why_at(Playback(replay), args.explain, args.object)
+    except KeyError:
+        named = [v.name for v in replay.level.vehicles] + [p.name for p in replay.level.props]
+        raise InputError(
+            args.file,
+            [
+                Problem(
+                    ("--object",),
+                    f"no vehicle or motorised prop {args.object!r} at step {args.explain};"
+                    f" the level has {', '.join(named) or 'none'}",
+                )
+            ],
+        ) from None
+    except DivergenceError as exc:
+        raise InputError(args.file, [Problem(("commands",), f"cannot follow it: {exc}")]) from None
+    if args.json:
+        print(json.dumps(why.as_data(), indent=1))
+    else:
+        print("\n".join(why.lines()))
+    return EXIT_OK
 
 
 def run_export(args: argparse.Namespace) -> int:

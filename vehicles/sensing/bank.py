@@ -237,6 +237,26 @@ class SensorBank:
         self.channel[rows] = keys.index(key)
         self._set_rows({"channel_keys": keys})
 
+    @property
+    def params(self) -> np.ndarray:
+        """``(S, SENSOR_FLOATS)`` the kernel's per-sensor floats (columns named in
+        :mod:`vehicles.sensing.kernels`)."""
+        return self._floats
+
+    @property
+    def ints(self) -> np.ndarray:
+        """``(S, SENSOR_INTS)`` the kernel's per-sensor body, kind and average flag."""
+        return self._ints
+
+    @property
+    def shape_ints(self) -> np.ndarray:
+        """``(N, SHAPE_INTS)`` the kernel's per-shape kind, body and wall number."""
+        return self._shape_ints
+
+    def matches(self) -> np.ndarray:
+        """``(C, N)`` every channel's match with every shape, 0 to 1."""
+        return self._matches()
+
     def _matches(self) -> np.ndarray:
         """``(C, N)`` every channel's match with every shape (kept until the table changes)."""
         shapes = self.shapes
@@ -269,11 +289,11 @@ class SensorBank:
             self._ints,
             self._order,
             self._channel_start,
-            _plain(body_position),
-            _plain(body_angle),
-            _plain(shapes.centre),
-            _plain(shapes.radius),
-            _plain(shapes.vertices),
+            plain(body_position),
+            plain(body_angle),
+            plain(shapes.centre),
+            plain(shapes.radius),
+            plain(shapes.vertices),
             self._shape_ints,
             self._matches(),
             float(width),
@@ -289,7 +309,7 @@ class SensorBank:
         self.world_position, self.world_axis = position, axis
 
 
-def _plain(array: np.ndarray) -> np.ndarray:
+def plain(array: np.ndarray) -> np.ndarray:
     """``array`` as the kernel was compiled for (float64, C order, writable), copied only when
     it is not already: any other layout would make numba compile the kernel again."""
     if array.dtype == np.float64 and array.flags.c_contiguous and array.flags.writeable:
