@@ -134,10 +134,12 @@ class Run:
         return cls(session, Script(commands), **options)
 
     @classmethod
-    def going_on(cls, world: World, **options: Unpack[RunOptions]) -> Run:
-        """A run of a world that already exists (built, or copied, by the caller); the other
-        options are :class:`Run`'s."""
-        return cls(Session.going_on(world.origin, world), **options)
+    def going_on(
+        cls, world: World, commands: Sequence[Timed] = (), **options: Unpack[RunOptions]
+    ) -> Run:
+        """A run of a world that already exists (built, or copied, by the caller), applying
+        ``commands`` at their steps; the other options are :class:`Run`'s."""
+        return cls(Session.going_on(world.origin, world), Script(commands), **options)
 
     @property
     def world(self) -> World:
