@@ -108,6 +108,7 @@ def _main(*args):
     )
 
 
+@pytest.mark.slow
 def test_run_with_a_solution_exits_0_when_met_and_1_when_not():
     solution = "levels/solutions/05-avoid.toml"
     met = _main("run", "levels/campaign/05-avoid.toml", "--solution", solution)
@@ -153,6 +154,7 @@ def test_a_bad_solution_names_the_file_the_path_and_the_broken_rule(name):
     assert expected in line
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["bad_forbidden_type", "bad_over_budget", "bad_toml"])
 def test_run_refuses_a_bad_solution_with_status_2_and_one_line(name):
     path = f"tests/data/solutions/{name}.toml"
@@ -204,6 +206,7 @@ def test_the_campaign_command_reports_a_bad_campaign_with_status_2():
     assert out.stderr.strip().startswith(f"{path}: levels[1].level: no such file '")
 
 
+@pytest.mark.slow
 def test_check_validates_a_campaign_file_like_a_level():
     good = _main("check", "levels/campaign.toml")
     assert (good.returncode, good.stdout.strip()) == (0, "levels/campaign.toml: ok")

@@ -19,6 +19,8 @@ from vehicles.level import load_level, save_level
 from vehicles.level.io import level_from_data
 from vehicles.resources import CAMPAIGN_FILE, LEVELS_DIR
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZES = [(1280, 720), MIN_WINDOW]
 ENTRIES = load_campaign(CAMPAIGN_FILE)
 SPRINGY = next(i for i, e in enumerate(ENTRIES) if e.key.endswith("springy.toml"))

@@ -22,6 +22,8 @@ from vehicles.replay.store import saved_replays
 from vehicles.resources import CAMPAIGN_FILE
 from vehicles.run.summary import Summary
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 FIRST = 0  # the campaign's first level: one eye wired to one motor, parts budget 2
 FAST_FORWARD = 4  # presses of "+" (1x to 8x)
 MAX_FRAMES = 2000

@@ -5,6 +5,8 @@ import re
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import LEVELS, ROOT
 from vehicles.limits import WORK_BUDGET
 from vehicles.run.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, main, no_display
@@ -91,6 +93,7 @@ def test_an_install_finds_the_shipped_folders_in_its_data_folder(tmp_path, monke
     assert resources.shipped_root() == share
 
 
+@pytest.mark.slow
 def test_usage_lines_name_the_command_as_it_was_started():
     for args, name in ((["main.py"], "main.py"), (["-m", "vehicles"], "python -m vehicles")):
         out = command(*args, "--help")

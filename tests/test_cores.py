@@ -5,6 +5,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from vehicles.cores import BURST, FIRST_PROBE, LAST_PROBE, ONE, SHARED, CoreShare
 
 ROWS = 1000
@@ -131,6 +133,7 @@ def workers_busy_share(tmp_path, **extra_env):
     return float(done.stdout.split()[-1])
 
 
+@pytest.mark.slow
 def test_idle_worker_threads_sleep_instead_of_spinning(tmp_path):
     # GNU OpenMP's own default (GOMP_SPINCOUNT=300000) gives about 1: a core spinning
     assert workers_busy_share(tmp_path) < 0.3

@@ -19,6 +19,8 @@ from vehicles.frontend.editor.toolbar import LOCKED
 from vehicles.network.files import save_network
 from vehicles.resources import CAMPAIGN_FILE
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 LEVEL = LEVELS / "braitenberg-2a.toml"
 SPRINGY = next(i for i, e in enumerate(load_campaign(CAMPAIGN_FILE)) if "springy" in e.key)
 

@@ -14,6 +14,8 @@ from vehicles.frontend.editor.diagram import BOX_WIDTH, diagram
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT
 from vehicles.resources import CAMPAIGN_FILE
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZES = [(1280, 720), MIN_WINDOW]
 ENTRIES = load_campaign(CAMPAIGN_FILE)
 SPRINGY = next(i for i, e in enumerate(ENTRIES) if e.key.endswith("springy.toml"))

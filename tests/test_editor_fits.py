@@ -18,6 +18,8 @@ from vehicles.frontend.widgets import STATUS_FONT, STATUS_FONT_SIZE
 from vehicles.network.edits import AddNode, Connect
 from vehicles.resources import CAMPAIGN_FILE
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZES = [MIN_WINDOW, (1280, 720), (1920, 1080)]
 ENTRIES = load_campaign(CAMPAIGN_FILE)
 SOLUTIONS = {entry.level_path.resolve(): entry.solution for entry in ENTRIES}

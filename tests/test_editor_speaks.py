@@ -18,6 +18,8 @@ from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.ports import PortMap
 from vehicles.resources import CAMPAIGN_FILE
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 ENTRIES = load_campaign(CAMPAIGN_FILE)
 ARBITRATE = next(i for i, e in enumerate(ENTRIES) if e.key.endswith("06-arbitrate.toml"))
 FRIEND_OR_FOOD = LEVELS / "campaign" / "07-friend-or-food.toml"

@@ -14,6 +14,8 @@ from vehicles.network.nodes import NODE_TYPES
 from vehicles.play.params import NOT_FOR_KIND, PART_FIXED
 from vehicles.play.values import parse_value, show_value
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SENSORS = [
     {"name": "eye_distance", "kind": "distance", "position": [9, 5], "range": [0, 200]},
     {

@@ -144,6 +144,7 @@ def scripted(tmp_path_factory):
     return path, steps
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("step", [0, 1, 20, 21, 40, 41, 100, 101, 181, 199, 201, 260])
 def test_explain_json_has_the_sensor_and_effector_values_of_the_trace(scripted, step, capsys):
     path, steps = scripted

@@ -22,6 +22,8 @@ from vehicles.frontend.gif import GifStream
 from vehicles.level import load_level
 from vehicles.replay import Recorder, save_replay
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZE = (160, 128)
 STOP_TIMEOUT_S = 60  # seconds for an export to start, or to stop when told
 FLAT_KB = 12_000  # kilobytes a longer export may take more, at most

@@ -13,6 +13,8 @@ from vehicles.frontend.screens.title import TitleScreen
 from vehicles.level import load_level
 from vehicles.play.describe import describe
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZE = (1280, 720)
 
 

@@ -32,6 +32,7 @@ def _chooser(data) -> Chooser:
     return Chooser(lambda n: data.draw(st.integers(0, n - 1)))
 
 
+@pytest.mark.slow
 @settings(max_examples=EXAMPLES, **FUZZ)
 @given(st.data())
 def test_a_mutated_file_is_loaded_or_refused_and_runs_finite(data):
@@ -41,6 +42,7 @@ def test_a_mutated_file_is_loaded_or_refused_and_runs_finite(data):
     assert outcome in ("accepted", "refused"), outcome
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["replay", "commands"])
 @settings(max_examples=RUN_EXAMPLES, **FUZZ)
 @given(data=st.data())

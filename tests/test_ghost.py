@@ -141,6 +141,7 @@ def test_a_ghost_from_a_copy_made_during_a_contact_stays_within_the_documented_d
     assert drifts.count(0.0) >= 3  # most copies made during a contact go on exactly
 
 
+@pytest.mark.slow
 def test_the_benchmark_runs_small_and_ends_with_its_line():
     out = subprocess.run(
         [sys.executable, "-m", "benchmarks.ghost", "--tiny"],

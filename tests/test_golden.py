@@ -17,10 +17,9 @@ from tests.conftest import ROOT
 LEVEL = "levels/paper-path-finding.toml"
 SEED = 7
 STEPS = 300
-# Changed on purpose (issue #21, solvable from the screen): avoid's urgency is
-# exp(steepness * (1 - d / R)), 1 at the edge of its range, instead of exp(...) - 1, which faded
-# to 0 there and left first-order vehicles stopped for ever just inside the range beside an
-# arbitrate node; the path-finding seekers now push harder near the obstacles.
+# The state after STEPS steps of the level with SEED: a change to any law of the simulation
+# changes it, and then this value is changed on purpose (last: avoid's urgency is 1 at the
+# edge of its range, see vehicles/network/nodes/avoid.py).
 GOLDEN_HASH = "42a5f3c730a6b495d8a6b1598423c83d319176065160cd5dccd8f870069ab515"
 
 SCRIPT = f"""
@@ -41,6 +40,7 @@ def hash_in_fresh_process(hash_seed: str) -> str:
     return out.stdout.strip()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("hash_seed", ["0", "1", "4242"])
 def test_the_golden_level_gives_the_golden_hash(hash_seed):
     assert hash_in_fresh_process(hash_seed) == GOLDEN_HASH

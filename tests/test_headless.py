@@ -3,6 +3,8 @@
 import subprocess
 import sys
 
+import pytest
+
 SIMULATION_MODULES = [
     "vehicles.world",
     "vehicles.sensing.bank",
@@ -16,6 +18,7 @@ SIMULATION_MODULES = [
 ]
 
 
+@pytest.mark.slow
 def test_simulation_imports_no_pygame():
     code = (
         "import sys\n"

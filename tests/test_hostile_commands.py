@@ -96,6 +96,7 @@ def test_a_refusal_is_one_line_in_the_players_words(command, reason):
     assert session.world.state_hash() == before
 
 
+@pytest.mark.slow
 def test_a_refused_command_from_a_file_is_one_line_on_the_command_line(tmp_path):
     path = tmp_path / "edits.toml"
     path.write_text(
@@ -126,6 +127,7 @@ def test_commands_a_run_never_reached_are_named():
     assert late_commands(timed, 3, 1000, "edits.toml") is None
 
 
+@pytest.mark.slow
 def test_run_reports_the_commands_timed_after_its_end(tmp_path):
     path = tmp_path / "edits.toml"
     path.write_text(

@@ -57,6 +57,7 @@ def refused(path, data, *parts):
     assert lines[0].startswith(f"{path}: ")
 
 
+@pytest.mark.slow
 def test_a_gzip_bomb_is_refused_without_unpacking_it_whole(tmp_path):
     bomb = tmp_path / "bomb.replay.json.gz"
     bomb.write_bytes(gzip.compress(b"[" + b" " * (MAX_REPLAY_BYTES + 1) + b"]", 9))
@@ -69,6 +70,7 @@ def test_a_gzip_bomb_is_refused_without_unpacking_it_whole(tmp_path):
     ]
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs named pipes")
 def test_pipes_devices_and_folders_are_refused_without_reading(tmp_path):
     fifo = tmp_path / "pipe.replay.json.gz"
@@ -127,6 +129,7 @@ def test_a_file_full_of_errors_is_a_few_lines(tmp_path, data):
     assert "is hashed twice" in lines[0] and lines[-1] == f"{path}: and 49,989 more problems"
 
 
+@pytest.mark.slow
 def test_more_commands_than_a_run_may_hold_are_refused_before_reading_them(tmp_path, data):
     many = tmp_path / "many.replay.json.gz"
     many.write_bytes(

@@ -168,6 +168,7 @@ def readings(rng, vehicles=VEHICLES):
     return values, directions
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("max_pulses", [1, 2, 8])
 @pytest.mark.parametrize("feedback", [False, True])
 @pytest.mark.parametrize("seed", [1, 2, 3, 4])

@@ -149,6 +149,7 @@ def test_a_level_file_carries_keyframes_and_bad_ones_are_refused():
         make_level(props=[{**GHOST, "keyframes": outside}])
 
 
+@pytest.mark.slow
 def test_a_recorded_vehicle_becomes_a_moving_obstacle_in_another_level(tmp_path):
     session = Session(load_level(LEVELS / "paper-path-finding.toml"))
     recorder = Recorder(session.world)

@@ -156,6 +156,7 @@ def test_the_good_base_of_the_bad_files_is_valid():
     load_level(DATA / "good_minimal.toml")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["bad_toml", "bad_into_sensor", "bad_nan"])
 def test_the_command_line_reports_bad_files_with_status_2_and_no_traceback(name):
     path = f"tests/data/{name}.toml"

@@ -8,6 +8,8 @@ from frontend_util import click, frame, press
 from tests.conftest import LEVELS
 from vehicles.frontend.app import MIN_WINDOW, App
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZES = [MIN_WINDOW, (1280, 720), (1920, 1080)]
 ARBITRATE = LEVELS / "campaign" / "06-arbitrate.toml"
 

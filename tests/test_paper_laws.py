@@ -1,4 +1,4 @@
-"""The behaviour core read against the paper (issue 11): what sensors see, when motion happens,
+"""The behaviour core read against the paper: what sensors see, when motion happens,
 collision settings, proximity, steering routes and average mode, each from behaviour."""
 
 import itertools

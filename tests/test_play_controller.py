@@ -3,6 +3,8 @@
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import LEVELS, ROOT
 from vehicles.campaign.entries import load_campaign
 from vehicles.campaign.progress import ProgressStore
@@ -37,6 +39,7 @@ def campaign_controller(index=0, tmp_path=None):
     return PlayController(level, str(entries[index].level_path), puzzle=puzzle), entries
 
 
+@pytest.mark.slow
 def test_the_controller_and_the_run_service_import_no_pygame():
     code = (
         "import sys\n"

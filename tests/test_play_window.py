@@ -10,6 +10,8 @@ from vehicles.campaign.progress import ProgressStore
 from vehicles.frontend.app import App
 from vehicles.frontend.screens.title import SANDBOX_LEVEL, TitleScreen
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SECOND = 1  # a campaign level with a briefing and a hint
 
 

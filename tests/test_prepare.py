@@ -15,6 +15,8 @@ import pytest
 from tests.conftest import ROOT
 from vehicles import jit, prepare
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 # A small kernel of the world step, compiled in a fresh process (seconds, not the network's
 # tens of seconds); then asked in a second process whether it is cached.
 SCRIPT = """

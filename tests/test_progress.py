@@ -8,6 +8,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from tests.conftest import ROOT
 from vehicles.campaign.progress import (
     MAX_ATTEMPTS,
@@ -109,6 +111,7 @@ while True:
 """
 
 
+@pytest.mark.slow
 def test_progress_survives_a_kill_at_any_moment(tmp_path):
     """A writer recording attempts in a loop is killed with SIGKILL again and again; the file
     always loads, and attempts only ever accumulate."""

@@ -11,6 +11,8 @@ import pytest
 from vehicles.frontend.raster import draw_segments, stamp_pictures
 from vehicles.frontend.sprites import SpriteCache, disc_corners
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZE = (120, 90)
 BACKGROUND = (18, 20, 28)
 CLIP = pygame.Rect(10, 5, 90, 70)

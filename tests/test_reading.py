@@ -137,6 +137,7 @@ def test_network_files_go_through_the_same_guard(tmp_path):
         load_network(path, ["eye"], ["motor"], NODE_TYPES)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
 def test_special_files_are_refused_without_blocking(tmp_path):
     fifo = tmp_path / "pipe.toml"

@@ -4,7 +4,11 @@ import re
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import ROOT
+
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
 
 README = ROOT / "README.md"
 

@@ -36,6 +36,7 @@ def write(tmp_path, data, name="run.replay.json"):
     return path
 
 
+@pytest.mark.slow
 def test_a_recorded_run_with_every_command_type_verifies_in_a_fresh_process(recorded, tmp_path):
     session, replay = recorded
     assert {c.name for _, c in replay.commands} == set(Command.registry)
@@ -57,6 +58,7 @@ def test_the_replay_file_round_trips(recorded, tmp_path):
     assert replay_to_bytes(replay, True) == replay_to_bytes(replay, True)  # same bytes
 
 
+@pytest.mark.slow
 def test_a_headless_run_records_the_same_trace_as_its_replay(tmp_path):
     commands = tmp_path / "edits.json"
     commands.write_text(
@@ -94,6 +96,7 @@ def test_a_headless_run_records_the_same_trace_as_its_replay(tmp_path):
     assert "seeker3" in a["steps"][60]["objects"] and "seeker3" not in a["steps"][61]["objects"]
 
 
+@pytest.mark.slow
 def test_a_tampered_command_is_caught_at_the_first_hash_after_it(recorded, tmp_path):
     _, replay = recorded
     data = replay.to_data()
@@ -105,6 +108,7 @@ def test_a_tampered_command_is_caught_at_the_first_hash_after_it(recorded, tmp_p
     assert "diverges at step 25: the state hash differs" in out.stderr
 
 
+@pytest.mark.slow
 def test_a_command_the_rerun_refuses_is_a_divergence_at_its_step(recorded, tmp_path):
     _, replay = recorded
     data = replay.to_data()
@@ -117,6 +121,7 @@ def test_a_command_the_rerun_refuses_is_a_divergence_at_its_step(recorded, tmp_p
     assert message in out.stderr
 
 
+@pytest.mark.slow
 def test_a_tampered_hash_is_caught_at_its_step(recorded, tmp_path):
     _, replay = recorded
     data = replay.to_data()
@@ -132,6 +137,7 @@ def test_a_tampered_hash_is_caught_at_its_step(recorded, tmp_path):
     assert f"diverges at step {RUN_STEPS}: the end state hash differs" in out.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cut", [0.5, 0.99])
 def test_a_truncated_file_cannot_be_read(recorded, tmp_path, cut):
     _, replay = recorded
@@ -183,6 +189,7 @@ def test_a_hand_edited_file_is_refused_naming_the_path(recorded, case):
     assert caught.value.render().startswith("x.replay: ")
 
 
+@pytest.mark.slow
 def test_another_kind_of_file_is_refused_by_the_command_line(tmp_path):
     out = main("replay", LEVEL, "--verify")
     assert out.returncode == 2

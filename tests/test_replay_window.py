@@ -25,6 +25,8 @@ from vehicles.network.edits import AddNode
 from vehicles.replay import load_replay, verify
 from vehicles.replay.store import replay_folder, saved_replays
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZE = (1280, 720)
 
 

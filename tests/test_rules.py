@@ -188,6 +188,7 @@ def _files(level, network, tmp_path):
     ],
     ids=["wires", "keep", "counts", "needs"],
 )
+@pytest.mark.slow
 def test_run_refuses_a_solution_breaking_a_rule_with_status_2_and_its_reason(
     level, rules, edit, expected, tmp_path
 ):

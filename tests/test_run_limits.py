@@ -17,6 +17,8 @@ from vehicles.limits import MAX_STEPS, WORK_BUDGET
 from vehicles.network.model import Network
 from vehicles.resources import shipped_levels
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 
 def crowd(count, sensors=1, reach=50.0, nodes=0, ticks=1, pulses=8, size=1000.0):
     """``count`` small vehicles in a grid, each with ``sensors`` distance sensors of range

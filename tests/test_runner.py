@@ -5,6 +5,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import LEVELS, ROOT
 from vehicles.level import load_level
 from vehicles.run.service import Run
@@ -17,6 +19,7 @@ def main(*args):
     )
 
 
+@pytest.mark.slow
 def test_run_prints_one_outcome_line_and_exits_0_when_the_goal_is_met():
     out = main("run", "levels/braitenberg-2b.toml")
     assert out.returncode == 0, out.stderr
@@ -26,24 +29,28 @@ def test_run_prints_one_outcome_line_and_exits_0_when_the_goal_is_met():
     assert "steps" in lines[0] and "s simulated" in lines[0] and "collisions" in lines[0]
 
 
+@pytest.mark.slow
 def test_run_exits_1_when_the_goal_is_not_met_in_the_steps_given():
     out = main("run", "levels/braitenberg-2b.toml", "--steps", "10")
     assert out.returncode == 1
     assert out.stdout.startswith("goal not met: 10 steps, 0.20 s simulated")
 
 
+@pytest.mark.slow
 def test_a_level_without_a_goal_runs_the_steps_and_exits_0():
     out = main("run", "levels/braitenberg-2a.toml", "--steps", "25")
     assert out.returncode == 0
     assert out.stdout.startswith("no goal: 25 steps, 0.50 s simulated")
 
 
+@pytest.mark.slow
 def test_bad_arguments_exit_2():
     assert main("run", "levels/braitenberg-2a.toml", "--steps", "0").returncode == 2
     assert main("run", "levels/braitenberg-2a.toml", "--seed", "x").returncode == 2
     assert main("frobnicate").returncode == 2
 
 
+@pytest.mark.slow
 def test_check_validates_every_file_given():
     out = main("check", *sorted(str(p.relative_to(ROOT)) for p in LEVELS.glob("*.toml")))
     assert out.returncode == 0
@@ -54,6 +61,7 @@ def test_check_validates_every_file_given():
     assert "bad_mass.toml: blueprints.seeker.mass" in mixed.stderr
 
 
+@pytest.mark.slow
 def test_the_trace_records_every_moving_object_each_step(tmp_path):
     path = tmp_path / "run.json"
     out = main(
@@ -89,6 +97,7 @@ def test_the_trace_records_every_moving_object_each_step(tmp_path):
     assert trace["outcome"]["steps"] == 300
 
 
+@pytest.mark.slow
 def test_the_trace_can_skip_steps_without_losing_collisions(tmp_path):
     full, sparse = tmp_path / "full.json", tmp_path / "sparse.json"
     main("run", "levels/braitenberg-3b.toml", "--steps", "1500", "--trace", str(full))

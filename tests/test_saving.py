@@ -78,6 +78,7 @@ def test_only_regular_or_new_files_are_written(tmp_path, kind):
         write_atomic(path, "data")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("target", ["/dev/null", ""])
 def test_run_refuses_a_trace_path_that_is_not_a_file_before_running(target):
     out = subprocess.run(

@@ -121,6 +121,7 @@ def assert_agrees(bank, position, angle):
     return values
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(8))
 def test_the_read_agrees_with_the_reference_on_random_worlds(seed):
     bank, position, angle = random_world(seed)
@@ -131,6 +132,7 @@ def test_the_read_agrees_with_the_reference_on_random_worlds(seed):
     assert_agrees(bank, position + rng.normal(0, 30, position.shape), angle + 0.7)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(3))
 def test_it_agrees_in_a_crowd_where_ranges_span_many_cells(seed):
     # many small bodies, sensors from 5 to 600 units: cells are sized from the shortest

@@ -54,6 +54,7 @@ print(peak - before, seen)
 """
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not os.path.exists("/proc/self/clear_refs"), reason="needs Linux /proc")
 def test_a_crowd_where_every_sensor_sees_everything_needs_no_memory_per_pair():
     out = subprocess.run(

@@ -191,6 +191,7 @@ def test_time_to_goal_is_the_simulated_time_when_the_goal_is_met():
     assert result.goal_distance is not None
 
 
+@pytest.mark.slow
 def test_a_run_that_fails_in_a_worker_is_a_row_with_its_error():
     good = Task(0, ("1",), 1, WANDER_LEVEL, "wander.toml", steps=20)
     broken = Task(1, ("2",), 1, WANDER_LEVEL.replace("time_step = 0.02", "time_step = -1"), "w")

@@ -18,6 +18,8 @@ from vehicles.run.cli import main
 from vehicles.study.command import worker_count
 from vehicles.study.pool import default_workers
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 PATH_FINDING = LEVELS / "paper-path-finding.toml"
 LAST_LINE = re.compile(
     r"^sweep: runs=(\d+) met=(\d+) workers=(\d+) wall_s=(\d+\.\d\d) speedup=(\d+\.\d\d)$"

@@ -7,6 +7,8 @@ import pytest
 from tests.study_util import wander_level
 from vehicles.run.cli import main
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 distributed = pytest.importorskip("distributed", reason='needs the cluster extra (".[cluster]")')
 
 CLUSTER_WORKERS = 2

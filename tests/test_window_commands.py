@@ -15,6 +15,8 @@ from vehicles.frontend.screens.play import PlayScreen
 from vehicles.level import load_level
 from vehicles.play.describe import describe
 
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
+
 SIZE = (1280, 720)
 PATH_FINDING = LEVELS / "paper-path-finding.toml"
 SHORTCUT_KEYS = [

@@ -1,4 +1,4 @@
-"""The window as a new player meets it (issue 14): every message whole and current, every
+"""The window as a new player meets it: every message whole and current, every
 widget reachable, every field current. Driven headless with real pygame events."""
 
 import os
@@ -21,6 +21,8 @@ from vehicles.frontend.widgets import (
 )
 from vehicles.level import load_level
 from vehicles.run.summary import Summary
+
+pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the fast subset
 
 SIZES = [(1280, 720), (1600, 1000)]
 
@@ -72,7 +74,7 @@ def shown_whole(status) -> None:
     assert status.image.rect.height == len(status.lines) * STATUS_LINE + 2 * STATUS_PAD
 
 
-# -- 1: drop-down menus open where they fit --------------------------------------------------
+# -- drop-down menus open where they fit --------------------------------------------------
 
 
 def test_the_blueprint_menu_opens_inside_the_window_and_every_blueprint_can_be_placed(app):
@@ -105,7 +107,7 @@ def test_the_part_and_field_menus_open_inside_the_panel_with_their_names_whole(a
     assert "effector:right_motor" in [o[0] for o in ins.part.options_list]
 
 
-# -- 2, 3: messages are whole, in players' words, and go away --------------------------------
+# -- messages are whole, in players' words, and go away --------------------------------
 
 
 def test_a_refused_colour_is_shown_whole_and_says_what_to_type(app):
@@ -153,7 +155,7 @@ def test_a_message_fades_away_and_the_next_action_clears_it(app):
     assert ins.message.text == ""
 
 
-# -- 4: a level is saved from its start state ------------------------------------------------
+# -- a level is saved from its start state ------------------------------------------------
 
 
 def test_save_after_a_run_against_a_wall_saves_the_start_state(app, tmp_path):
@@ -181,7 +183,7 @@ def test_save_after_a_run_against_a_wall_saves_the_start_state(app, tmp_path):
     assert saved.vehicles[0].position == start != screen.world.pose("seeker1")[0]
 
 
-# -- 5: the active object's fields follow it -------------------------------------------------
+# -- the active object's fields follow it -------------------------------------------------
 
 
 def test_the_pose_fields_follow_the_moving_object_and_empty_without_one(app):
@@ -210,7 +212,7 @@ def test_the_pose_fields_follow_the_moving_object_and_empty_without_one(app):
     assert [e.get_text() for e in (ins.x, ins.y, ins.heading, ins.colour)] == ["", "", "", ""]
 
 
-# -- 6: paste selects the copies, near the pointer, moving nothing else ------------------------
+# -- paste selects the copies, near the pointer, moving nothing else ------------------------
 
 
 def boxes(editor):
@@ -240,7 +242,7 @@ def test_pasted_nodes_are_the_selection_near_the_pointer_and_nothing_else_moves(
     assert copy not in ids and "love" in ids
 
 
-# -- 7: drags stay legal; ranges stay in the world -------------------------------------------
+# -- drags stay legal; ranges stay in the world -------------------------------------------
 
 
 def test_a_vehicle_dragged_out_of_the_world_stays_whole_inside_it(app):
@@ -281,7 +283,7 @@ def test_ranges_are_drawn_inside_the_world_and_a_see_everywhere_range_only_outli
     assert inside.mean() < 0.05
 
 
-# -- 8: text --------------------------------------------------------------------------------
+# -- text --------------------------------------------------------------------------------
 
 
 def test_texts_read_right():
@@ -318,7 +320,7 @@ def test_the_wire_hover_label_has_a_background(app):
     assert tuple(app.window.get_at(corner)[:3]) == (20, 20, 28)
 
 
-# -- 9: where files go ------------------------------------------------------------------------
+# -- where files go ------------------------------------------------------------------------
 
 
 def test_levels_and_networks_go_to_the_data_folder_and_say_where(app, tmp_path):
@@ -347,7 +349,7 @@ def test_levels_and_networks_go_to_the_data_folder_and_say_where(app, tmp_path):
     assert editor.files.file_dialog is not None and editor.files.file_dialog.alive()
 
 
-# -- 11: a paused window waits for input ------------------------------------------------------
+# -- a paused window waits for input ------------------------------------------------------
 
 
 def test_a_paused_window_waits_for_input_and_a_running_one_does_not(app):
