@@ -2,6 +2,7 @@
 and solutions are checked against the level's rules headless."""
 
 import io
+import re
 import subprocess
 import sys
 
@@ -81,7 +82,7 @@ def test_par_is_what_the_world_and_its_goal_monitor_measure(pars):
 
 def test_the_campaign_command_prints_every_par_it_measured(pars):
     out = io.StringIO()
-    status = report_campaign(CAMPAIGN_FILE, Console(file=out, width=200))
+    status = report_campaign(CAMPAIGN_FILE, Console(file=out, width=200), audit_tries=0)
     text = out.getvalue()
     assert status == 0
     for entry in ENTRIES:
@@ -90,6 +91,26 @@ def test_the_campaign_command_prints_every_par_it_measured(pars):
         assert f"{pars[entry.key].decision_time:.2f}" in line and "meets the goal" in line
         assert " ".join(entry.level.description.split()[:3]) in line  # the idea it teaches
     assert f"{len(ENTRIES)} of {len(ENTRIES)} reference solutions meet their goal" in text
+
+
+def test_the_campaign_table_gives_each_level_its_audit_beside_its_par():
+    out = io.StringIO()
+    campaign = DATA / "campaign" / "two_levels.toml"
+    status = report_campaign(campaign, Console(file=out, width=240), audit_tries=3, workers=1)
+    text = out.getvalue()
+    assert status == 0
+    header = next(row for row in text.splitlines() if "ablations met" in row)
+    assert "audit" in header and "blind" in header and "robust" in header
+    inhibition = next(row for row in text.splitlines() if " 03-inhibition " in row)
+    assert re.search(r" \d+\.\d% .* \d+\.\d% .* 0/3 .* \d+/10 ", inhibition), inhibition
+    one_eye = next(row for row in text.splitlines() if " 01-one-eye " in row)
+    assert " 0/0 " in one_eye  # it teaches nothing to take away
+    assert "audit: 3 tries per level, seed 0" in text
+
+
+def test_every_shipped_campaign_level_names_what_it_teaches_from_level_3_on():
+    for entry in ENTRIES[2:]:
+        assert entry.teaches.nodes, entry.key
 
 
 def _main(*args):
@@ -167,6 +188,19 @@ BAD_CAMPAIGNS = {
     "bad_no_goal": ("levels[0].level", "has no goal with a time limit"),
     "bad_unknown_key": ("levels[0].par", "unknown key"),
     "bad_empty": ("levels", "expected at least one [[levels]] entry"),
+    "bad_teaches_node": ("levels[0].teaches.nodes[0]", "unknown node type 'lust'; known: and,"),
+    "bad_teaches_absent": (
+        "levels[0].teaches.nodes[1]",
+        "the reference solution has no arbitrate node",
+    ),
+    "bad_teaches_param": (
+        "levels[0].teaches.params[0]",
+        "no love node of the reference solution sets range",
+    ),
+    "bad_teaches_path": (
+        "levels[0].teaches.params[0]",
+        "expected TYPE.PARAM, such as avoid.range; got 'range'",
+    ),
 }
 
 

@@ -1,42 +1,75 @@
-"""The campaign file: the puzzle levels in order, each with its reference solution.
+"""The campaign file: the puzzle levels in order, each with its reference solution and what
+it teaches.
 
 Format ``vehicles-campaign`` version 1 (``levels/campaign.toml``)::
 
     format = "vehicles-campaign"
     version = 1
     [[levels]]
-    level = "campaign/01-one-eye.toml"      # relative to the campaign file
-    solution = "solutions/01-one-eye.toml"  # a network file for the level's wired blueprint
+    level = "campaign/09-narrow-gap.toml"      # relative to the campaign file
+    solution = "solutions/09-narrow-gap.toml"  # a network file for the level's wired blueprint
+    teaches = { nodes = ["avoid"], params = ["avoid.range"] }
 
 Every level must have a goal with a time limit, so a run of it always ends.
+
+``teaches`` (optional; default nothing) names what the level is about, for the audit
+(``python main.py audit``) to take out of the reference solution and see whether the level
+still can be solved without it: ``nodes``, node types (each must be a known type of which the
+reference has a node), and ``params``, node parameters written ``TYPE.PARAM`` (each must be a
+parameter of that type which some node of the reference sets). A name that breaks these is an
+error naming its path (``levels[5].teaches.params[0]``).
 """
 
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal, TextIO
+from typing import Annotated, Literal, TextIO
 
-from pydantic import Field, ValidationError, field_validator
+from pydantic import AfterValidator, Field, ValidationError, field_validator
 
 from vehicles.campaign.attempt import attempt
-from vehicles.errors import InputError, Problem
+from vehicles.errors import InputError, PathPart, Problem
 from vehicles.level.io import load_level
 from vehicles.level.schema import LevelSpec
 from vehicles.level.solution import load_solution
 from vehicles.network.model import Network
+from vehicles.network.nodes import NODE_TYPES
 from vehicles.network.registry import problems_from_validation
 from vehicles.reading import load_toml
 from vehicles.run.summary import Summary
-from vehicles.schema_types import Spec
+from vehicles.schema_types import NAME_PATTERN, Name, Spec
 
 CAMPAIGN_FORMAT = "vehicles-campaign"
+PARAM_PATH_PATTERN = re.compile(NAME_PATTERN[:-1] + r"\." + NAME_PATTERN[1:])
+
+
+def _param_path(path: str) -> str:
+    if not PARAM_PATH_PATTERN.match(path):
+        raise ValueError(f"expected TYPE.PARAM, such as avoid.range; got {path!r}")
+    return path
+
+
+#: A node type's parameter, ``TYPE.PARAM`` (``avoid.range``).
+ParamPath = Annotated[str, AfterValidator(_param_path)]
+
+
+class TeachesSpec(Spec):
+    """What a level teaches: node types, and node parameters written ``TYPE.PARAM``."""
+
+    nodes: tuple[Name, ...] = ()
+    params: tuple[ParamPath, ...] = ()
+
+
+NOTHING_TAUGHT = TeachesSpec()
 
 
 class EntrySpec(Spec):
     level: str = Field(min_length=1)
     solution: str = Field(min_length=1)
+    teaches: TeachesSpec = NOTHING_TAUGHT
 
 
 class CampaignSpec(Spec):
@@ -62,6 +95,7 @@ class Entry:
     solution_path: Path
     level: LevelSpec
     solution: Network
+    teaches: TeachesSpec = NOTHING_TAUGHT
 
 
 def is_campaign(path: str | Path) -> bool:
@@ -112,10 +146,46 @@ def load_campaign(path: str | Path) -> list[Entry]:
             )
             continue
         solution = load_solution(level, solution_path)
-        entries.append(Entry(item.level, level_path, solution_path, level, solution))
+        taught = teaching_problems(item.teaches, solution, ("levels", i, "teaches"))
+        if taught:
+            problems += taught
+            continue
+        entries.append(Entry(item.level, level_path, solution_path, level, solution, item.teaches))
     if problems:
         raise InputError(source, problems)
     return entries
+
+
+def teaching_problems(
+    teaches: TeachesSpec, reference: Network, path: tuple[PathPart, ...]
+) -> list[Problem]:
+    """What a ``teaches`` table names that the audit could not take out of the reference: an
+    unknown node type or one the reference has no node of, a parameter its type does not have
+    or no node of the reference sets."""
+    problems = []
+    types = {n.type for n in reference.nodes}
+    known = ", ".join(sorted(NODE_TYPES))
+    for k, name in enumerate(teaches.nodes):
+        where = (*path, "nodes", k)
+        if name not in NODE_TYPES:
+            problems.append(Problem(where, f"unknown node type {name!r}; known: {known}"))
+        elif name not in types:
+            problems.append(Problem(where, f"the reference solution has no {name} node"))
+    for k, written in enumerate(teaches.params):
+        where = (*path, "params", k)
+        type_name, _, param = written.partition(".")
+        if type_name not in NODE_TYPES:
+            problems.append(Problem(where, f"unknown node type {type_name!r}; known: {known}"))
+        elif param not in NODE_TYPES[type_name].Params.model_fields:
+            listed = ", ".join(NODE_TYPES[type_name].Params.model_fields)
+            problems.append(
+                Problem(where, f"a {type_name} node has no parameter {param!r}; it has {listed}")
+            )
+        elif not any(n.type == type_name and param in n.params for n in reference.nodes):
+            problems.append(
+                Problem(where, f"no {type_name} node of the reference solution sets {param}")
+            )
+    return problems
 
 
 def index_of_level(campaign: str | Path, level: str | Path) -> int | None:

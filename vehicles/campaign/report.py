@@ -1,44 +1,80 @@
-"""``python main.py campaign``: every campaign level's par, from running its reference solution.
+"""``python main.py campaign``: every campaign level's par, from running its reference solution,
+and its audit rate.
 
-The display is rich's: a progress bar while the reference solutions run (on a terminal), then
-a table of each level with the idea it teaches (its description), its par and whether its
-reference solution still meets the goal.
+The display is rich's: a progress bar while the reference solutions and the audits run (on a
+terminal), then a table of each level with the idea it teaches (its description), its par,
+whether its reference solution still meets the goal, and a quick audit
+(:func:`vehicles.audit.solver.audit_level`, :data:`AUDIT_TRIES` tries seeded
+:data:`AUDIT_SEED` unless told, so the table repeats): the percentage of all tries and of the
+blind ones (random wirings, node combinations, the starting network changed) that met the
+goal, how many ablations of the reference still meet it, and how many of its moved starts and
+other seeds do.
 """
 
 from __future__ import annotations
 
+from concurrent.futures import Executor
+from contextlib import nullcontext
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from vehicles.campaign.entries import load_campaign, par
+from vehicles.campaign.entries import Entry, load_campaign, par
 from vehicles.resources import CAMPAIGN_FILE
 from vehicles.run.summary import Summary
 
+if TYPE_CHECKING:
+    from vehicles.audit.report import AuditReport
+
 EXIT_ALL_MET, EXIT_SOME_NOT_MET = 0, 1
 PIPED_WIDTH = 160  # characters per line when the output is not a terminal
+AUDIT_TRIES = 200  # tries of each level's quick audit
+AUDIT_SEED = 0  # its seed
 
 
-def report_campaign(path: str | Path | None = None, console: Console | None = None) -> int:
-    """Run every reference solution of the campaign, print the table, and return the exit
-    status: 0 when every one meets its level's goal, else 1.
+def report_campaign(
+    path: str | Path | None = None,
+    console: Console | None = None,
+    audit_tries: int = AUDIT_TRIES,
+    seed: int = AUDIT_SEED,
+    workers: int | None = None,
+) -> int:
+    """Run every reference solution of the campaign and audit every level, print the table,
+    and return the exit status: 0 when every reference meets its level's goal, else 1.
+
+    Args:
+        path: the campaign file (default the shipped one).
+        console: where to print.
+        audit_tries: tries of each level's audit (0: no audit).
+        seed: the audits' seed.
+        workers: processes for the audits (default every core; 1 runs them here).
 
     Raises:
         InputError: the campaign file, or a level or solution it names, is bad.
     """
+    from vehicles.study.pool import PoolBackend, default_workers
+
     if console is None:
         console = Console()
         if not console.is_terminal:
             console.width = PIPED_WIDTH
     entries = load_campaign(path or CAMPAIGN_FILE)
     scores: list[Summary] = []
-    with Progress(console=console, transient=True, disable=not console.is_terminal) as bar:
+    audits: list[AuditReport | None] = []
+    workers = workers or default_workers()
+    pool = PoolBackend(workers) if audit_tries and workers > 1 else nullcontext(None)
+    with (
+        Progress(console=console, transient=True, disable=not console.is_terminal) as bar,
+        pool as executor,
+    ):
         task = bar.add_task("reference solutions", total=len(entries))
         for entry in entries:
             bar.update(task, description=entry.key)
             scores.append(par(entry))
+            audits.append(_audit(entry, audit_tries, seed, executor, workers))
             bar.advance(task)
     table = Table(
         title="Campaign: each level's par (time, parts, collisions) from its reference solution"
@@ -49,9 +85,13 @@ def report_campaign(path: str | Path | None = None, console: Console | None = No
     table.add_column("idea", ratio=1)  # the one column that wraps
     for heading in ("time (s)", "parts", "collisions", "result"):
         table.add_column(heading, no_wrap=True)
-    for i, (entry, score) in enumerate(zip(entries, scores, strict=True), start=1):
+    if audit_tries:
+        for heading in ("audit", "blind", "ablations met", "robust"):
+            table.add_column(heading, no_wrap=True)
+    rows = zip(entries, scores, audits, strict=True)
+    for i, (entry, score, audit) in enumerate(rows, start=1):
         verdict = "meets the goal" if score.met else f"NOT MET: {score.reason}"
-        table.add_row(
+        cells = [
             str(i),
             Path(entry.key).stem,
             entry.level.name,
@@ -60,8 +100,41 @@ def report_campaign(path: str | Path | None = None, console: Console | None = No
             str(score.parts),
             str(score.collisions),
             verdict,
-        )
+        ]
+        if audit is not None:
+            met, runs = audit.robust
+            cells += [
+                f"{audit.rate:.1f}%",
+                f"{audit.blind.rate:.1f}%",
+                f"{audit.ablations_solved}/{len(audit.ablations)}",
+                f"{met}/{runs}",
+            ]
+        table.add_row(*cells)
     console.print(table)
     met = sum(s.met for s in scores)
     console.print(f"{met} of {len(scores)} reference solutions meet their goal")
+    if audit_tries:
+        console.print(
+            f"audit: {audit_tries} tries per level, seed {seed} (python main.py audit LEVEL"
+            f" --tries {audit_tries} --seed {seed} gives one level's in full)"
+        )
     return EXIT_ALL_MET if met == len(scores) else EXIT_SOME_NOT_MET
+
+
+def _audit(
+    entry: Entry, tries: int, seed: int, executor: Executor | None, workers: int
+) -> AuditReport | None:
+    if not tries:
+        return None
+    from vehicles.audit.solver import audit_level
+
+    return audit_level(
+        entry.level,
+        Path(entry.key).stem,
+        tries=tries,
+        seed=seed,
+        reference=entry.solution,
+        teaches=entry.teaches,
+        executor=executor,
+        workers=workers,
+    )

@@ -1,6 +1,7 @@
 """The command line: the game (``python main.py``, ``play LEVEL``, ``sandbox``), and headless
-``run LEVEL [--solution FILE]``, ``check LEVEL...``, ``campaign`` and ``sweep LEVEL``
-(:mod:`vehicles.study.command`); replays (``replay FILE``, ``export FILE OUT``) are in
+``run LEVEL [--solution FILE]``, ``check LEVEL...``, ``campaign``, ``sweep LEVEL``
+(:mod:`vehicles.study.command`) and ``audit LEVEL`` (:mod:`vehicles.audit.command`);
+replays (``replay FILE``, ``export FILE OUT``) are in
 :mod:`vehicles.run.replay_cli`.
 
 Exit status: 0 goal met (or no goal, or every file valid, or every campaign level's reference
@@ -22,6 +23,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import NoReturn
 
 from vehicles.atomic import check_writable
+from vehicles.audit.command import add_audit_arguments
 from vehicles.errors import InputError, Problem, printable
 from vehicles.level.constraints import count
 from vehicles.level.io import load_level
@@ -86,6 +88,19 @@ def build_parser() -> argparse.ArgumentParser:
     campaign.add_argument(
         "file", nargs="?", default=None, help="a campaign file (default levels/campaign.toml)"
     )
+    campaign.add_argument(
+        "--audit-tries",
+        type=_non_negative_int,
+        default=None,
+        metavar="N",
+        help="tries of each level's quick audit (default 200; 0: no audit)",
+    )
+    campaign.add_argument(
+        "--seed", type=_non_negative_int, default=0, metavar="S", help="the audits' seed"
+    )
+    campaign.add_argument(
+        "--workers", type=_positive_int, metavar="K", help="processes (default: every core)"
+    )
     check = commands.add_parser("check", help="validate level (and campaign) files")
     check.add_argument(
         "levels", nargs="*", help="level or campaign files (TOML); default: every shipped level"
@@ -95,6 +110,10 @@ def build_parser() -> argparse.ArgumentParser:
     commands.add_parser("sandbox", help="open an empty world to build in")
     sweep = commands.add_parser("sweep", help="run a level over varied parameters and seeds")
     add_sweep_arguments(sweep, _positive_int, _non_negative_int)
+    audit = commands.add_parser(
+        "audit", help="search networks within a level's rules: how often do they solve it?"
+    )
+    add_audit_arguments(audit, _positive_int, _non_negative_int)
     add_replay_commands(commands, _positive_int)
     return parser
 
@@ -125,13 +144,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "check":
             return _check(args.levels or [str(p) for p in shipped_files()])
         if args.command == "campaign":
-            from vehicles.campaign.report import report_campaign
+            from vehicles.campaign.report import AUDIT_TRIES, report_campaign
 
-            return report_campaign(args.file)
+            tries = AUDIT_TRIES if args.audit_tries is None else args.audit_tries
+            return report_campaign(
+                args.file, audit_tries=tries, seed=args.seed, workers=args.workers
+            )
         if args.command == "sweep":
             from vehicles.study.command import sweep
 
             return sweep(args)
+        if args.command == "audit":
+            from vehicles.audit.command import audit
+
+            return audit(args)
         if args.command == "replay":
             return run_replay(args)
         if args.command == "export":

@@ -116,7 +116,7 @@ def sweep(args: argparse.Namespace) -> int:
         require_matplotlib(args.plot)
     if args.scheduler and args.backend != "dask":
         raise InputError("--scheduler", [Problem((), "goes with --backend dask")])
-    backend = _backend(args.backend, args.scheduler, args.workers or default_workers())
+    backend = make_backend(args.backend, args.scheduler, args.workers or default_workers())
     out = Path(args.out)
     if not out.parent.is_dir():
         raise InputError(args.out, [Problem((), "cannot write it: no such folder")])
@@ -178,7 +178,13 @@ def sweep(args: argparse.Namespace) -> int:
     return EXIT_RUN_ERRORS if any(r.error for r in made) else EXIT_OK
 
 
-def _backend(name: str, scheduler: str | None, workers: int) -> Backend:
+def make_backend(name: str, scheduler: str | None, workers: int) -> Backend:
+    """The backend named on the command line (``pool`` or ``dask``), not yet opened; the
+    sweep's and the audit's.
+
+    Raises:
+        InputError: ``dask`` without its extra installed.
+    """
     if name == "dask":
         from vehicles.study.cluster import DaskBackend
 

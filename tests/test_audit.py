@@ -1,0 +1,182 @@
+"""The audit: it searches networks within a level's rules, finds what a loose level lets
+through, takes a reference apart, repeats itself whatever the workers, and says so in one
+line. Speed is measured by ``python -m benchmarks.audit``, never here."""
+
+import re
+
+import pytest
+
+from tests.conftest import DATA, LEVELS
+from vehicles.audit.ablations import ablations
+from vehicles.audit.candidates import candidate
+from vehicles.audit.runs import run_network
+from vehicles.audit.solver import audit_level, inferred_teaches
+from vehicles.audit.space import SearchSpace
+from vehicles.campaign.entries import TeachesSpec, load_campaign
+from vehicles.level.io import load_level
+from vehicles.level.solution import check_solution, load_solution
+from vehicles.resources import CAMPAIGN_FILE
+from vehicles.run.cli import main
+from vehicles.study.pool import PoolBackend
+
+LOOSE = DATA / "audit" / "loose.toml"
+LOOSE_TRIES = 100  # enough for the seeded search to find the constant wire
+LINE = re.compile(
+    r"^audit: level=(?P<level>\S+) tries=(?P<tries>\d+) solved=(?P<solved>\d+)"
+    r" rate=(?P<rate>\d+\.\d)% ablations_solved=(?P<ablations>\d+)"
+    r" robust=(?P<robust>\d+/\d+) best_time=(?P<time>\d+\.\d\d|-)"
+    r" best_parts=(?P<parts>\d+|-) tries_per_s=(?P<speed>\d+\.\d)$"
+)
+
+
+def _entry(stem):
+    return next(e for e in load_campaign(CAMPAIGN_FILE) if stem in e.key)
+
+
+def _audit(capsys, *args):
+    code = main(["audit", *args, "--quiet"])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_every_candidate_is_drawn_from_its_seed_and_index_alone_and_keeps_the_rules():
+    entry = _entry("06-arbitrate")
+    space = SearchSpace.of(entry.level, entry.solution)
+    drawn = [candidate(space, 5, i) for i in range(30)]
+    again = [candidate(space, 5, i) for i in reversed(range(30))][::-1]
+    assert [c.network for c in drawn] == [c.network for c in again]
+    assert len({repr(c.network) for c in drawn}) > 20  # different indices, different networks
+    assert {c.kind for c in drawn} >= {"wiring", "nodes", "start", "mutation", "retune"}
+    for c in drawn:
+        check_solution(entry.level, c.network)  # raises when a rule is broken
+        assert c.network.node("love") == entry.level.blueprints["seeker"].network.node("love")
+
+
+def test_the_audit_finds_the_constant_wire_that_solves_a_loose_level(tmp_path, capsys):
+    constant = DATA / "audit" / "loose-constant.toml"  # scale 0, offset 1: the loophole
+    assert main(["run", str(LOOSE), "--solution", str(constant), "--quiet"]) == 0
+    capsys.readouterr()
+    code, out, _ = _audit(
+        capsys, str(LOOSE), "--tries", str(LOOSE_TRIES), "--workers", "1", "--out", str(tmp_path)
+    )
+    assert code == 0
+    fields = LINE.match(out.strip().splitlines()[-1])
+    assert fields is not None, out
+    assert fields["level"] == "loose" and fields["tries"] == str(LOOSE_TRIES)
+    assert int(fields["solved"]) > 0 and fields["parts"] == "1"
+    assert fields["robust"] == "0/0"  # no reference: nothing to take apart or move
+    level = load_level(LOOSE)
+    best = load_solution(level, tmp_path / "fewest-parts.toml")
+    (wire,) = best.connections
+    assert wire.offset > 0  # the eye sees nothing: only an offset drives the motor
+    assert main(["run", str(LOOSE), "--solution", str(tmp_path / "fastest.toml"), "--quiet"]) == 0
+
+
+def test_stopping_a_run_that_no_longer_changes_keeps_its_verdict():
+    level = load_level(LOOSE)
+    space = SearchSpace.of(level)
+    stopped = 0
+    for index in range(40):
+        network = candidate(space, 0, index).network
+        early = run_network(level, network)
+        full = run_network(level, network, stop_when_frozen=False)
+        assert early.met == full.met
+        if full.met:
+            assert (early.time, early.steps, early.frozen) == (full.time, full.steps, False)
+        stopped += early.frozen
+    assert stopped > 20  # most blind tries leave the cart standing: they stop at once
+
+
+def test_the_ablations_of_a_level_that_needs_its_idea_all_fail():
+    """Inhibition: without its falling transfer functions (removed, as plain wires, or with
+    the default rising points) the eyes that see nothing never start the motors."""
+    entry = _entry("03-inhibition")
+    taken = ablations(entry.level, entry.solution, entry.teaches)
+    assert [a.label for a in taken] == [
+        "without transfer",
+        "transfer as a wire",
+        "transfer.points at its default",
+    ]
+    for ablation in taken:
+        assert not ablation.refused
+        assert not run_network(entry.level, ablation.network).met, ablation.label
+    assert run_network(entry.level, entry.solution).met
+
+
+def test_an_ablation_the_rules_refuse_says_why():
+    entry = _entry("05-avoid")  # its cruise node is fixed
+    taken = ablations(entry.level, entry.solution, TeachesSpec(nodes=("transfer",)))[0]
+    assert taken.label == "without transfer"
+    assert "the node 'cruise' is fixed" in taken.refused
+
+
+def test_the_report_counts_ablations_and_moved_starts_of_the_reference():
+    entry = _entry("03-inhibition")
+    report = audit_level(
+        entry.level, "03-inhibition", tries=4, reference=entry.solution, teaches=entry.teaches
+    )
+    assert report.reference is not None and report.reference.met
+    assert len(report.ablations) == 3 and report.ablations_solved == 0
+    assert report.robust[1] == 10  # ten moved starts; no chance in this level, so no seeds
+    fields = LINE.match(report.line())
+    assert fields is not None and fields["ablations"] == "0"
+    assert fields["robust"] == f"{report.robust[0]}/10"
+
+
+def test_a_level_outside_the_campaign_is_taken_to_teach_what_its_reference_adds_and_tunes():
+    entry = _entry("09-narrow-gap")  # love and arbitrate are fixed; avoid is the player's
+    taught = inferred_teaches(entry.level, entry.solution)
+    assert taught.nodes == ()  # the starting network has all three
+    assert "avoid.range" in taught.params  # [0, 25], not the default [0, 100]
+    assert all(p.startswith("avoid.") for p in taught.params)
+    entry = _entry("03-inhibition")
+    assert inferred_teaches(entry.level, entry.solution).nodes == ("transfer",)
+
+
+def test_one_worker_and_two_find_the_same_tries():
+    level = load_level(LOOSE)
+    here = audit_level(level, "loose", tries=24, seed=7)
+    with PoolBackend(2) as executor:
+        there = audit_level(level, "loose", tries=24, seed=7, executor=executor, workers=2)
+    assert [(t.index, t.kind, t.outcome) for t in here.tries] == [
+        (t.index, t.kind, t.outcome) for t in there.tries
+    ]
+    same = lambda line: line.rsplit(" tries_per_s=", 1)[0]  # noqa: E731
+    assert same(here.line()) == same(there.line())
+
+
+@pytest.mark.parametrize(
+    ("args", "reason"),
+    [
+        (["--tries", "0"], "argument --tries: expected a whole number above 0"),
+        (["--workers", "two"], "argument --workers: expected a whole number"),
+        (["--seed", "-1"], "argument --seed: expected a whole number of 0 or more"),
+        (["--backend", "ray"], "argument --backend: invalid choice: 'ray'"),
+    ],
+)
+def test_bad_arguments_exit_2_with_a_one_line_reason(capsys, args, reason):
+    with pytest.raises(SystemExit) as stopped:
+        main(["audit", str(LOOSE), *args])
+    assert stopped.value.code == 2
+    err = capsys.readouterr().err
+    assert reason in err.strip().splitlines()[-1] and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    ("args", "reason"),
+    [
+        ([str(LEVELS / "paper-attraction.toml")], "the level has no goal: nothing to audit"),
+        ([str(LOOSE), "--scheduler", "tcp://nowhere:1"], "--scheduler: goes with --backend dask"),
+        (
+            [str(LOOSE), "--reference", str(DATA / "audit" / "loose-over-budget.toml")],
+            "loose-over-budget.toml: 2 parts (0 nodes + 2 connections) is over the level's"
+            " budget of 1",
+        ),
+        ([str(LOOSE), "--out", str(LOOSE)], "cannot make the folder"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line_naming_it(capsys, args, reason):
+    code, out, err = _audit(capsys, *args)
+    assert code == 2 and out == ""
+    (line,) = err.strip().splitlines()
+    assert reason in line
