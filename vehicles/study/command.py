@@ -129,7 +129,7 @@ def sweep(args: argparse.Namespace) -> int:
         raise InputError("--scheduler", [Problem((), "goes with --backend dask")])
     local = args.backend == "pool" or args.scheduler is None
     cores = default_workers() if local else None
-    backend = _backend(args.backend, args.scheduler, args.workers or cores or 1)
+    backend = make_backend(args.backend, args.scheduler, args.workers or cores or 1)
     out = Path(args.out)
     if not out.parent.is_dir():
         raise InputError(args.out, [Problem((), "cannot write it: no such folder")])
@@ -213,7 +213,13 @@ def worker_count(asked: int | None, runs: int, cores: int | None) -> int:
     return workers
 
 
-def _backend(name: str, scheduler: str | None, workers: int) -> Backend:
+def make_backend(name: str, scheduler: str | None, workers: int) -> Backend:
+    """The backend named on the command line (``pool`` or ``dask``), not yet opened; the
+    sweep's and the audit's.
+
+    Raises:
+        InputError: ``dask`` without its extra installed.
+    """
     if name == "dask":
         from vehicles.study.cluster import DaskBackend
 
