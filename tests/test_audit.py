@@ -8,6 +8,7 @@ import pytest
 
 from tests.conftest import DATA, LEVELS
 from vehicles.audit.ablations import ablations
+from vehicles.audit.background import BackgroundAudit, maker_verdict
 from vehicles.audit.candidates import candidate
 from vehicles.audit.runs import run_network
 from vehicles.audit.solver import audit_level, inferred_teaches
@@ -180,3 +181,16 @@ def test_bad_input_exits_2_with_one_line_naming_it(capsys, args, reason):
     assert code == 2 and out == ""
     (line,) = err.strip().splitlines()
     assert reason in line
+
+
+def test_a_puzzle_random_wiring_solves_often_is_told_so_and_a_tight_one_is_not():
+    campaign = load_campaign(CAMPAIGN_FILE)
+    loose = BackgroundAudit(campaign[0].level, "one eye", tries=40)  # the open first tutorial
+    assert loose.wait(120) and loose.report is not None and loose.error == ""
+    said, often = maker_verdict(loose.report)
+    assert often and "Random wiring solves this puzzle often" in said
+    assert said.startswith("40 random networks within its rules tried: ")
+    tight = BackgroundAudit(campaign[7].level, "transfer", tries=40)  # no reference: blind
+    assert tight.wait(120) and tight.report is not None
+    said, often = maker_verdict(tight.report)
+    assert not often and "often" not in said

@@ -281,6 +281,9 @@ def test_the_sandbox_makes_a_puzzle_that_plays_like_a_shipped_one(app):
     maker.time_limit.set_text("25")
     maker.types["love"].set_state(False)
     press(app, maker.play)
+    assert app.screen is screen and maker.audit is not None  # audited before it is saved
+    assert maker.audit.wait(60)
+    frame(app)
     played = app.screen
     assert played is not screen and played.puzzle is not None
     level = played.puzzle.level

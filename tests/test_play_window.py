@@ -135,3 +135,23 @@ def test_the_scope_starts_afresh_when_the_run_starts_again(app):
     key(app, pygame.K_r, "r")  # Reset (Retry on a result card is the same)
     frame(app)
     assert len(screen.editor.plot.trace) <= 3 < before  # only the frames since the Reset
+
+
+def test_the_puzzle_maker_audits_a_puzzle_before_saving_it(app):
+    app.open_level(SANDBOX_LEVEL, sandbox=True)
+    screen = app.screen
+    frame(app)
+    press(app, screen.control.tools["vehicle"])
+    click(app, screen.camera.point_to_screen((200, 400)))
+    press(app, screen.control.tools["puzzle"])
+    press(app, screen.maker.place)
+    click(app, screen.camera.point_to_screen((400, 400)))  # a goal right ahead of it
+    maker = screen.maker
+    path = screen.play.level_path(maker.path.get_text())
+    press(app, maker.save)
+    assert maker.audit is not None and not path.exists()  # nothing written while it audits
+    assert maker.audit.wait(60)
+    frame(app)
+    said = maker.message.text
+    assert path.exists() and said.startswith(f"Saved the puzzle as {path}.")
+    assert "60 random networks within its rules tried:" in said and "solve it (" in said

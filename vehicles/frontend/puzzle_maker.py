@@ -1,6 +1,10 @@
 """The sandbox's puzzle maker: set a goal region, a time limit, a parts budget and the node
 types allowed, and save the world as a level that plays like a shipped one.
 
+Before it saves, the maker audits the puzzle on a thread of its own (a short search of random
+networks within its rules, :mod:`vehicles.audit.background`), says how many solve it and the
+simplest found, and warns when random wiring solves it often; then it writes the file.
+
 A window over the play screen. What it writes is the level format's own ``[goal]`` and
 ``[constraints]`` tables (:class:`~vehicles.level.schema.GoalSpec`,
 :class:`~vehicles.level.schema.ConstraintSpec`) with a title and briefing, validated by the
@@ -18,6 +22,7 @@ import pygame
 import pygame_gui
 from pygame_gui.elements import UICheckBox, UIWindow
 
+from vehicles.audit.background import BackgroundAudit, maker_verdict
 from vehicles.errors import InputError
 from vehicles.frontend.widgets import (
     GAP,
@@ -187,6 +192,10 @@ class PuzzleMaker:
         self.close_button = row.button("Close", 80)
         self.message = Status(m, GAP, y, w - 4 * GAP, container=self.window)
         self.menus = [self.region, self.blueprint]
+        self.audit: BackgroundAudit | None = None  # the audit before a save, while it runs
+        self._pending: tuple[Path, LevelSpec] = (Path(), level)
+        self._then_play = False
+        self._shown_progress = (-1, 0)
         if draft is not None:
             self._restore(draft)
 
@@ -229,6 +238,25 @@ class PuzzleMaker:
 
     def update(self, seconds: float) -> None:
         self.message.update(seconds)
+        audit = self.audit
+        if audit is None:
+            return
+        if not audit.done:
+            if audit.progress != self._shown_progress:
+                self._shown_progress = done, total = audit.progress
+                self.message.say(f"Auditing the puzzle: {done} of {total} networks tried...")
+            return
+        self.audit = None
+        path = self._write(self._pending)
+        if path is None:
+            return
+        if audit.report is not None:
+            said, often = maker_verdict(audit.report)
+            self.message.say(f"Saved the puzzle as {path}. {said}", refused=often)
+        else:
+            self.message.say(f"Saved the puzzle as {path} (not audited: {audit.error})")
+        if self._then_play:
+            self.screen.app.open_level(path)
 
     def handle(self, event: pygame.event.Event) -> bool:
         """The maker's buttons; returns whether it used the event (the wheel over its open
@@ -241,9 +269,7 @@ class PuzzleMaker:
         if event.ui_element is self.save:
             self.save_puzzle()
         elif event.ui_element is self.play:
-            path = self.save_puzzle()
-            if path is not None:
-                self.screen.app.open_level(path)
+            self.save_puzzle(then_play=True)
         elif event.ui_element is self.place:
             self.screen.builder.start_placing("region")
             self.screen.close_maker()  # what was typed is kept for when it opens again
@@ -253,8 +279,31 @@ class PuzzleMaker:
             return False
         return True
 
-    def save_puzzle(self) -> Path | None:
-        """Write the puzzle level; returns its path, or None (and says why) when refused."""
+    def save_puzzle(self, then_play: bool = False) -> bool:
+        """Audit the puzzle, then write it (and play it); whether it was started (else the
+        maker says why it was refused)."""
+        made = self._puzzle()
+        if made is None:
+            return False
+        path, level = made
+        self._pending = (path, level)
+        self._then_play = then_play
+        self.audit = BackgroundAudit(level, level.name)
+        return True
+
+    def _write(self, pending: tuple[Path, LevelSpec]) -> Path | None:
+        """Write the puzzle; its path, or None (and says why) when it cannot be written."""
+        path, level = pending
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            save_level(level, path)
+        except OSError as exc:
+            self.message.say(f"Refused: cannot save {path}: {exc.strerror}", refused=True)
+            return None
+        return path
+
+    def _puzzle(self) -> tuple[Path, LevelSpec] | None:
+        """The puzzle as typed and where it goes, or None (and says why) when refused."""
         path = self.screen.play.level_path(self.path.get_text())
         region = chosen_option(self.region)
         if region == NO_REGION:
@@ -285,13 +334,7 @@ class PuzzleMaker:
                 str(path),
                 self.empty.is_checked,
             )
-            path.parent.mkdir(parents=True, exist_ok=True)
-            save_level(level, path)
         except InputError as exc:
             self.message.say(f"Refused: not saved, {exc.first_line}", refused=True)
             return None
-        except OSError as exc:
-            self.message.say(f"Refused: cannot save {path}: {exc.strerror}", refused=True)
-            return None
-        self.message.say(f"Saved the puzzle as {path}")
-        return path
+        return path, level
