@@ -19,15 +19,15 @@ independent rows (sensors, vehicles) may share its outer loop among the machine'
 the same arithmetic as the serial loop, and nothing is summed across rows, so the results do
 not depend on how many threads ran or how the rows were split. Arithmetic follows
 numpy's rules (``error_model="numpy"``): a division by zero gives an infinity or NaN, which the
-laws then clamp, exactly as the numpy code they replace did, instead of raising.
+laws then clamp, instead of raising.
 
 A function decorated with :func:`kernel` may call other kernels; numba compiles the callees into
 the caller, so a cached caller does not notice when a callee in *another file* changes (numba's
 cache checks the caller's own file only). Kernels that call into other modules therefore carry a
 fingerprint of those modules' source (see ``vehicles.network.kernels``).
 
-Start-up cost of a process (``benchmarks/startup.py``): importing numba (about as long as the
-scipy.spatial it replaced took), then numba setting up its CPU target at the first kernel call,
+Start-up cost of a process (``benchmarks/startup.py``): importing numba, then numba setting up
+its CPU target at the first kernel call,
 cache loads included (0.3 s of CPU on the 2-core test machine, once per process), then linking
 each cached kernel (2-20 ms each, the sensor read and the tick the longest; a kernel with
 ``prange`` also starts the thread pool, 10-20 ms, once). Two parts of numba's set-up serve

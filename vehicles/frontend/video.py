@@ -6,9 +6,9 @@ the file handed to it as an open descriptor (``/dev/fd/N`` of the exporter's tem
 with the export however it ends: killed with the exporter by the kernel
 (:func:`vehicles.lifeline.die_with_parent`), and killed by :func:`video_stream` when the
 export stops on an error or Ctrl+C (it runs in a process group of its own, so Ctrl+C reaches
-the exporter alone, which decides). The encoding options are those imageio-ffmpeg used to give
-(quality 7 of 10: ``-crf 15`` for H.264, ``-qscale:v 10`` otherwise; sides rounded up to a
-multiple of the macro block).
+the exporter alone, which decides). The encoding options are imageio-ffmpeg's quality 7 of 10:
+``-crf 15`` for H.264, ``-qscale:v 10`` otherwise; sides are rounded up to a multiple of the
+macro block.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ here is built as a closure over a fingerprint of the source of every node module
 one's helpers): numba keys its cache entries on the closure's values, so adding or changing a
 node type compiles them again instead of loading stale ones.
 
-Two ways to settle, as before:
+Two ways to settle:
 
 - a network without cycles whose pulse limit is at least its longest chain: every node once,
   feeders first (``order``), which is exactly where synchronous pulses end up

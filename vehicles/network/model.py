@@ -18,8 +18,8 @@ type, checked against the type's parameter schema (see :mod:`vehicles.network.re
 
 A node or a connection may be *muted* (``muted = true``): a muted node still runs (its state
 goes on), but its output is held at 0 for every wire leaving it, which then carries only its
-offset; a muted connection carries 0. Unmuted is the default and is not written out, so a
-network that mutes nothing reads, writes and runs exactly as before muting existed
+offset; a muted connection carries 0. Unmuted is the default and is not written out, and a
+network that mutes nothing compiles to the same tables as one without the field
 (:mod:`vehicles.network.compiled` says how the evaluator treats it).
 """
 

@@ -5,9 +5,9 @@ One row per object: vehicles and props (moving with their bodies), obstacles and
 shape belongs to (``-1`` for fixed ones), whether it is solid, and its qualities: colour (RGB in
 [0, 1]) and tag values (NaN where an object lacks a tag).
 
-Each step the moving rows follow their bodies in one compiled kernel (:func:`follow`), with
-the arithmetic of the numpy expressions it replaced; the cosines and sines of the polygons'
-headings stay numpy's (``np.cos``, ``np.sin``), which need not match the C library's bit for bit.
+Each step the moving rows follow their bodies in one compiled kernel (:func:`follow`); the
+cosines and sines of the polygons' headings are numpy's (``np.cos``, ``np.sin``), computed
+outside it, since the C library's need not match them bit for bit.
 """
 
 from __future__ import annotations

@@ -169,7 +169,7 @@ class CollisionLog:
 
     @staticmethod
     def _unnamed(pointer: Any, arbiter: pymunk.Arbiter, k: int) -> tuple[pymunk.Shape, str, int]:
-        """A shape the log was not told of (counted, named "a wall", as before)."""
+        """A shape the log was not told of: counted, and named "a wall"."""
         return (arbiter.shapes[k], "a wall", -1)
 
     def _begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:

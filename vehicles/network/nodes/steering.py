@@ -24,8 +24,9 @@ direction vectors that ride with them (body frame, from the sensors):
 With no input counting, every output is 0 and the turning memory is cleared.
 
 The law is one compiled kernel, :func:`steer`, shared by love, hate and avoid: its parameters
-(:class:`SteeringNode.pack`) say which way to go and how the urgency is found. Every expression
-keeps the order of operations of the numpy code it replaced, so runs repeat bit for bit.
+(:class:`SteeringNode.pack`) say which way to go and how the urgency is found. Its reference
+loop (``benchmarks/reference.py``) computes every expression in the same order, so the two agree
+to the last bit.
 """
 
 from __future__ import annotations
