@@ -15,6 +15,7 @@ import gc
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pygame
 import pygame_gui
@@ -30,6 +31,9 @@ from vehicles.play.puzzle import Puzzle, puzzle_for
 from vehicles.replay.format import Replay
 from vehicles.resources import ASSETS_DIR, CAMPAIGN_FILE
 from vehicles.run.summary import Summary
+
+if TYPE_CHECKING:
+    from vehicles.frontend.screens.replay import ReplayScreen
 
 WINDOW_SIZE = (1280, 720)  # pixels, at start
 MIN_WINDOW = (960, 600)  # pixels
@@ -156,11 +160,14 @@ class App:
             return
         self.switch(screen)
 
-    def watch(self, replay: Replay, source: str, back: Callable[[], None]) -> None:
-        """Play a run just had back in the replay player; ``back`` returns from it."""
+    def watch(self, replay: Replay, source: str, back: Callable[[], None]) -> ReplayScreen:
+        """Play a run just had back in the replay player; ``back`` returns from it. Returns
+        the player, shown."""
         from vehicles.frontend.screens.replay import ReplayScreen
 
-        self.switch(ReplayScreen(self, replay, source, back=back))
+        screen = ReplayScreen(self, replay, source, back=back)
+        self.switch(screen)
+        return screen
 
     def show_replays(self) -> None:
         from vehicles.frontend.screens.replays import ReplayListScreen

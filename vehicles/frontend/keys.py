@@ -9,6 +9,7 @@ view by :data:`PAN_PIXELS`. Keys never fire while a text field has focus (the ap
 from __future__ import annotations
 
 import pygame
+import pygame_gui
 
 PLAIN, CTRL, CTRL_SHIFT = "", "ctrl", "ctrl+shift"
 PAN_PIXELS = 40  # per arrow key press
@@ -49,6 +50,16 @@ PLAY_KEYS: dict[tuple[int, str], str] = {
     (pygame.K_y, CTRL): "redo",
     (pygame.K_y, CTRL_SHIFT): "redo",
     (pygame.K_s, CTRL): "save",
+}
+#: Events that start something new: the play screen clears older messages.
+NEW_ACTIONS = {
+    pygame.KEYDOWN,
+    pygame.MOUSEBUTTONDOWN,
+    pygame_gui.UI_BUTTON_PRESSED,
+    pygame_gui.UI_TEXT_ENTRY_FINISHED,
+    pygame_gui.UI_DROP_DOWN_MENU_CHANGED,
+    pygame_gui.UI_CHECK_BOX_CHECKED,
+    pygame_gui.UI_CHECK_BOX_UNCHECKED,
 }
 #: Keys that close the help (as does "?"); other keys wait while it is open.
 HELP_KEYS = (pygame.K_ESCAPE, pygame.K_F1)

@@ -73,6 +73,13 @@ INFO_COLOUR = (224, 226, 234)
 TOGGLE_BOX = 18  # pixels of a display toggle's box
 TOGGLE_CHAR = 8  # pixels per character of its text, about
 PATH_WIDTH = 120  # pixels of the level file's name in the control panel
+GHOST_WIDTH = 84  # pixels: the Ghost button
+GHOST_TIP = "How far ahead the ghost of a change you are making looks (paused): off, 2, 5, 10 s"
+
+
+def ghost_text(seconds: float) -> str:
+    """The Ghost button's text for a look-ahead of ``seconds`` (0: off)."""
+    return f"Ghost {seconds:g} s" if seconds > 0 else "Ghost off"
 
 
 def keep_together(row: Flow, *widths: int) -> None:
@@ -149,7 +156,7 @@ class ControlPanel:
         act: called with a button's name when it is pressed: ``run``, ``step``, ``reset``,
             ``restore``, ``undo``, ``redo``, ``slower``, ``faster``, ``help``, ``menu``,
             ``keyframes``, ``puzzle``, ``obstacle``, ``prop``, ``vehicle``, ``delete``,
-            ``choose``, ``save``, ``open``.
+            ``choose``, ``save``, ``open``, ``ghost``.
         enter: called with a field's name (``time_step``, ``ticks``, ``pulses``,
             ``present``) and the text typed in it, when it is entered.
         toggle: called with a display option's name and whether it is now on.
@@ -219,6 +226,8 @@ class ControlPanel:
                 tool_tip_text=f"{text} ({shortcut})",
             )
             self.toggles[key] = box
+        ghost = ghost_text(setup.options.ghost_seconds)
+        self.tools["ghost"] = row.button(ghost, GHOST_WIDTH, GHOST_TIP)
         self.keyframes: UIButton | None = None
         self.present: UITextEntryLine | None = None
         if setup.keyframes:  # paper 3: keyframe control
@@ -290,6 +299,8 @@ class ControlPanel:
             want = getattr(options, key)
             if box.is_checked != want:
                 box.set_state(want)
+        if self.tools["ghost"].text != (ghost := ghost_text(options.ghost_seconds)):
+            self.tools["ghost"].set_text(ghost)
 
     def say(self, text: str, refused: bool = False, hold: float | None = None) -> None:
         self.message.say(text, refused, hold)

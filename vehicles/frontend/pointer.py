@@ -34,6 +34,8 @@ class PointerActions:
             drag (one history entry); returns whether it moved.
         place: place the kind being placed at a world position.
         stop_placing: a right click ends placing.
+        empty: a left click on no object, at a pixel; returns whether it was used (then
+            nothing is selected).
     """
 
     world: Callable[[], World]
@@ -43,6 +45,7 @@ class PointerActions:
     drag: Callable[[str, tuple[float, float], bool], bool]
     place: Callable[[tuple[float, float]], None]
     stop_placing: Callable[[], None]
+    empty: Callable[[tuple[int, int]], bool] | None = None
 
 
 class Pointer:
@@ -101,6 +104,8 @@ class Pointer:
             a.place(self.camera.to_world(event.pos))
             return True
         name = a.pick(event.pos)
+        if name is None and a.empty is not None and a.empty(event.pos):
+            return True
         now = pygame.time.get_ticks()
         last, then = self._last_click
         double = name is not None and last == name and now - then <= DOUBLE_CLICK_MS

@@ -5,7 +5,8 @@
 segment per object, all drawn in one call (:func:`vehicles.frontend.raster.draw_segments`), and
 the whole layer dims a little each time, so old parts of a path fade away without redrawing
 every path every frame. When the camera moves, the layer is drawn again from the kept
-positions, every segment of every path in one call.
+positions, every segment of every path in one call. Each kept position remembers its motion
+step, so a click on a trail names a moment (:meth:`Trails.nearest`).
 """
 
 from __future__ import annotations
@@ -26,6 +27,8 @@ TRAIL_FADE = 0.975  # brightness kept by the layer each time a position is kept
 TRAIL_BRIGHTNESS = 0.9  # of a fresh trail segment, relative to its colour
 TRAIL_LIFT = 0.35  # a trail's colour is the object's lifted this far toward white
 TRAIL_PIXELS = 2  # width of a trail
+UNKNOWN_STEP = -1  # the step of a kept position when it was not given
+TRAIL_PICK_PIXELS = 8.0  # how near a trail's point a click must be to name its step
 
 
 class Trails:
@@ -37,18 +40,21 @@ class Trails:
 
     def __init__(self, count: int) -> None:
         self.points = np.zeros((TRAIL_POINTS, count, 2))
+        self.steps = np.full(TRAIL_POINTS, UNKNOWN_STEP, dtype=np.int64)  # of each kept row
         self.filled = 0
         self.head = 0
         self._since = 0
         self.kept = 0  # positions kept so far, ever
 
-    def record(self, positions: np.ndarray) -> None:
-        """Offer the positions after a motion step; one in :data:`TRAIL_EVERY` is kept."""
+    def record(self, positions: np.ndarray, step: int = UNKNOWN_STEP) -> None:
+        """Offer the positions after motion step ``step``; one in :data:`TRAIL_EVERY` is
+        kept."""
         self._since += 1
         if self._since < TRAIL_EVERY and self.filled:
             return
         self._since = 0
         self.points[self.head] = positions
+        self.steps[self.head] = step
         self.head = (self.head + 1) % TRAIL_POINTS
         self.filled = min(self.filled + 1, TRAIL_POINTS)
         self.kept += 1
@@ -57,12 +63,16 @@ class Trails:
         self.filled = 0
         self.head = 0
 
-    def fill(self, path: np.ndarray) -> None:
+    def fill(self, path: np.ndarray, steps: Sequence[int] | None = None) -> None:
         """Start again from ``path``: ``(k, objects, 2)`` kept positions, oldest first (the
-        last :data:`TRAIL_POINTS` are kept)."""
+        last :data:`TRAIL_POINTS` are kept), at motion steps ``steps`` (``k`` of them)."""
         path = path[-TRAIL_POINTS:]
         self.clear()
         self.points[: len(path)] = path
+        self.steps[:] = UNKNOWN_STEP
+        if steps is not None:
+            kept = list(steps)[-TRAIL_POINTS:]
+            self.steps[: len(kept)] = kept
         self.filled = len(path)
         self.head = len(path) % TRAIL_POINTS
         self.kept += len(path)
@@ -73,6 +83,12 @@ class Trails:
             return self.points[: self.filled]
         return np.roll(self.points, -self.head, axis=0)
 
+    def ordered_steps(self) -> np.ndarray:
+        """``(kept,)`` the motion steps of :meth:`ordered`'s rows (-1: not known)."""
+        if self.filled < TRAIL_POINTS:
+            return self.steps[: self.filled]
+        return np.roll(self.steps, -self.head)
+
     def latest(self, count: int) -> np.ndarray:
         """``(count, objects, 2)`` the last ``count`` kept positions (at most
         :attr:`filled`), oldest first, without reordering the whole ring."""
@@ -80,6 +96,23 @@ class Trails:
         rows = (self.head - count + np.arange(count)) % TRAIL_POINTS
         latest: np.ndarray = self.points[rows]
         return latest
+
+    def nearest(
+        self, point: tuple[float, float], reach: float, columns: Sequence[int]
+    ) -> tuple[int, int] | None:
+        """The kept position of objects ``columns`` nearest ``point`` (world frame), within
+        ``reach`` world units: its column and motion step, or None (none that near, or its
+        step unknown)."""
+        if not self.filled or not len(columns):
+            return None
+        rows = np.arange(self.filled)
+        kept = self.points[rows][:, list(columns)]  # (rows, columns, 2)
+        distance = np.hypot(kept[..., 0] - point[0], kept[..., 1] - point[1])
+        distance[self.steps[rows] < 0] = np.inf
+        row, k = np.unravel_index(int(np.argmin(distance)), distance.shape)
+        if not distance[row, k] <= reach:
+            return None
+        return int(columns[int(k)]), int(self.steps[row])
 
 
 class TrailLayer:

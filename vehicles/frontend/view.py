@@ -27,12 +27,14 @@ from dataclasses import dataclass
 import numpy as np
 import pygame
 
+from vehicles.explain.ghost import DEFAULT_SECONDS
 from vehicles.frontend.camera import Camera
 from vehicles.frontend.palette import Palette
 from vehicles.frontend.raster import draw_segments, stamp_pictures
 from vehicles.frontend.sprites import SpriteCache, disc_corners
 from vehicles.frontend.trails import TrailLayer, Trails
 from vehicles.level.schema import ShapeSpec
+from vehicles.play.ghosting import next_choice
 from vehicles.world.frames import body_to_world
 from vehicles.world.objects import WorldObject
 from vehicles.world.readout import PartsReadout
@@ -64,13 +66,20 @@ OBSTACLE_EDGE = (205, 210, 225)
 
 @dataclass
 class DisplayOptions:
-    """What the view draws besides the objects (the paper's display characteristics)."""
+    """What the view draws besides the objects (the paper's display characteristics), and how
+    far ahead the ghost of a pending change looks (simulated seconds, 0: no ghost; one of
+    :data:`~vehicles.play.ghosting.GHOST_CHOICES`)."""
 
     trails: bool = True
     sensor_lines: bool = True
     effector_lines: bool = True
     ranges: bool = True
     labels: bool = False
+    ghost_seconds: float = DEFAULT_SECONDS
+
+    def next_ghost(self) -> None:
+        """The next look-ahead of the ghost (the control panel's Ghost button)."""
+        self.ghost_seconds = next_choice(self.ghost_seconds)
 
 
 @dataclass(frozen=True)
@@ -126,7 +135,7 @@ class WorldView:
         self.previous = (now.position.copy(), now.angle.copy())
 
     def after_step(self) -> None:
-        self.trails.record(self.world.readout().position)
+        self.trails.record(self.world.readout().position, self.world.step_count)
 
     def poses(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
         """Moving bodies' positions and angles, interpolated ``fraction`` of the way from the

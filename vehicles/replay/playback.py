@@ -211,12 +211,16 @@ class Playback:
         at a step is where it is now."""
         now = self.world.bodies.position
         here = {o.name: now[o.body_index] for o in self.world.moving}
-        kept = sorted(s for s in self._positions if s <= self.step)[-points:]
+        kept = self.path_steps(points)
         path = np.empty((len(kept), len(names), 2))
         for k, step in enumerate(kept):
             at = self._positions[step]
             path[k] = [at.get(name, here[name]) for name in names]
         return path
+
+    def path_steps(self, points: int) -> list[int]:
+        """The motion steps of :meth:`path`'s rows (for the same ``points``), oldest first."""
+        return sorted(s for s in self._positions if s <= self.step)[-points:]
 
     def _keep(self, run: Run) -> None:
         """Keep a copy of the run's world if one is due (and it can be copied exactly), and

@@ -34,6 +34,7 @@ class Box:
     outputs: tuple[str, ...]  # port names ("" for a sensor's single output)
     input_slots: tuple[int, ...]
     output_slots: tuple[int, ...]
+    muted: bool = False  # a muted node: its output held at 0
 
     @property
     def height(self) -> float:
@@ -111,6 +112,7 @@ def diagram(ports: PortMap, network: Network) -> list[Box]:
             slots.outputs,
             tuple(range(slots.input_start, slots.input_start + len(slots.inputs))),
             tuple(range(slots.output_start, slots.output_start + len(slots.outputs))),
+            node.muted,
         )
         boxes.append(box)
         if not placed:  # a placed box keeps no room in its column: the others stay put

@@ -1,6 +1,7 @@
 """Drawing the diagram: boxes with their ports, wires thick and warm (or cool, when negative)
 with the value they carry, the wire being drawn, a hover label, and the scope that plots a
-node's first output over the last seconds.
+node's first output over the last seconds. A muted node's box and a muted wire are drawn
+dimmed.
 
 The diagram's text scales with the zoom (so a label stays inside its box in a fitted diagram)
 and is never smaller than :data:`MIN_FONT_SIZE` pixels.
@@ -39,6 +40,9 @@ HOVER_OFFSET = (14, 10)  # pixels from the pointer to a hover label
 HOVER_CORNER = 3  # pixels: a hover label's rounded corners
 PORT_TEXT = (160, 165, 185)
 BOX_COLOURS = {"sensor": (40, 70, 90), "node": (55, 55, 75), "effector": (90, 60, 40)}
+MUTED_BOX = (34, 34, 42)  # a muted node's box: dimmed
+MUTED_TEXT = (120, 122, 136)  # its label and ports
+MUTED_WIRE = (62, 64, 74)  # a muted wire
 BOX_BORDER = (90, 95, 115)
 SELECTED = (255, 255, 255)
 TEXT = (225, 228, 236)
@@ -96,6 +100,8 @@ class Painter:
             base = WIRE_POSITIVE if value >= 0 else WIRE_NEGATIVE
             colour = tuple(int(c) for c in (np.array(WIRE_IDLE) * (1 - strength) + base * strength))
             width = 1 + round((MAX_WIRE_WIDTH - 1) * min(abs(value) / FULL_WIRE, 1.0))
+            if wire.muted:
+                colour, width = MUTED_WIRE, 1
             if i == selected:
                 colour, width = SELECTED, width + SELECTED_WIRE_EXTRA
             a, b = self.view.to_screen(*ends[0]), self.view.to_screen(*ends[1])
@@ -109,22 +115,23 @@ class Painter:
         view = self.view
         z = view.zoom
         rect = view.box_rect(box)
-        pygame.draw.rect(surface, BOX_COLOURS[box.kind], rect, border_radius=BOX_CORNER)
+        fill, ink = (MUTED_BOX, MUTED_TEXT) if box.muted else (BOX_COLOURS[box.kind], TEXT)
+        pygame.draw.rect(surface, fill, rect, border_radius=BOX_CORNER)
         border = SELECTED if selected else BOX_BORDER
         pygame.draw.rect(surface, border, rect, 1, border_radius=BOX_CORNER)
-        label = self._font(LABEL_FONT_SIZE).render(box.label, True, TEXT)
+        label = self._font(LABEL_FONT_SIZE).render(box.label, True, ink)
         surface.blit(label, (rect.x + LABEL_INSET * z, rect.y + LABEL_INSET * z))
         small = self._font(PORT_FONT_SIZE)
         radius = max(PORT_DOT * z, MIN_PORT_DOT)
         for k, name in enumerate(box.inputs):
             px, py = view.to_screen(*box.input_at(k))
-            pygame.draw.circle(surface, TEXT, (px, py), radius)
+            pygame.draw.circle(surface, ink, (px, py), radius)
             if name:
                 text = small.render(name, True, PORT_TEXT)
                 surface.blit(text, (px + radius + PORT_TEXT_GAP, py - text.get_height() / 2))
         for k, name in enumerate(box.outputs):
             px, py = view.to_screen(*box.output_at(k))
-            pygame.draw.circle(surface, TEXT, (px, py), radius)
+            pygame.draw.circle(surface, ink, (px, py), radius)
             if name:
                 text = small.render(name, True, PORT_TEXT)
                 left = px - radius - PORT_TEXT_GAP - text.get_width()

@@ -2,8 +2,10 @@
 
 A wire shows its scale and offset (Apply sets both); a node its parameters (Apply sets those
 that changed); a sensor or an effector its kind and fields (Apply changes it for every vehicle
-of the blueprint, where the level's rules allow); nothing selected, a hint. The panel acts
-through the callbacks it is given.
+of the blueprint, where the level's rules allow); nothing selected, a hint. A node or a wire
+is muted or unmuted with the panel's Mute button. What is typed and not applied yet is a
+pending change (:meth:`SelectionPanel.typed`: the ghost of the future shows it). The panel
+acts through the callbacks it is given.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from vehicles.play.values import Value
 
 APPLY_TIP = "Apply the values typed (Enter in a field does too)"
 NOTHING_SELECTED = "Select a node, a wire, a sensor or an effector to edit it"
+MUTED = " (muted: held at 0)"
 
 
 @dataclass(frozen=True)
@@ -83,16 +86,45 @@ class SelectionPanel:
         part = self.part()
         if wire is not None and wire < len(network.connections):
             w = network.connections[wire]
-            self.fields.show(f"wire {w.source} -> {w.target}", wire_fields(w), APPLY_TIP)
+            described = f"wire {w.source} -> {w.target}" + (MUTED if w.muted else "")
+            self.fields.show(described, wire_fields(w), APPLY_TIP, w.muted)
         elif node is not None:
             kind = t.registry[node.type]
             described = f"{node.id} ({node.type}): {kind.description}"
-            self.fields.show(described, node_fields(kind, node.params), APPLY_TIP)
+            described += MUTED if node.muted else ""
+            self.fields.show(described, node_fields(kind, node.params), APPLY_TIP, node.muted)
         elif part is not None:
             described = describe_part(part, t.blueprint, t.rules())
             self.fields.show(described, part_fields(part), APPLY_TIP)
         else:
             self.fields.show(NOTHING_SELECTED, [], None)
+
+    def typed(self) -> Edit | list[Command] | None:
+        """The change typed (or slid) in the panel and not applied yet: a network edit (a
+        wire's or a node's), or a part's commands; None when nothing differs from what is
+        shown, a text does not read, or the part's change is refused."""
+        try:
+            changed = changes(self.fields.fields, self.fields.texts())
+        except ValueError:
+            return None
+        if not changed:
+            return None
+        t = self.target
+        network = t.network()
+        wire = self.selection.wire
+        node = self.selection.single_node()
+        part = self.part()
+        if wire is not None and wire < len(network.connections):
+            w = network.connections[wire]
+            return SetWire(wire, changed.get("scale", w.scale), changed.get("offset", w.offset))
+        if node is not None:
+            return SetParams(node.id, changed)
+        if part is None:
+            return None
+        try:
+            return part_commands(t.blueprint, part, changed, t.rules())
+        except PartError:
+            return None
 
     def apply(self) -> None:
         """Apply the values typed in the panel to what it shows."""

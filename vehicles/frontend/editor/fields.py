@@ -1,6 +1,6 @@
 """The panel under the diagram that edits what is selected: what it is, in words wrapped to
-the panel's width, an Apply button, and a grid of fields (each name above its entry, a slider
-beside a bounded number when the cell has room).
+the panel's width, an Apply button (and, for a node or a wire, Mute or Unmute), and a grid of
+fields (each name above its entry, a slider beside a bounded number when the cell has room).
 
 The panel is as tall as what it shows needs and grows up from the editor's bottom edge, so the
 diagram above it keeps the rest; cells are as wide as the longest name needs, so every field
@@ -35,6 +35,8 @@ ENTRY_PAD = 12  # pixels of an entry's border and margins round its text
 ENTRY_MIN = 56  # pixels: an entry beside a slider at least
 SLIDER_MIN = 56  # pixels: a slider at least (narrower cells get none)
 APPLY_WIDTH = 60  # pixels
+MUTE_WIDTH = 70  # pixels: Mute or Unmute
+MUTE_TIP = "Hold its output at 0, or let it through again (M)"
 DESCRIPTION_LINE = 19  # pixels per line of the description
 DESCRIPTION_COLOUR = (224, 226, 234)
 PANEL_LAYER = 5  # the panel's starting height, as the toolbar's
@@ -88,6 +90,7 @@ class FieldsPanel:
         width: pixels.
         on_apply: called when the player applies the values typed (Apply, or Enter in a
             field).
+        on_mute: called when the player presses Mute (or Unmute).
     """
 
     def __init__(
@@ -97,10 +100,12 @@ class FieldsPanel:
         bottom: int,
         width: int,
         on_apply: Callable[[], None],
+        on_mute: Callable[[], None] | None = None,
     ) -> None:
         self.manager = manager
         self.x, self.bottom, self.width = x, bottom, width
         self.on_apply = on_apply
+        self.on_mute = on_mute
         self.font = pygame.font.Font(STATUS_FONT, STATUS_FONT_SIZE)  # the theme's font
         self.panel: UIPanel | None = None
         self.fields: list[Field] = []
@@ -108,13 +113,21 @@ class FieldsPanel:
         self.sliders: dict[str, UIHorizontalSlider] = {}
         self.labels: dict[str, UILabel] = {}
         self.apply_button: UIButton | None = None
+        self.mute_button: UIButton | None = None
         self.description: UIImage | None = None
         self.text = ""  # what the description says
         self.height = 0
 
-    def show(self, description: str, fields: list[Field], apply_tip: str | None) -> None:
+    def show(
+        self,
+        description: str,
+        fields: list[Field],
+        apply_tip: str | None,
+        muted: bool | None = None,
+    ) -> None:
         """Show a description and fields (none: the description alone); an Apply button when
-        ``apply_tip`` is given."""
+        ``apply_tip`` is given, and Mute (``muted`` False) or Unmute (True) when ``muted`` is
+        given."""
         self.kill()
         self.text = description
         self.fields = list(fields)
@@ -126,6 +139,7 @@ class FieldsPanel:
         inset = self.panel.get_container().get_rect().x - self.panel.rect.x  # border, shadow
         inner = self.width - 2 * GAP - 2 * inset
         text_width = inner - (APPLY_WIDTH + GAP if apply_tip is not None else 0)
+        text_width -= MUTE_WIDTH + GAP if muted is not None else 0
         lines = wrap(self.font, description, text_width)
         top = max(ROW_HEIGHT, len(lines) * DESCRIPTION_LINE)
         cells, cell_width = grid(self.fields, inner, self.font)
@@ -138,6 +152,12 @@ class FieldsPanel:
             place = pygame.Rect(inner + GAP - APPLY_WIDTH, GAP, APPLY_WIDTH, ROW_HEIGHT)
             self.apply_button = UIButton(
                 place, "Apply", self.manager, container=self.panel, tool_tip_text=apply_tip
+            )
+        if muted is not None:
+            place = pygame.Rect(text_width + 2 * GAP, GAP, MUTE_WIDTH, ROW_HEIGHT)
+            text = "Unmute" if muted else "Mute"
+            self.mute_button = UIButton(
+                place, text, self.manager, container=self.panel, tool_tip_text=MUTE_TIP
             )
         for c in cells:
             left = GAP + c.column * (cell_width + GAP)
@@ -180,8 +200,9 @@ class FieldsPanel:
         shown: list[pygame_gui.core.UIElement] = []
         if self.description is not None:
             shown.append(self.description)
-        if self.apply_button is not None:
-            shown.append(self.apply_button)
+        for button in (self.apply_button, self.mute_button):
+            if button is not None:
+                shown.append(button)
         for name in self.entries:
             shown += [self.labels[name], self.entries[name]]
             if name in self.sliders:
@@ -193,6 +214,10 @@ class FieldsPanel:
         pressed = event.type == pygame_gui.UI_BUTTON_PRESSED
         if pressed and self.apply_button is not None and event.ui_element is self.apply_button:
             self.on_apply()
+            return True
+        mute = self.mute_button
+        if pressed and mute is not None and event.ui_element is mute and self.on_mute:
+            self.on_mute()
             return True
         if event.type == pygame_gui.UI_TEXT_ENTRY_FINISHED and any(
             entry is event.ui_element for entry in self.entries.values()
@@ -214,7 +239,7 @@ class FieldsPanel:
             self.panel.kill()
         self.panel = None
         self.description = None
-        self.apply_button = None
+        self.apply_button = self.mute_button = None
         self.entries, self.sliders, self.labels = {}, {}, {}
         self.height = 0
 

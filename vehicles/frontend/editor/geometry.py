@@ -159,7 +159,10 @@ def wire_ends(wire: Connection, boxes: dict[str, Box]) -> tuple[Point, Point] | 
 
 
 def wire_value(wire: Connection, boxes: dict[str, Box], outputs: np.ndarray) -> float:
-    """What a wire carries now: its scale times its source's output, plus its offset."""
+    """What a wire carries now: its scale times its source's output (as the wires hear it:
+    0 from a muted node), plus its offset; 0 for a muted wire."""
+    if wire.muted:
+        return 0.0
     name, port = split_port(wire.source)
     box = boxes.get(name)
     if box is None or not box.outputs:

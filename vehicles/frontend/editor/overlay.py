@@ -3,9 +3,11 @@
 Sensors stand on the left, effectors on the right, nodes between; wires are drawn with a
 thickness and colour from the value they carry. Drag a box to move it, drag from an output
 port to an input port to connect; click a wire, a node, a sensor or an effector to edit it in
-the panel below the diagram (Delete removes what is selected); hover a port to read what it is
-and carries. A transfer function's points are edited on a graph; a scope plots the selected
-node's first output.
+the panel below the diagram (Delete removes what is selected; Mute or M mutes a node or a
+wire, or lets it through again); hover a port to read what it is and carries. A transfer
+function's points are edited on a graph; a scope plots the selected node's first output. What
+is typed and not applied yet, or a point being dragged, is the editor's pending change
+(:meth:`NetworkEditor.pending`: the play screen draws its ghost).
 
 The editor puts together its parts, each with one job: the toolbar
 (:mod:`~vehicles.frontend.editor.toolbar`), the view and what the pointer is over
@@ -27,16 +29,18 @@ import numpy as np
 import pygame
 import pygame_gui
 
-from vehicles.commands import CommandError, EditNetwork, Fork, SetNetwork
+from vehicles.commands import Command, CommandError, EditNetwork, Fork, SetNetwork
 from vehicles.commands.networks import Scope
 from vehicles.frontend.editor.clipboard import copied, nodes_noun, pasted_at
-from vehicles.frontend.editor.describe import Parts, port_text, port_value
+from vehicles.frontend.editor.describe import Parts
 from vehicles.frontend.editor.diagram import BOX_WIDTH, Box, diagram, free_place
 from vehicles.frontend.editor.drawing import Painter, ScopePlot, placed_graph
 from vehicles.frontend.editor.editing import NOTHING_SELECTED, SelectionPanel, Target
 from vehicles.frontend.editor.fields import FieldsPanel
 from vehicles.frontend.editor.files import FileTarget, NetworkFiles, default_path
-from vehicles.frontend.editor.geometry import DiagramView, wire_value
+from vehicles.frontend.editor.geometry import DiagramView
+from vehicles.frontend.editor.hover import hover_text
+from vehicles.frontend.editor.muting import NOTHING_TO_MUTE, heard, mute_said, mute_toggle
 from vehicles.frontend.editor.parts import Part
 from vehicles.frontend.editor.selection import Diagram, Selection
 from vehicles.frontend.editor.toolbar import VIEW_MODES, NodeTypes, Toolbar, ToolbarActions
@@ -119,9 +123,8 @@ class NetworkEditor:
         )
         self.toolbar = self._toolbar()
         self.files = NetworkFiles(manager, self.toolbar.path, self._file_target())
-        self.fields = FieldsPanel(
-            manager, self.rect.x, self.rect.bottom, self.rect.width, self._apply_fields
-        )
+        r = self.rect
+        self.fields = FieldsPanel(manager, r.x, r.bottom, r.width, self._apply_fields, self.mute)
         self.panel = SelectionPanel(self.fields, self.selection, self._target())
         self.fields.show(NOTHING_SELECTED, [], None)
         area = self.area()
@@ -165,22 +168,28 @@ class NetworkEditor:
         reasons = self.refusals(self.vehicle, network)
         return "; ".join(reasons) if reasons else None
 
+    def _rule_refusal(self, edit: Edit) -> str | None:
+        """Why the level's rules refuse ``edit`` of this network (None: allowed, or no
+        rules)."""
+        if self.refusals is None or isinstance(edit, MoveIcon):
+            return None
+        obj = self.world.by_name[self.vehicle]
+        wiring = Wiring(
+            tuple(s.name for s in obj.sensors),
+            tuple(e.name for e in obj.effectors),
+            self.world.registry,
+        )
+        try:
+            return self.refused(edit.apply(self.network(), wiring))
+        except EditError as exc:
+            return exc.reason
+
     def apply(self, edit: Edit) -> bool:
         """Apply one edit to the network, unless the level's rules refuse it."""
-        if self.refusals is not None and not isinstance(edit, MoveIcon):
-            obj = self.world.by_name[self.vehicle]
-            wiring = Wiring(
-                tuple(s.name for s in obj.sensors),
-                tuple(e.name for e in obj.effectors),
-                self.world.registry,
-            )
-            try:
-                reason = self.refused(edit.apply(self.network(), wiring))
-            except EditError as exc:
-                reason = exc.reason
-            if reason is not None:
-                self.refuse(reason)
-                return False
+        reason = self._rule_refusal(edit)
+        if reason is not None:
+            self.refuse(reason)
+            return False
         before = self._in_view()
         try:
             self.session.do(EditNetwork(self.vehicle, edit, self.scope))
@@ -244,6 +253,31 @@ class NetworkEditor:
 
     def _apply_fields(self) -> None:
         self.panel.apply()
+
+    def mute(self) -> None:
+        """Mute the selected node or wire, or let it through again (the Mute button, M)."""
+        edit = mute_toggle(self.network(), self.selection.single_node(), self.selection.wire)
+        if edit is None:
+            self.say(NOTHING_TO_MUTE, refused=True)
+        elif self.apply(edit):
+            self.say(mute_said(edit, self.network()))
+
+    def pending(self) -> list[Command] | None:
+        """The change being made here and not applied yet, as commands: a transfer-function
+        point being dragged, or values typed (or slid) in the panel; None when there is none,
+        what is typed does not read, or the level's rules refuse it."""
+        node = self.selection.single_node()
+        graph = self.graph
+        typed: Edit | list[Command] | None
+        if graph is not None and graph.dragging is not None and node is not None:
+            typed = SetParams(node.id, {"points": [list(p) for p in graph.points]})
+        else:
+            typed = self.panel.typed()
+        if typed is None or isinstance(typed, list):
+            return typed
+        if self._rule_refusal(typed) is not None:
+            return None
+        return [EditNetwork(self.vehicle, typed, self.scope)]
 
     def _part_edited(self) -> None:
         self.on_edit()
@@ -395,6 +429,8 @@ class NetworkEditor:
             self.view.scroll(*ARROW_PAN[event.key])
         elif event.key == pygame.K_DELETE:
             self._delete()
+        elif event.key == pygame.K_m and not ctrl:
+            self.mute()
         else:
             return False
         return True
@@ -463,12 +499,19 @@ class NetworkEditor:
         network = self.network()
         boxes = {b.name: b for b in diagram(ports, network)}
         outputs, inputs, effector_inputs = self.signals()
+        outputs = heard(outputs, ports, network)  # a muted node's at 0
         self.painter.wires(surface, network, boxes, outputs, self.selection.wire)
         self.painter.boxes(surface, boxes.values(), self.selection.names)
         if self.selection.wiring_from is not None:
             box, k = self.selection.wiring_from
             self.painter.wiring(surface, box, k, self.selection.pointer)
-        self.hovered = self._hover_text(boxes, network, ports, (outputs, inputs, effector_inputs))
+        pointer, obj = self.selection.pointer, self.world.by_name[self.vehicle]
+        values = (outputs, inputs, effector_inputs)
+        parts = Parts(obj.sensors, obj.effectors)
+        over = self.area().collidepoint(pointer)
+        self.hovered = (
+            hover_text(self.view, pointer, boxes, network, ports, values, parts) if over else None
+        )
         if self.hovered:
             self.painter.hover(surface, self.selection.pointer, self.hovered)
         node = self.selection.single_node()
@@ -485,29 +528,6 @@ class NetworkEditor:
         else:
             self.graph = None
         surface.set_clip(None)
-
-    def _hover_text(
-        self,
-        boxes: dict[str, Box],
-        network: Network,
-        ports: PortMap,
-        signals: tuple[np.ndarray, np.ndarray, np.ndarray],
-    ) -> str | None:
-        """What the port or wire under the pointer says, or None."""
-        pointer = self.selection.pointer
-        if not self.area().collidepoint(pointer):
-            return None
-        hit = self.view.port_at(pointer, boxes)
-        if hit is not None:
-            value = port_value(hit.box, hit.side, hit.index, ports, signals)
-            obj = self.world.by_name[self.vehicle]
-            parts = Parts(obj.sensors, obj.effectors)
-            return port_text(hit.box, hit.side, hit.index, value, ports, network, parts)
-        wire = self.view.wire_at(pointer, network, boxes)
-        if wire is None:
-            return None
-        w = network.connections[wire]
-        return f"{w.source} -> {w.target}: {wire_value(w, boxes, signals[0]):.3f}"
 
     def _graph_edit(self, points: list[list[float]] | None) -> None:
         node = self.selection.single_node()

@@ -23,6 +23,9 @@ SHORTCUTS = (
     ("In the editor", "drag boxes; drag output to input to wire; Delete removes"),
     ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo any change, Reset included (also Ctrl+Y)"),
     ("Ctrl+C / Ctrl+V", "copy / paste nodes with their inner wires"),
+    ("M or Mute", "in the editor: mute the selected node or wire (held at 0), or unmute it"),
+    ("Ghost button", "paused, a change being made shows where everything would go (2, 5, 10 s)"),
+    ("Click a trail, paused", "why that vehicle did what it did there (the replay player)"),
     ("Ctrl+S", "save the world as a level (where editing is allowed)"),
     ("F5", "keep this run's replay now (see Replays on the title screen)"),
     ("B", "a puzzle's briefing, goal, rules and hint again"),
@@ -41,9 +44,11 @@ REPLAY_SHORTCUTS = (
     ("Home", "fit the world in the view"),
     ("Mouse wheel", "zoom around the pointer"),
     ("N", "show the active vehicle's network (read-only)"),
+    ("Scrub, a vehicle active", "the Why panel: why it did what it did in that step"),
+    ("Click its trail", "the Why panel for the step it was there"),
     ("Take over", "play on from the moment shown, as a new run you can change"),
     ("F1", "this help"),
-    ("Esc", "close this help; otherwise back"),
+    ("Esc", "close this help or the Why panel; otherwise back"),
 )
 HELP_SIZE = (500, 560)  # pixels
 

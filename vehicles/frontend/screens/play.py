@@ -15,7 +15,6 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import pygame
-import pygame_gui
 from pygame_gui.elements import UIWindow
 
 from vehicles.commands import Command, Move, Session
@@ -24,7 +23,8 @@ from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
 from vehicles.frontend.editor_dock import DockHooks, EditorDock
-from vehicles.frontend.keys import HELP_KEYS, PAN_STEPS, play_action
+from vehicles.frontend.foresee import Foresee, ForeseeHooks
+from vehicles.frontend.keys import HELP_KEYS, NEW_ACTIONS, PAN_STEPS, play_action
 from vehicles.frontend.panels import CONTROL_HEIGHT, INSPECTOR_WIDTH, ControlPanel, Inspector
 from vehicles.frontend.play_loop import PlayLoop
 from vehicles.frontend.play_panels import PlayPanels
@@ -34,6 +34,7 @@ from vehicles.frontend.questions import Answer, Questions
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import toggle_help
 from vehicles.frontend.view import WorldView
+from vehicles.frontend.why_trail import explain_trail
 from vehicles.frontend.widgets import GAP
 from vehicles.level.schema import LevelSpec
 from vehicles.play.controller import DEFAULT_SAVE, PlayController, Reply
@@ -46,15 +47,6 @@ if TYPE_CHECKING:
     from vehicles.frontend.app import App
 
 MIN_AREA = 100  # pixels: the world view's smallest side
-ACTIONS = {  # events that start something new: older messages are cleared
-    pygame.KEYDOWN,
-    pygame.MOUSEBUTTONDOWN,
-    pygame_gui.UI_BUTTON_PRESSED,
-    pygame_gui.UI_TEXT_ENTRY_FINISHED,
-    pygame_gui.UI_DROP_DOWN_MENU_CHANGED,
-    pygame_gui.UI_CHECK_BOX_CHECKED,
-    pygame_gui.UI_CHECK_BOX_UNCHECKED,
-}
 
 
 class PlayScreen(Screen):
@@ -123,6 +115,7 @@ class PlayScreen(Screen):
                 drag=self._drag,
                 place=lambda where: self.builder.place(where),
                 stop_placing=self.stop_placing,
+                empty=lambda pixel: explain_trail(self, pixel),  # a trail's step: why
             ),
         )
         self.questions = Questions(app.manager, lambda: self._size)
@@ -147,6 +140,16 @@ class PlayScreen(Screen):
         self.maker_draft: PuzzleDraft | None = None  # what was typed in it before
         self.loop = PlayLoop(self, puzzle) if puzzle is not None else None
         self.actions = self._action_table()
+        self.foresee = Foresee(  # the ghost of a change being made
+            self.camera,
+            ForeseeHooks(
+                run=lambda: self.play.run,
+                editor=lambda: self.editor,
+                paused=lambda: self.clock.paused,
+                dragged=lambda: self.pointer.dragging,
+                seconds=lambda: self.view.options.ghost_seconds,
+            ),
+        )
 
     def _watch_run(self, run: Run) -> None:
         """Draw every run the controller makes step by step (trails and lines)."""
@@ -253,6 +256,7 @@ class PlayScreen(Screen):
         for part in (self.editor, self.maker):
             if part is not None:
                 part.update(seconds)
+        self.foresee.update()
 
     def _follow_world(self) -> None:
         """After Reset, undo or an added or removed object, draw the world as it is now."""
@@ -278,6 +282,7 @@ class PlayScreen(Screen):
         self._follow_world()
         surface.fill((18, 20, 28))
         self.view.draw(surface, self.clock.fraction)
+        self.foresee.draw(surface)
         if self.loop is not None:
             self.loop.draw_world(surface)
         if self.editor is not None:
@@ -290,18 +295,19 @@ class PlayScreen(Screen):
         statuses = [self.control.message, self.inspector.message]
         if self.editor is not None:
             statuses.append(self.editor.message)
-        busy = self.pointer.busy or any(m.fading for m in statuses)
+        busy = self.pointer.busy or self.foresee.waiting or any(m.fading for m in statuses)
         return self.clock.paused and not self.clock.step_requested and not busy
 
     # -- input ---------------------------------------------------------------------------
 
     def handle(self, event: pygame.event.Event) -> None:
-        if event.type in ACTIONS:
+        if event.type in NEW_ACTIONS:
             self.clear_messages()
         escape = event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE
         if escape and self._close_topmost():
             return
-        if self._dialog(event):
+        if (answer := self.questions.answer(event)) is not None:
+            self._answered(answer)  # a question the screen asked: restore work, a file...
             return
         if self.loop is not None and self.loop.handle(event):
             return
@@ -318,14 +324,6 @@ class PlayScreen(Screen):
             self._key(event)
         else:
             self.pointer.handle(event)
-
-    def _dialog(self, event: pygame.event.Event) -> bool:
-        """The answer to a question the screen asked (restore work or the level, a file)."""
-        answer = self.questions.answer(event)
-        if answer is None:
-            return False
-        self._answered(answer)
-        return True
 
     def _answered(self, answer: Answer) -> None:
         question, said = answer
@@ -399,6 +397,7 @@ class PlayScreen(Screen):
             "save": lambda: self.builder.tool("save"),
             "puzzle": self.open_maker,
             "briefing": self.reopen_briefing,
+            "ghost": lambda: self.view.options.next_ghost(),
         }
 
     def reopen_briefing(self) -> None:
@@ -426,6 +425,7 @@ class PlayScreen(Screen):
 
     def _drag(self, name: str, where: tuple[float, float], going_on: bool) -> bool:
         """Move a dragged object (one history entry for the whole drag)."""
+        self.foresee.drag(name, where, going_on)  # before it moves: the world without it
         moved = self.do(Move(name, where), quiet=True, merge=going_on)
         if moved:
             self.view.before_step()

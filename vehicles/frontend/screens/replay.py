@@ -7,6 +7,11 @@ its index of world copies a few milliseconds a frame; the scrub bar shows how fa
 and a seek goes no further than that (it would have to simulate everything in between).
 "Take over" turns the replay into a normal run from the step shown: a play screen whose
 recording starts with the replay's commands up to there.
+
+Why: a click on the scrub bar with a vehicle active, or on a point of the active vehicle's
+trail, shows the Why panel (:mod:`vehicles.frontend.why_panel`) of that vehicle in that step,
+with a line from each sensor to what it saw; while the playback stands still, the panel
+explains the step shown (a single step explains the next one).
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ import pygame_gui
 from pygame_gui.elements import UIButton, UIPanel, UIWindow
 
 from vehicles.commands import Command, CommandError
+from vehicles.explain.at_step import why_at
 from vehicles.frontend.camera import Camera
 from vehicles.frontend.clock import SimulationClock
 from vehicles.frontend.editor.overlay import NetworkEditor
@@ -28,6 +34,8 @@ from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.help import REPLAY_SHORTCUTS, toggle_help
 from vehicles.frontend.trails import TRAIL_EVERY, TRAIL_POINTS
 from vehicles.frontend.view import WorldView
+from vehicles.frontend.why_panel import WhyPanel, draw_sight
+from vehicles.frontend.why_trail import trail_step
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, Row, wrap
 from vehicles.play.describe import describe
 from vehicles.replay.format import Replay
@@ -56,7 +64,7 @@ KEY_ACTIONS = {
     pygame.K_HOME: "fit",
     pygame.K_n: "toggle_editor",
     pygame.K_F1: "toggle_help",
-    pygame.K_ESCAPE: "back",
+    pygame.K_ESCAPE: "escape",
     pygame.K_PLUS: "faster",
     pygame.K_EQUALS: "faster",
     pygame.K_KP_PLUS: "faster",
@@ -123,6 +131,7 @@ class ReplayScreen(Screen):
         self._fitted = False
         self._font: pygame.font.Font | None = None
         self.widgets: list = []
+        self.why = WhyPanel(app.manager)
 
     @property
     def world(self) -> World:
@@ -154,6 +163,7 @@ class ReplayScreen(Screen):
         self.label = row.label("", max(w - row.x - GAP, 40), object_id="#message")
         self.label.set_text(self.message)
         self.widgets = [self.panel]
+        self.why.place(pygame.Rect(w - PANEL_WIDTH, 0, PANEL_WIDTH, h - BAR_HEIGHT))
         self._build_editor()
 
     def scrub_rect(self) -> pygame.Rect:
@@ -168,6 +178,7 @@ class ReplayScreen(Screen):
     def close(self) -> None:
         self.close_widgets()
         self.close_editor()
+        self.why.kill()
         if self.help is not None:
             self.help.kill()
 
@@ -187,6 +198,7 @@ class ReplayScreen(Screen):
             self._follow_world()  # a recorded command may have added or removed an object
             self.view.after_step()
         self._follow_world()
+        self._explain_shown()
         self.playback.build_index(INDEX_SECONDS)
         self.run.set_text("Run" if self.clock.paused else "Stop")
         speed = self.clock.speed
@@ -218,9 +230,39 @@ class ReplayScreen(Screen):
         else:
             if self.message == END_MESSAGE and not self.playback.at_end:
                 self.say("")  # scrubbed back from the end: no longer true
+        self._moved()
+
+    def _moved(self) -> None:
+        """After a seek: draw the world at the step now, its trails as they were there."""
         self._follow_world(force=True)
-        names = [o.name for o in self.world.moving]  # the trails as they were at that step
-        self.view.trails.fill(self.playback.path(names, TRAIL_POINTS))
+        names = [o.name for o in self.world.moving]
+        playback = self.playback
+        path = playback.path(names, TRAIL_POINTS)
+        self.view.trails.fill(path, playback.path_steps(TRAIL_POINTS))
+
+    def explain(self, name: str, step: int) -> None:
+        """Show why vehicle ``name`` did what it did in motion step ``step`` (the playback
+        goes there, and the vehicle becomes active)."""
+        try:
+            why = why_at(self.playback, step, name)
+        except (KeyError, ValueError, DivergenceError) as exc:
+            missing = isinstance(exc, KeyError)
+            self.say(f"{name} is not there in step {step}" if missing else f"Cannot explain: {exc}")
+            self.why.close()  # until asked again
+            return
+        finally:
+            self._moved()
+        self.select(name)
+        self.why.show(why)
+
+    def _explain_shown(self) -> None:
+        """While the playback stands still, the Why panel (when wanted) explains the step
+        shown, for the active vehicle."""
+        name, why = self.why.wanted, self.why.why
+        if name is None or not self.clock.paused or self.scrubbing or self.seek_to is not None:
+            return
+        if why is None or (why.object, why.step) != (name, self.playback.step):
+            self.explain(name, self.playback.step)
 
     def _follow_world(self, force: bool = False) -> None:
         """After a seek or an added or removed object, draw the world as it is now."""
@@ -240,10 +282,14 @@ class ReplayScreen(Screen):
         surface.fill((18, 20, 28))
         self.view.draw(surface, self.clock.fraction)
         self.hud.draw_goal(surface, self.world, self.camera, self.replay.level.goal)
+        why = self.why.why
+        if why is not None and why.step == self.playback.step:
+            draw_sight(surface, self.view, why)
         if self.editor is not None:
             self.editor.draw(surface)
         self._draw_scrub(surface)
-        self._draw_info(surface)
+        if not self.why.shown:
+            self._draw_info(surface)
 
     def _draw_scrub(self, surface: pygame.Surface) -> None:
         bar = self.scrub_rect()
@@ -282,6 +328,8 @@ class ReplayScreen(Screen):
     # -- input ---------------------------------------------------------------------------
 
     def handle(self, event: pygame.event.Event) -> None:
+        if self.why.handle(event):
+            return
         if event.type == pygame_gui.UI_BUTTON_PRESSED:
             self._button(event.ui_element)
             return
@@ -297,8 +345,9 @@ class ReplayScreen(Screen):
             if self.scrub_rect().inflate(0, GAP).collidepoint(event.pos):
                 self.scrubbing = True
                 self.seek_to = self.step_at(event.pos[0])
+                self.why.wanted = self._active_vehicle() or self.why.wanted
             elif pygame.Rect(self.camera.viewport).collidepoint(event.pos):
-                self.select(self.view.pick(event.pos))
+                self._click_world(event.pos)
         elif event.type == pygame.MOUSEMOTION and self.scrubbing:
             self.seek_to = self.step_at(event.pos[0])
         elif event.type == pygame.MOUSEBUTTONUP:
@@ -321,6 +370,23 @@ class ReplayScreen(Screen):
         if action is not None:
             action()
 
+    def _active_vehicle(self) -> str | None:
+        """The active object, when it is a vehicle (or a motorised prop)."""
+        obj = self.world.by_name.get(self.view.selected or "")
+        return obj.name if obj is not None and obj.has_network else None
+
+    def _click_world(self, pixel: tuple[int, int]) -> None:
+        """Make the object clicked active; a click on the active vehicle's trail explains
+        the step it was there."""
+        name = self.view.pick(pixel)
+        active = self._active_vehicle()
+        if name is None and active is not None:
+            hit = trail_step(self.view, self.camera, pixel, {active})
+            if hit is not None:
+                self.explain(*hit)
+                return
+        self.select(name)
+
     def step_at(self, x: int) -> int:
         """The step a pixel column of the scrub bar stands for."""
         bar = self.scrub_rect()
@@ -336,6 +402,8 @@ class ReplayScreen(Screen):
 
     def select(self, name: str | None) -> None:
         self.view.selected = name
+        if self.why.wanted is not None and self._active_vehicle() is not None:
+            self.why.wanted = name  # the panel explains the vehicle made active
 
     def toggle_run(self) -> None:
         if self.playback.at_end and self.clock.paused:
@@ -360,6 +428,13 @@ class ReplayScreen(Screen):
             self.toggle_help()
             return
         self._back()
+
+    def escape(self) -> None:
+        """Esc closes the help, else the Why panel, else goes back."""
+        if self.help is None and self.why.shown:
+            self.why.close()
+        else:
+            self.back()
 
     def toggle_help(self) -> None:
         self.help = toggle_help(self.help, self.app.manager, self._size, REPLAY_SHORTCUTS)
