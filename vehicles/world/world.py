@@ -28,72 +28,32 @@ import math
 import time
 import weakref
 from collections.abc import Mapping
-from typing import Literal
 
 import numpy as np
 import pymunk
-from pydantic import ValidationError
 
-from vehicles.errors import InputError, Problem
 from vehicles.internals import copy_space
-from vehicles.level.budget import network_refusal, network_size, work_problems
-from vehicles.level.checks import check_speed
-from vehicles.level.edit import (
-    ObjectKind,
-    Placeable,
-    with_changed_object,
-    with_networks,
-    with_object,
-    without_object,
-)
 from vehicles.level.schema import (
-    ControlMode,
-    EffectorSpec,
-    KeyframeSpec,
     LevelSpec,
-    SensorSpec,
-    VehicleSpec,
-    WorldSpec,
 )
-from vehicles.network.evaluator import Controller, Evaluator
+from vehicles.network.evaluator import Evaluator
 from vehicles.network.model import Network
 from vehicles.network.nodes import NODE_TYPES
-from vehicles.network.registry import NodeType, problems_from_validation
-from vehicles.schema_types import colour_rgb, rgb_colour
-from vehicles.sensing.bank import DISTANCE, SensorBank
-from vehicles.sensing.shapes import ShapeEntry, ShapeTable
-from vehicles.world.bodies import BodyIO
+from vehicles.network.registry import NodeType
+from vehicles.schema_types import rgb_colour
+from vehicles.sensing.bank import DISTANCE
+from vehicles.world.changes import WorldChanges
 from vehicles.world.collisions import CollisionLog, ContactResponse, release
-from vehicles.world.dynamics import Dynamics
-from vehicles.world.effectors import EffectorBank
 from vehicles.world.goal import GoalMonitor, GoalStatus, counted_side
 from vehicles.world.keyframes import drive, pose_at
 from vehicles.world.objects import (
-    PROP_KEY_PREFIX,
-    WALL_NAMES,
     WorldObject,
     build_objects,
-    build_obstacle,
-    build_prop,
-    build_region,
-    build_vehicle,
     level_networks,
-    set_body_control,
     world_restitution,
 )
 from vehicles.world.readout import PartsReadout, WorldReadout
-
-SOLID_ROLES = ("wall", "obstacle", "prop", "vehicle")
-
-
-def effector_push(effectors: tuple[EffectorSpec, ...]) -> np.ndarray:
-    """``(E, 2)``: forward force and torque per unit value of each effector (colour: none)."""
-    push = np.zeros((len(effectors), 2))
-    for i, e in enumerate(effectors):
-        if e.kind == "motor":
-            dx, dy = math.cos(math.radians(e.direction)), math.sin(math.radians(e.direction))
-            push[i] = (dx, e.position[0] * dy - e.position[1] * dx)
-    return push
+from vehicles.world.rows import WorldRows
 
 
 class _PhaseClock:
@@ -111,7 +71,7 @@ class _PhaseClock:
         self.last = now
 
 
-class World:
+class World(WorldRows, WorldChanges):
     """A running level.
 
     ``level`` is the level as the player has edited it: the start state that Reset returns to
@@ -170,151 +130,6 @@ class World:
         self._build()
         if self.keyframed:
             self.set_present(0.0)  # keyframed objects start on their keyframes
-
-    def _build(self) -> None:
-        """Every array over the objects, from ``objects`` and the bodies in the space."""
-        self.by_name = {o.name: o for o in self.objects}
-        self.moving = [o for o in self.objects if o.role in ("prop", "vehicle")]
-        sensors: list[tuple[int, SensorSpec]] = []
-        effectors: list[tuple[int, EffectorSpec]] = []
-        controllers: list[Controller] = []
-        for index, obj in enumerate(self.moving):
-            obj.body_index = index
-            if not (obj.sensors or obj.effectors):
-                continue
-            obj.controller = len(controllers)
-            obj.sensor_start, obj.effector_start = len(sensors), len(effectors)
-            sensors += [(index, s) for s in obj.sensors]
-            effectors += [(index, e) for e in obj.effectors]
-            controllers.append(self._controller_for(obj))
-        self._note_keyframed()
-        self.shapes = ShapeTable([self._shape_entry(o) for o in self.objects])
-        self.sensors = SensorBank(sensors, self.shapes, self.spec.size)
-        self.effectors = EffectorBank(effectors, len(self.moving))
-        self.effectors.enabled = np.array(
-            [o.behaviour for o in self.moving if o.has_network for _ in o.effectors],
-            dtype=bool,
-        ).reshape(-1)
-        self.evaluator = Evaluator(controllers, self.evaluator.registry, self.spec.max_pulses)
-        mass = np.array([o.mass for o in self.moving], dtype=np.float64)
-        moment = np.array([o.moment for o in self.moving], dtype=np.float64)
-        self.dynamics = Dynamics(self.spec, mass, moment)
-        self.space.damping = self.dynamics.space_damping
-        self.bodies = BodyIO(self.space, np.array([o.body_id for o in self.moving], np.uintp))
-        self.collisions.name_shapes(
-            {o.pm_shape: o.name for o in self.objects if o.pm_shape is not None}
-        )
-        self._number_bodies()
-        for o in self.objects:
-            if o.pm_shape is not None:
-                self.contact_response.set_own(o.pm_shape, o.own_restitution)
-        self._note_roles()
-        self.goal = self._goal_monitor(None)
-        self._observe()
-        self._sense_now()
-
-    def _controller_for(self, obj: WorldObject) -> Controller:
-        """How the evaluator sees a body with sensors or effectors (``sensor_start`` and
-        ``effector_start`` set)."""
-        return Controller(
-            blueprint=obj.blueprint or f"prop:{obj.name}",
-            sensors=tuple(s.name for s in obj.sensors),
-            effectors=tuple(e.name for e in obj.effectors),
-            sensor_index=np.arange(obj.sensor_start, obj.sensor_start + len(obj.sensors)),
-            effector_index=np.arange(obj.effector_start, obj.effector_start + len(obj.effectors)),
-            network=self.networks[obj.network_key],
-            effector_push=effector_push(obj.effectors),
-            network_key=obj.network_key,
-            name=obj.name,
-        )
-
-    def _enter(self, obj: WorldObject) -> None:
-        """Add a built object (its body and shape already in the space) to every array, as the
-        last object and, if it moves, the last body: nothing else is rebuilt."""
-        self.objects.append(obj)
-        self.by_name[obj.name] = obj
-        if obj.pm_shape is not None:
-            self.collisions.name_shape(obj.pm_shape, obj.name)
-            self.contact_response.set_own(obj.pm_shape, obj.own_restitution)
-        bodies = len(self.moving)
-        same = np.arange(bodies)
-        moving = obj.role in ("prop", "vehicle")
-        if moving:
-            obj.body_index = bodies
-            self.moving.append(obj)
-            if obj.sensors or obj.effectors:
-                obj.controller = len(self.evaluator.controllers)
-                obj.sensor_start, obj.effector_start = self.sensors.count, self.effectors.count
-        self.shapes.splice(np.arange(len(self.shapes.names)), same, [self._shape_entry(obj)])
-        if moving:
-            b = obj.body_index
-            self.sensors.splice(np.arange(self.sensors.count), same, [(b, s) for s in obj.sensors])
-            self.effectors.splice(
-                np.arange(self.effectors.count),
-                same,
-                bodies + 1,
-                [(b, e) for e in obj.effectors],
-            )
-            self.effectors.enabled[obj.effector_start :] = obj.behaviour
-            self.dynamics.splice(same, np.array([obj.mass]), np.array([obj.moment]))
-            if obj.has_network:
-                self.evaluator.append(self._controller_for(obj))
-        else:
-            self.sensors.refresh_shapes()
-        self._after_change()
-
-    def _leave(self, obj: WorldObject) -> None:
-        """Take an object out of every array (its body and shape already out of the space);
-        the rows after it move up, nothing else is rebuilt."""
-        row = next(i for i, o in enumerate(self.objects) if o is obj)
-        self.objects.pop(row)
-        del self.by_name[obj.name]
-        if obj.pm_shape is not None:
-            self.collisions.forget(obj.pm_shape)
-            self.contact_response.forget(obj.pm_shape)
-        keep_shapes = np.flatnonzero(np.arange(len(self.shapes.names)) != row)
-        bodies = len(self.moving)
-        body_map = np.arange(bodies)
-        b = obj.body_index
-        if b < 0:
-            self.shapes.splice(keep_shapes, body_map)
-            self.sensors.refresh_shapes()
-            self._after_change()
-            return
-        body_map[b] = -1
-        body_map[b + 1 :] -= 1
-        self.moving.pop(b)
-        sn, en = (len(obj.sensors), len(obj.effectors)) if obj.has_network else (0, 0)
-        for later in self.moving[b:]:
-            later.body_index -= 1
-            if obj.has_network and later.controller > obj.controller:
-                later.controller -= 1
-                later.sensor_start -= sn
-                later.effector_start -= en
-        self.shapes.splice(keep_shapes, body_map)
-        keep_sensors = np.ones(self.sensors.count, dtype=bool)
-        keep_effectors = np.ones(self.effectors.count, dtype=bool)
-        if obj.has_network:
-            keep_sensors[obj.sensor_start : obj.sensor_start + sn] = False
-            keep_effectors[obj.effector_start : obj.effector_start + en] = False
-            self.evaluator.remove(obj.controller, (obj.sensor_start, sn), (obj.effector_start, en))
-        self.sensors.splice(np.flatnonzero(keep_sensors), body_map)
-        self.effectors.splice(np.flatnonzero(keep_effectors), body_map, bodies - 1)
-        self.dynamics.splice(np.flatnonzero(body_map >= 0), np.zeros(0), np.zeros(0))
-        self._after_change()
-
-    def _after_change(self) -> None:
-        """What follows any change to which objects there are."""
-        self.bodies = BodyIO(self.space, np.array([o.body_id for o in self.moving], np.uintp))
-        self._number_bodies()
-        self._note_keyframed()
-        self._note_roles()
-        self.goal = self._goal_monitor(self.goal)
-        self.revision += 1
-        self._observe()
-        self._sense_now()
-
-    # -- stepping ------------------------------------------------------------------------
 
     @property
     def time(self) -> float:
@@ -376,16 +191,6 @@ class World:
             )
         clock.lap("observe")
 
-    def _note_roles(self) -> None:
-        """Which objects are solid and which are vehicles (after objects came or went)."""
-        self.solid_names = {o.name for o in self.objects if o.role in SOLID_ROLES}
-        self._vehicle_names = {o.name for o in self.moving if o.role == "vehicle"}
-
-    def _number_bodies(self) -> None:
-        """Tell the collision log each moving body's row (after bodies came or went)."""
-        rows = {o.pm_shape: o.body_index for o in self.moving if o.pm_shape is not None}
-        self.collisions.number_bodies(rows, len(self.moving))
-
     @property
     def present_time(self) -> float:
         """The time keyframes are read at (paper 3's present time), seconds."""
@@ -395,12 +200,6 @@ class World:
     def keyframed(self) -> list[WorldObject]:
         """The moving objects under keyframe control."""
         return [o for o in self._may_keyframe if o.control == "keyframes"]
-
-    def _note_keyframed(self) -> None:
-        """Index the moving objects for the per-step bookkeeping: which are under keyframe
-        control (so each step looks only at those, and at any put under it later, see
-        :meth:`set_control`)."""
-        self._may_keyframe = [o for o in self.moving if o.control == "keyframes"]
 
     def _drive_keyframed(self) -> None:
         """Set each keyframed body's velocity so this step ends on its keyframed pose."""
@@ -421,288 +220,6 @@ class World:
         object added, removed or moved): what the panels show before the next step is what
         that step will sense. Reading draws nothing from the generator."""
         self.sensors.read(self.bodies.position, self.bodies.angle)
-
-    # -- changes (each called by a command, which has checked it) ----------------------------
-
-    def add_object(self, kind: ObjectKind, spec: Placeable, index: int | None = None) -> None:
-        """Add an obstacle, region, prop or vehicle (of a blueprint, running its blueprint's
-        network) to the running world and to its start level. The spec must be valid and its
-        name new; a vehicle's blueprint must exist."""
-        space, world = self.space, self.spec
-        if kind == "obstacle":
-            obj = build_obstacle(world, spec, space)  # type: ignore[arg-type]
-        elif kind == "region":
-            obj = build_region(spec, space)  # type: ignore[arg-type]
-        elif kind == "prop":
-            obj = build_prop(world, spec, space)  # type: ignore[arg-type]
-            self.networks[obj.network_key] = obj.network
-        else:
-            vehicle: VehicleSpec = spec  # type: ignore[assignment]
-            vehicle = vehicle.model_copy(update={"network": None, "fork": None})
-            obj = build_vehicle(self.level, vehicle, space, self.networks[vehicle.blueprint])
-            spec = vehicle
-        self.level = with_object(self.level, kind, spec, index)
-        self._enter(obj)
-
-    def remove_object(self, name: str) -> None:
-        """Take a placed object out of the running world and out of its start level."""
-        obj = self.by_name[name]
-        if obj.role == "wall":
-            raise KeyError(f"{name} is a border wall")
-        removed = [x for x in (obj.pm_body, obj.pm_shape) if x is not None]
-        if obj.pm_body is self.space.static_body or obj.pm_body is None:
-            removed = [obj.pm_shape] if obj.pm_shape is not None else []
-        self.space.remove(*removed)
-        self._leave(obj)
-        if obj.role == "prop":
-            self.networks.pop(obj.network_key, None)
-        self.level = without_object(self.level, name)
-        if obj.network_key in self.fork_blueprints:
-            self._forget_unused_forks()
-            self._write_networks()
-
-    def set_behaviour(self, name: str, on: bool) -> None:
-        """Put a moving object under behavioural control (its network drives its effectors) or
-        take it off (a free body; its sensors still read). From the next step on."""
-        self.set_control(name, "behaviour" if on else "free")
-
-    def set_control(self, name: str, mode: ControlMode) -> None:
-        """Drive a moving object by its network (``behaviour``), not at all (``free``) or by
-        its keyframes (``keyframes``: a kinematic body, which must have keyframes). From the
-        next step on; a body leaving keyframe control starts at rest."""
-        obj = self.by_name[name]
-        obj.control = mode
-        if mode == "keyframes" and obj not in self._may_keyframe:
-            self._may_keyframe.append(obj)
-        set_body_control(obj)
-        if obj.has_network:
-            on = mode == "behaviour"
-            self.effectors.enabled[obj.effector_start : obj.effector_start + len(obj.effectors)] = (
-                on
-            )
-        self.level = with_changed_object(
-            self.level,
-            name,
-            behaviour=mode != "free",
-            control="keyframes" if mode == "keyframes" else None,
-        )
-        self._observe()
-
-    def set_keyframes(self, name: str, keyframes: tuple[KeyframeSpec, ...]) -> None:
-        """Give a moving object keyframes (its poses at present times), in increasing time."""
-        obj = self.by_name[name]
-        obj.keyframes = tuple(keyframes)
-        self.level = with_changed_object(self.level, name, keyframes=obj.keyframes or None)
-
-    def set_present(self, time: float) -> None:
-        """Set the present time (seconds) keyframes are read at; keyframed objects jump to
-        their poses then, at rest."""
-        self.present_offset = time - self.time
-        for obj in self.keyframed:
-            body = obj.pm_body
-            assert body is not None
-            x, y, heading = pose_at(obj.keyframes, time)
-            body.position, body.angle = (x, y), math.radians(heading)
-            body.velocity, body.angular_velocity = (0.0, 0.0), 0.0
-            self.space.reindex_shapes_for_body(body)
-        self._observe()
-        self._sense_now()
-
-    def network_key_of(self, name: str) -> str:
-        """The name of the network a vehicle or prop runs (its blueprint's, a fork's)."""
-        return self.by_name[name].network_key
-
-    def sharing(self, key: str) -> list[str]:
-        """The objects that run the network ``key``, in world order."""
-        return [o.name for o in self.moving if o.network_key == key]
-
-    def set_network(
-        self, name: str, network: Network, scope: Literal["vehicle", "blueprint"] = "vehicle"
-    ) -> None:
-        """Rewire a vehicle (``scope="vehicle"``: it runs a fork of its own, named after it) or
-        every vehicle that shares its network (``scope="blueprint"``). Takes effect at the next
-        network tick.
-
-        Raises:
-            KeyError: no controlled object of that name.
-            InputError: the network does not fit the blueprint; nothing changes.
-        """
-        obj = self.by_name[name]
-        if not obj.has_network:
-            raise KeyError(f"{name} has no network")
-        key = obj.network_key
-        if scope == "vehicle" and obj.role == "vehicle" and self.sharing(key) != [name]:
-            key = name
-        self.set_keyed_network(key, network, [name] if key != obj.network_key else None)
-
-    def set_keyed_network(
-        self, key: str, network: Network, members: list[str] | None = None
-    ) -> None:
-        """Make ``key`` name ``network`` and have ``members`` run it (by default, the objects
-        already running ``key``). A vehicle that leaves a fork no one else runs drops it.
-
-        Raises:
-            InputError: the network does not fit the members' blueprint, or running it would
-                put the world's work per step over the budget; nothing changes.
-        """
-        sharers = self.sharing(key)
-        already = set(sharers)
-        joining = [n for n in members or () if n not in already]
-        names = sharers + joining
-        added = sum(network_size(network) - network_size(self.by_name[n].network) for n in names)
-        refusal = network_refusal(self.level, len(names), network_size(network), added)
-        if refusal:
-            raise InputError("<world>", [Problem((), refusal)])
-        rows = [self.by_name[n].controller for n in names]
-        if rows:
-            self.evaluator.set_network(rows, network, key)
-        self.networks[key] = network
-        for n in names:
-            self.by_name[n].network = network
-            self.by_name[n].network_key = key
-        if names and key not in self.level.blueprints and not key.startswith(PROP_KEY_PREFIX):
-            self.fork_blueprints[key] = self.by_name[names[0]].blueprint or ""
-        self._forget_unused_forks()
-        self._write_networks({n: key for n in joining})
-
-    def _forget_unused_forks(self) -> None:
-        used = {o.network_key for o in self.objects} | set(self.level.blueprints)
-        for key in [k for k in self.networks if k not in used]:
-            del self.networks[key]
-            self.fork_blueprints.pop(key, None)
-
-    def _write_networks(self, moved: Mapping[str, str] | None = None) -> None:
-        """Write the networks back into the start level; ``moved``: vehicles whose network key
-        changed, with the new key."""
-        self.level = with_networks(self.level, self.networks, self.fork_blueprints, moved)
-
-    def set_colour(self, name: str, colour: str, start: bool = True) -> None:
-        """Change a moving object's colour quality (``#rrggbb``); others' sensors see it. With
-        ``start`` it is also the colour it starts with."""
-        obj = self.by_name[name]
-        if not obj.moves:
-            raise KeyError(f"{name} is fixed; its colour cannot change")
-        obj.colour = colour
-        self.shapes.set_colour(obj.body_index, np.array(colour_rgb(colour)))
-        if not start:
-            return
-        if obj.role == "vehicle" and self.level.blueprints[obj.blueprint or ""].colour == colour:
-            self.level = with_changed_object(self.level, name, colour=None)
-        else:
-            self.level = with_changed_object(self.level, name, colour=colour)
-
-    def replace_sensor(self, blueprint: str, index: int, sensor: SensorSpec) -> None:
-        """Give every vehicle of a blueprint a changed sensor (same name) from the next step."""
-        old = self.level.blueprints[blueprint].sensors[index]
-        if sensor.name != old.name:
-            raise ValueError("a sensor keeps its name (the network refers to it)")
-        self._replace_part(blueprint, "sensors", index, sensor)
-        rows = [o.sensor_start + index for o in self.moving if o.blueprint == blueprint]
-        self.sensors.replace(np.array(rows, dtype=np.intp), sensor)
-
-    def replace_effector(self, blueprint: str, index: int, effector: EffectorSpec) -> None:
-        """Give every vehicle of a blueprint a changed effector (same name and kind)."""
-        old = self.level.blueprints[blueprint].effectors[index]
-        if (effector.name, effector.kind) != (old.name, old.kind):
-            raise ValueError("an effector keeps its name and kind (the network refers to it)")
-        self._replace_part(blueprint, "effectors", index, effector)
-        mine = [o for o in self.moving if o.blueprint == blueprint and o.has_network]
-        rows = np.array([o.effector_start + index for o in mine], dtype=np.intp)
-        self.effectors.replace(rows, effector)
-        if mine:
-            push = effector_push(mine[0].effectors)  # the same for every vehicle of a blueprint
-            self.evaluator.set_effector_push({o.controller: push for o in mine})
-
-    def _replace_part(self, blueprint: str, table: str, index: int, spec: object) -> None:
-        old = self.level.blueprints[blueprint]
-        parts = list(getattr(old, table))
-        parts[index] = spec
-        new = old.model_copy(update={table: tuple(parts)})
-        self.level = self.level.model_copy(
-            update={"blueprints": {**self.level.blueprints, blueprint: new}}
-        )
-        for o in self.moving:
-            if o.blueprint == blueprint:
-                setattr(o, table, tuple(parts))
-
-    def retime(
-        self,
-        time_step: float | None = None,
-        ticks_per_step: int | None = None,
-        max_pulses: int | None = None,
-    ) -> None:
-        """Change the motion time step (seconds), the network ticks per motion step or the
-        largest number of pulses per tick.
-
-        Raises:
-            InputError: the new clock breaks the level's checks (for example a step so long
-                that bodies could tunnel); nothing changes.
-        """
-        changes = {
-            k: v
-            for k, v in (
-                ("time_step", time_step),
-                ("ticks_per_step", ticks_per_step),
-                ("max_pulses", max_pulses),
-            )
-            if v is not None
-        }
-        data = self.spec.model_dump(mode="json", by_alias=True, exclude_none=True)
-        data.update(changes)
-        try:
-            spec = WorldSpec.model_validate(data)
-        except ValidationError as exc:
-            raise InputError("<world>", problems_from_validation(exc, ("world",))) from None
-        level = self.level.model_copy(update={"world": spec})
-        problems = check_speed(level) + work_problems(level)
-        if problems:
-            raise InputError("<world>", problems)
-        elapsed = self.time
-        self.level, self.spec = level, level.world
-        self.evaluator.max_pulses = self.spec.max_pulses
-        dynamics = Dynamics(self.spec, self.dynamics.mass, self.dynamics.moment)
-        dynamics.carry_over(self.dynamics)
-        self.dynamics = dynamics
-        self.space.damping = self.dynamics.space_damping
-        self._time_offset = elapsed - self.step_count * self.spec.time_step
-
-    def network_of(self, name: str) -> Network:
-        """The network a vehicle or prop runs."""
-        return self.networks[self.by_name[name].network_key]
-
-    def move(
-        self,
-        name: str,
-        position: tuple[float, float],
-        heading: float | None = None,
-        keep_start: bool = False,
-    ) -> None:
-        """Place a moving object at a world position (and heading, degrees), at rest. Before
-        the first step (unless ``keep_start``) this is also where it starts; later it is a
-        nudge of the run alone."""
-        obj = self.by_name[name]
-        if obj.pm_body is None or not obj.moves:
-            raise KeyError(f"{name} cannot be moved")
-        obj.pm_body.position = position
-        if heading is not None:
-            obj.pm_body.angle = math.radians(heading)
-        obj.pm_body.velocity = (0.0, 0.0)
-        obj.pm_body.angular_velocity = 0.0
-        self.dynamics.placed(obj.body_index)
-        self.space.reindex_shapes_for_body(obj.pm_body)
-        self._observe()
-        self._sense_now()
-        if self.step_count == 0 and not keep_start:
-            pose: dict[str, object] = {"position": (float(position[0]), float(position[1]))}
-            if heading is not None:
-                pose["heading"] = float(heading)
-            self.level = with_changed_object(self.level, name, **pose)
-
-    def refresh_bodies(self) -> None:
-        """Read the bodies' state again after a change made to them directly."""
-        self._observe()
-
-    # -- reading -------------------------------------------------------------------------
 
     def readout(self) -> WorldReadout:
         """The read-only view the front end draws from (see :mod:`vehicles.world.readout`)."""
@@ -819,37 +336,3 @@ class World:
         if self.present_offset:  # the present time, once the player has set it
             digest.update(repr(self.present_offset).encode())
         return digest.hexdigest()
-
-    # -- building ------------------------------------------------------------------------
-
-    def _shape_entry(self, obj: WorldObject) -> ShapeEntry:
-        return ShapeEntry(
-            name=obj.name,
-            shape=obj.shape,
-            body=obj.body_index,
-            solid=obj.role in SOLID_ROLES,
-            colour=obj.colour,
-            tags=obj.tags,
-            position=obj.position,
-            heading_rad=math.radians(obj.heading),
-            wall=WALL_NAMES.index(obj.name) if obj.role == "wall" else -1,
-        )
-
-    def _goal_monitor(self, previous: GoalMonitor | None) -> GoalMonitor | None:
-        """The goal's monitor over the vehicles there are now; what ``previous`` had seen
-        (vehicles that reached the region, the outcome) carries over."""
-        goal = self.level.goal
-        if goal is None or goal.region not in self.shapes.names:
-            return None
-        counted = [
-            (o.name, o.body_index)
-            for o in self.moving
-            if o.role == "vehicle"
-            and (goal.vehicles is None or o.name in goal.vehicles)
-            and (goal.blueprint is None or o.blueprint == goal.blueprint)
-        ]
-        region_row = self.shapes.names.index(goal.region)
-        monitor = GoalMonitor(goal, counted, region_row)
-        if previous is not None:
-            monitor.carry_over(previous)
-        return monitor
