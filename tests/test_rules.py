@@ -96,6 +96,27 @@ def test_a_kept_nodes_outputs_stay_exactly_as_given():
     )
 
 
+def test_a_kept_node_cannot_be_muted_nor_its_kept_wires():
+    level = with_rules(HISTORY, KEEP_ARBITRATE)
+    start = level.blueprints["forager"].network
+    hushed = start.model_copy(
+        update={
+            "nodes": tuple(
+                n.model_copy(update={"muted": True}) if n.id == "arbitrate" else n
+                for n in start.nodes
+            )
+        }
+    )
+    assert messages(level, hushed) == [
+        "the node 'arbitrate' is fixed; it cannot be muted or unmuted"
+    ]
+    i = next(i for i, c in enumerate(start.connections) if c.source == "arbitrate.out0")
+    wires = list(start.connections)
+    wires[i] = wires[i].model_copy(update={"muted": True})
+    quiet = start.model_copy(update={"connections": tuple(wires)})
+    assert any("keeps its output arbitrate.out0 -> left_motor" in m for m in messages(level, quiet))
+
+
 def test_a_kept_node_without_aspects_stays_but_may_be_retuned_and_rewired():
     level = with_rules(HISTORY, "keep = { arbitrate = [] }")
     start = level.blueprints["forager"].network

@@ -27,11 +27,11 @@ def same_end(a: str, b: str) -> bool:
 
 
 def same_wire(a: Connection, b: Connection) -> bool:
-    """The same wire: the same ports, scale and offset."""
+    """The same wire: the same ports, scale and offset, muted or not alike."""
     return (
         same_end(a.source, b.source)
         and same_end(a.target, b.target)
-        and (a.scale, a.offset) == (b.scale, b.offset)
+        and (a.scale, a.offset, a.muted) == (b.scale, b.offset, b.muted)
     )
 
 
@@ -85,7 +85,10 @@ def check_kept(rules: ConstraintSpec, start: Network, network: Network) -> list[
         node = network.node(node_id)
         where = ("nodes", ids.index(node_id))
         fixed = f"the node {node_id!r} is fixed"
-        if "parameters" in aspects and node.model_copy(update={"at": given.at}) != given:
+        placed = node.model_copy(update={"at": given.at})
+        if "parameters" in aspects and placed.muted != given.muted:
+            problems.append(Problem(where, f"{fixed}; it cannot be muted or unmuted"))
+        elif "parameters" in aspects and placed != given:
             problems.append(Problem(where, f"{fixed}; its type and parameters cannot change"))
         elif node.type != given.type:
             problems.append(Problem(where, f"{fixed}; its type cannot change"))
