@@ -192,6 +192,22 @@ def test_a_solution_is_applied_before_the_sweep_varies(tmp_path, capsys):
     assert [a[0][k] for k in same] != [b[1][k] for k in same]  # the range does matter
 
 
+def test_sweep_solution_and_run_solution_give_the_same_run(tmp_path, capsys):
+    campaign = LEVELS / "campaign"
+    level, solution = campaign / "06-arbitrate.toml", LEVELS / "solutions" / "06-arbitrate.toml"
+    out = tmp_path / "r.csv"
+    args = ["--solution", str(solution), "--vary", "world.seed=0", "--out", str(out)]
+    code, _, err = sweep_in_process(capsys, str(level), *args, "--workers", "1")
+    assert code == 0, err
+    [row] = rows(out)
+    single = command("run", str(level), "--solution", str(solution), "--quiet")
+    match = RUN_LINE.match(single.stdout.splitlines()[0])
+    outcome, steps, simulated, collisions, contacts = match.groups()
+    assert row["met"] == "true" and outcome.startswith("goal met")
+    assert (row["steps"], row["collisions"], row["contacts"]) == (steps, collisions, contacts)
+    assert f"{float(row['time_to_goal']):.2f}" == simulated
+
+
 def test_a_solution_that_does_not_fit_exits_2(tmp_path, capsys):
     solution = tmp_path / "bad.toml"
     solution.write_text(
