@@ -32,9 +32,10 @@ if TYPE_CHECKING:
     from vehicles.network.model import Network
 
 from vehicles.audit.defaults import DEFAULT_SEED, DEFAULT_TRIES
+from vehicles.study.command import add_backend_arguments
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
-BACKENDS = ("pool", "dask")
+
 BEST_FILES = {"fewest parts": "fewest-parts.toml", "fastest": "fastest.toml"}
 
 
@@ -57,22 +58,13 @@ def add_audit_arguments(
     parser.add_argument(
         "--seed", type=non_negative, default=DEFAULT_SEED, metavar="S", help="the search's seed"
     )
-    parser.add_argument(
-        "--workers", type=positive, metavar="K", help="processes (default: every core)"
-    )
     parser.add_argument("--out", metavar="DIR", help="write the best solutions found here")
     parser.add_argument(
         "--reference",
         metavar="FILE",
         help="a reference solution (default: the campaign's, for a campaign level)",
     )
-    parser.add_argument("--backend", choices=BACKENDS, default="pool", help="where runs go")
-    parser.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="with --backend dask: the scheduler (default: a local cluster of --workers)",
-    )
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_backend_arguments(parser, positive)
 
 
 def audit(args: argparse.Namespace) -> int:

@@ -83,6 +83,12 @@ def add_sweep_arguments(
         "--resume", action="store_true", help="keep the rows already in --out; run the rest"
     )
     parser.add_argument("--plot", metavar="OUT.png", help="plot the measures (the plot extra)")
+    add_backend_arguments(parser, positive)
+
+
+def add_backend_arguments(parser: argparse.ArgumentParser, positive: Callable[[str], int]) -> None:
+    """``--workers``, ``--backend``, ``--scheduler`` and ``--quiet``: where many runs go and
+    whether a bar shows (the sweep's and the audit's)."""
     parser.add_argument(
         "--workers", type=positive, metavar="K", help="processes (default: every core)"
     )
