@@ -25,7 +25,8 @@ LINE = re.compile(
     r"^audit: level=(?P<level>\S+) tries=(?P<tries>\d+) solved=(?P<solved>\d+)"
     r" rate=(?P<rate>\d+\.\d)% ablations_solved=(?P<ablations>\d+)"
     r" robust=(?P<robust>\d+/\d+) best_time=(?P<time>\d+\.\d\d|-)"
-    r" best_parts=(?P<parts>\d+|-) tries_per_s=(?P<speed>\d+\.\d)$"
+    r" best_parts=(?P<parts>\d+|-) tries_per_s=(?P<speed>\d+\.\d)"
+    r" blind_rate=(?P<blind>\d+\.\d)%$"
 )
 
 

@@ -11,7 +11,7 @@ from rich.console import Console
 
 from tests.conftest import DATA, LEVELS, ROOT
 from vehicles.campaign.attempt import attempt
-from vehicles.campaign.entries import load_campaign, par
+from vehicles.campaign.entries import best_of, load_campaign, par, scores
 from vehicles.campaign.report import report_campaign
 from vehicles.errors import InputError
 from vehicles.level.constraints import parts_used, wired_blueprint
@@ -26,6 +26,7 @@ from vehicles.world import World
 ENTRIES = load_campaign(CAMPAIGN_FILE)
 KEYS = [e.key for e in ENTRIES]
 AVOID_LEVEL = LEVELS / "campaign" / "05-avoid.toml"
+PAR_CAMPAIGN = DATA / "campaign" / "par" / "campaign.toml"
 
 
 @pytest.fixture(scope="module")
@@ -47,11 +48,13 @@ def test_the_campaign_has_at_least_twelve_puzzles_each_with_its_words_and_rules(
 @pytest.mark.parametrize("index", range(len(ENTRIES)), ids=KEYS)
 def test_the_reference_solution_meets_the_goal_within_the_rules(index, pars):
     entry = ENTRIES[index]
-    score = pars[entry.key]
+    score = attempt(entry.level, entry.solution)
     goal, rules = entry.level.goal, entry.level.constraints
     assert score.met, score.line()
     assert score.time_to_goal < goal.time_limit
     assert score.parts == parts_used(entry.solution) <= rules.parts
+    best = pars[entry.key]  # par is never worse than the reference
+    assert best.decision_time <= score.decision_time and best.parts <= score.parts
     if not goal.allow_collisions:
         assert score.collisions == 0
     if goal.max_collisions is not None:
@@ -75,18 +78,69 @@ def test_the_starting_network_alone_does_not_meet_the_goal(index):
     assert score.reason
 
 
+@pytest.mark.parametrize("index", range(len(ENTRIES)), ids=KEYS)
+def test_every_known_solution_meets_the_goal_within_the_rules(index):
+    """A known solution sets par where it beats the reference: it must be a real one."""
+    entry = ENTRIES[index]
+    for path, network in entry.known:
+        score = attempt(entry.level, network)
+        assert score.met, f"{path.name}: {score.line()}"
+        assert score.parts == parts_used(network) <= entry.level.constraints.parts
+
+
+def test_par_is_the_best_time_and_the_fewest_parts_of_every_known_solution():
+    """The reference (one wire, 1 part) is slower than the known constant push (2 parts):
+    par takes the time of one and the parts of the other."""
+    (entry,) = load_campaign(PAR_CAMPAIGN)
+    reference = attempt(entry.level, entry.solution)
+    (fast_path, fast_network), = entry.known
+    fast = attempt(entry.level, fast_network)
+    assert fast_path.name == "fast.toml"
+    assert reference.met and fast.met
+    assert fast.decision_time < reference.decision_time and fast.parts > reference.parts
+    best = par(entry)
+    assert best.met
+    assert best.decision_time == fast.decision_time and best.time_to_goal == fast.time_to_goal
+    assert best.parts == reference.parts == 1
+    assert best.collisions == min(fast.collisions, reference.collisions)
+    assert [s for _, s in scores(entry)] == [reference, fast]
+    assert best_of([reference]) == reference  # no known solution: par is the reference's run
+
+
+def test_par_ignores_a_known_solution_that_misses_the_goal():
+    fast = attempt(ENTRIES[0].level, ENTRIES[0].solution)
+    missed = Summary(goal="failed", reason="crashed", steps=3, time=0.06, decided_at=0.06, parts=0)
+    assert best_of([fast, missed]) == fast
+    assert best_of([missed]) == missed  # none met: the reference's own run
+
+
+def test_the_campaign_table_says_where_par_comes_from():
+    out = io.StringIO()
+    status = report_campaign(PAR_CAMPAIGN, Console(file=out, width=240), audit_tries=0)
+    assert status == 0
+    row = next(r for r in out.getvalue().splitlines() if " 01-one-eye " in r)
+    fast = attempt(ENTRIES[0].level, load_campaign(PAR_CAMPAIGN)[0].known[0][1])
+    assert f" {fast.decision_time:.2f} " in row and " 1 " in row
+    assert "time fast, parts reference" in row and "meets the goal" in row
+
+
 def test_par_is_what_the_world_and_its_goal_monitor_measure(pars):
-    """The par is not typed anywhere: stepping the world by hand gives the same figures."""
+    """The par is not typed anywhere: stepping the world by hand with the fastest known
+    solution gives its time and collisions, and its parts are the fewest of a known solution."""
     for entry in ENTRIES[:3]:
-        world = World(apply_solution(entry.level, entry.solution))
+        score = pars[entry.key]
+        runs = [(network, attempt(entry.level, network)) for _, network in entry.solutions()]
+        fastest = next(n for n, s in runs if s.decision_time == score.decision_time)
+        world = World(apply_solution(entry.level, fastest))
         for _ in range(steps_for(world, None)):
             world.step()
             if world.goal_status.state != "running":
                 break
         status = world.goal_status
-        score = pars[entry.key]
         assert status.state == "met"
-        assert (status.time, status.collisions) == (score.time_to_goal, score.collisions)
+        assert status.time == score.time_to_goal
+        assert status.collisions >= score.collisions
+        assert score.parts == min(parts_used(n) for n, s in runs if s.met)
         assert score == par(entry)  # and it repeats bit for bit
 
 
@@ -212,6 +266,10 @@ BAD_CAMPAIGNS = {
     "bad_teaches_path": (
         "levels[0].teaches.params[0]",
         "expected TYPE.PARAM, such as avoid.range; got 'range'",
+    ),
+    "bad_missing_known": (
+        "levels[0].known[0]",
+        "no such file '../../../levels/solutions/01-no-such-solution.toml' (paths are relative",
     ),
 }
 

@@ -3,7 +3,7 @@
 The last line, one line of ``key=value`` fields (wrapped here)::
 
     audit: level=NAME tries=N solved=K rate=R% ablations_solved=A robust=P/Q best_time=T
-    best_parts=M tries_per_s=X
+    best_parts=M tries_per_s=X blind_rate=B%
 
 ``NAME`` is the level file's stem (or the name given); ``tries`` counts the networks tried
 (every one accepted by the level's rules) and ``solved`` those that met the goal, ``rate``
@@ -12,7 +12,10 @@ that still meet the goal; ``robust`` how many of the reference's moved starts an
 seeds meet it, of how many were run (``0/0`` without a reference); ``best_time`` is the
 fastest solution's time to the goal in seconds (two decimals) and ``best_parts`` the fewest
 parts of a solution found (``-`` for both when none was); ``tries_per_s`` is the tries over
-the search's wall-clock seconds (one decimal).
+the search's wall-clock seconds (one decimal); ``blind_rate`` is the percentage of the blind
+tries (the kinds that know nothing of the reference: random wirings, node combinations, the
+starting network changed) that met the goal (one decimal; ``0.0%`` when there were none),
+the figure a puzzle keeps low: how often a network drawn without the answer solves it.
 """
 
 from __future__ import annotations
@@ -119,7 +122,7 @@ class AuditReport:
             f"audit: level={self.name} tries={len(self.tries)} solved={self.solved}"
             f" rate={self.rate:.1f}% ablations_solved={self.ablations_solved}"
             f" robust={met}/{runs} best_time={best_time} best_parts={best_parts}"
-            f" tries_per_s={self.tries_per_s:.1f}"
+            f" tries_per_s={self.tries_per_s:.1f} blind_rate={self.blind.rate:.1f}%"
         )
 
 

@@ -9,6 +9,7 @@ Format ``vehicles-campaign`` version 1 (``levels/campaign.toml``)::
     level = "campaign/09-narrow-gap.toml"      # relative to the campaign file
     solution = "solutions/09-narrow-gap.toml"  # a network file for the level's wired blueprint
     teaches = { nodes = ["avoid"], params = ["avoid.range"] }
+    known = ["solutions/09-narrow-gap-fastest.toml"]   # other solutions known (optional)
 
 Every level must have a goal with a time limit, so a run of it always ends.
 
@@ -18,13 +19,22 @@ still can be solved without it: ``nodes``, node types (each must be a known type
 reference has a node), and ``params``, node parameters written ``TYPE.PARAM`` (each must be a
 parameter of that type which some node of the reference sets). A name that breaks these is an
 error naming its path (``levels[5].teaches.params[0]``).
+
+``known`` (optional; default none) lists other solutions known to meet the goal, network files
+like ``solution`` (relative to the campaign file, each checked against the level's rules as the
+reference is): the fastest and the fewest-parts solutions an audit found
+(``python main.py audit LEVEL --out DIR``) where they beat the reference. A level's **par** is
+the best known per measure (:func:`par`): the shortest time to the goal, the fewest parts and
+the fewest collisions of the reference and the known solutions that meet the goal, each
+measured by running them now, never typed in; so par is what the best known solutions reach,
+not what the reference happens to.
 """
 
 from __future__ import annotations
 
 import os
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Annotated, Literal, TextIO
 
@@ -70,6 +80,7 @@ class EntrySpec(Spec):
     level: str = Field(min_length=1)
     solution: str = Field(min_length=1)
     teaches: TeachesSpec = NOTHING_TAUGHT
+    known: tuple[Annotated[str, Field(min_length=1)], ...] = ()
 
 
 class CampaignSpec(Spec):
@@ -96,6 +107,12 @@ class Entry:
     level: LevelSpec
     solution: Network
     teaches: TeachesSpec = NOTHING_TAUGHT
+    #: Other solutions known to meet the goal, with their files (``known`` in the campaign).
+    known: tuple[tuple[Path, Network], ...] = ()
+
+    def solutions(self) -> list[tuple[Path, Network]]:
+        """The reference first, then every known solution, each with its file."""
+        return [(self.solution_path, self.solution), *self.known]
 
 
 def is_campaign(path: str | Path) -> bool:
@@ -125,16 +142,18 @@ def load_campaign(path: str | Path) -> list[Entry]:
     entries, problems = [], []
     for i, item in enumerate(spec.levels):
         level_path, solution_path = folder / item.level, folder / item.solution
-        for key, file in (("level", level_path), ("solution", solution_path)):
-            if not file.is_file():
-                written = getattr(item, key)
-                problems.append(
-                    Problem(
-                        ("levels", i, key),
-                        f"no such file {written!r} (paths are relative to the campaign file)",
-                    )
-                )
-        if problems:
+        files: list[tuple[tuple[PathPart, ...], str]] = [
+            (("levels", i, "level"), item.level),
+            (("levels", i, "solution"), item.solution),
+        ]
+        files += [(("levels", i, "known", k), known) for k, known in enumerate(item.known)]
+        missing = [
+            Problem(where, f"no such file {written!r} (paths are relative to the campaign file)")
+            for where, written in files
+            if not (folder / written).is_file()
+        ]
+        if missing or problems:
+            problems += missing
             continue
         level = load_level(level_path)
         if level.goal is None or level.goal.time_limit is None:
@@ -150,7 +169,12 @@ def load_campaign(path: str | Path) -> list[Entry]:
         if taught:
             problems += taught
             continue
-        entries.append(Entry(item.level, level_path, solution_path, level, solution, item.teaches))
+        known = tuple(
+            (folder / file, load_solution(level, folder / file)) for file in item.known
+        )
+        entries.append(
+            Entry(item.level, level_path, solution_path, level, solution, item.teaches, known)
+        )
     if problems:
         raise InputError(source, problems)
     return entries
@@ -206,6 +230,32 @@ def index_of_level(campaign: str | Path, level: str | Path) -> int | None:
     )
 
 
+def scores(entry: Entry, progress: TextIO | None = None) -> list[tuple[Path, Summary]]:
+    """The score of every solution the campaign knows for a level (the reference first, then
+    its ``known`` ones), each run now, with its file."""
+    return [(path, attempt(entry.level, network, progress)) for path, network in entry.solutions()]
+
+
 def par(entry: Entry, progress: TextIO | None = None) -> Summary:
-    """A level's par: the score of its reference solution, run now (never typed in)."""
-    return attempt(entry.level, entry.solution, progress)
+    """A level's par: the best known per measure (the module docstring), run now.
+
+    The summary is the fastest solution's run (its steps, reason and decision time) with
+    ``parts`` the fewest and ``collisions`` the fewest of every known solution that meets the
+    goal; when none does (a broken campaign, which the tests catch), the reference's own run.
+    """
+    return best_of([score for _, score in scores(entry, progress)])
+
+
+def best_of(runs: list[Summary]) -> Summary:
+    """The best per measure of runs of one level (see :func:`par`): the first run when none
+    met the goal."""
+    met = [s for s in runs if s.met]
+    if not met:
+        return runs[0]
+    fastest = min(met, key=lambda s: s.decision_time)  # the earliest listed among equals
+    parts = [s.parts for s in met if s.parts is not None]
+    return replace(
+        fastest,
+        parts=min(parts) if parts else fastest.parts,
+        collisions=min(s.collisions for s in met),
+    )

@@ -1,9 +1,11 @@
-"""``python main.py campaign``: every campaign level's par, from running its reference solution,
-and its audit rate.
+"""``python main.py campaign``: every campaign level's par, from running its known solutions, and
+its audit rate.
 
-The display is rich's: a progress bar while the reference solutions and the audits run (on a
-terminal), then a table of each level with the idea it teaches (its description), its par,
-whether its reference solution still meets the goal, and a quick audit
+The display is rich's: a progress bar while the solutions and the audits run (on a terminal),
+then a table of each level with the idea it teaches (its description), its par (the best
+known per measure, :func:`vehicles.campaign.entries.par`, with the files the time and the parts
+come from when they are not the reference's), whether its reference solution and every known
+one still meet the goal, and a quick audit
 (:func:`vehicles.audit.solver.audit_level`, :data:`AUDIT_TRIES` tries seeded
 :data:`AUDIT_SEED` unless told, so the table repeats): the percentage of all tries and of the
 blind ones (random wirings, node combinations, the starting network changed) that met the
@@ -22,7 +24,7 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from vehicles.campaign.entries import Entry, load_campaign, par
+from vehicles.campaign.entries import Entry, best_of, load_campaign, scores
 from vehicles.resources import CAMPAIGN_FILE
 from vehicles.run.summary import Summary
 
@@ -33,6 +35,7 @@ EXIT_ALL_MET, EXIT_SOME_NOT_MET = 0, 1
 PIPED_WIDTH = 160  # characters per line when the output is not a terminal
 AUDIT_TRIES = 200  # tries of each level's quick audit
 AUDIT_SEED = 0  # its seed
+MEETS = "meets the goal"
 
 
 def report_campaign(
@@ -62,7 +65,9 @@ def report_campaign(
         if not console.is_terminal:
             console.width = PIPED_WIDTH
     entries = load_campaign(path or CAMPAIGN_FILE)
-    scores: list[Summary] = []
+    pars: list[Summary] = []
+    sources: list[str] = []
+    verdicts: list[str] = []
     audits: list[AuditReport | None] = []
     workers = workers or default_workers()
     pool = PoolBackend(workers) if audit_tries and workers > 1 else nullcontext(None)
@@ -73,24 +78,27 @@ def report_campaign(
         task = bar.add_task("reference solutions", total=len(entries))
         for entry in entries:
             bar.update(task, description=entry.key)
-            scores.append(par(entry))
+            runs = scores(entry)
+            best = best_of([score for _, score in runs])
+            pars.append(best)
+            sources.append(_sources(entry, runs, best))
+            verdicts.append(_verdict(entry, runs))
             audits.append(_audit(entry, audit_tries, seed, executor, workers))
             bar.advance(task)
     table = Table(
-        title="Campaign: each level's par (time, parts, collisions) from its reference solution"
+        title="Campaign: each level's par (time, parts, collisions), the best of its known solutions"
     )
     table.add_column("#", no_wrap=True)
     table.add_column("level", no_wrap=True)
     table.add_column("title")
     table.add_column("idea", ratio=1)  # the one column that wraps
-    for heading in ("time (s)", "parts", "collisions", "result"):
+    for heading in ("time (s)", "parts", "collisions", "par from", "result"):
         table.add_column(heading, no_wrap=True)
     if audit_tries:
         for heading in ("audit", "blind", "ablations met", "robust"):
             table.add_column(heading, no_wrap=True)
-    rows = zip(entries, scores, audits, strict=True)
-    for i, (entry, score, audit) in enumerate(rows, start=1):
-        verdict = "meets the goal" if score.met else f"NOT MET: {score.reason}"
+    rows = zip(entries, pars, sources, verdicts, audits, strict=True)
+    for i, (entry, score, source, verdict, audit) in enumerate(rows, start=1):
         cells = [
             str(i),
             Path(entry.key).stem,
@@ -99,6 +107,7 @@ def report_campaign(
             f"{score.decision_time:.2f}",
             str(score.parts),
             str(score.collisions),
+            source,
             verdict,
         ]
         if audit is not None:
@@ -111,14 +120,40 @@ def report_campaign(
             ]
         table.add_row(*cells)
     console.print(table)
-    met = sum(s.met for s in scores)
-    console.print(f"{met} of {len(scores)} reference solutions meet their goal")
+    met = sum(v == MEETS for v in verdicts)
+    console.print(f"{met} of {len(verdicts)} reference solutions meet their goal")
     if audit_tries:
         console.print(
             f"audit: {audit_tries} tries per level, seed {seed} (python main.py audit LEVEL"
             f" --tries {audit_tries} --seed {seed} gives one level's in full)"
         )
-    return EXIT_ALL_MET if met == len(scores) else EXIT_SOME_NOT_MET
+    return EXIT_ALL_MET if met == len(verdicts) else EXIT_SOME_NOT_MET
+
+
+def _verdict(entry: Entry, runs: list[tuple[Path, Summary]]) -> str:
+    """``meets the goal`` when the reference and every known solution do, else the first that
+    does not, with why."""
+    for path, score in runs:
+        if not score.met:
+            which = "" if path == entry.solution_path else f"{path.stem}: "
+            return f"NOT MET: {which}{score.reason}"
+    return MEETS
+
+
+def _sources(entry: Entry, runs: list[tuple[Path, Summary]], best: Summary) -> str:
+    """Which solutions par's time and parts come from: ``reference``, or the known files'
+    stems (``time 09-narrow-gap-fastest, parts 09-narrow-gap-fewest``)."""
+    met = [(path, score) for path, score in runs if score.met]
+    if not met:
+        return "-"
+    time_from = next(p for p, s in met if s.decision_time == best.decision_time)
+    parts_from = next(p for p, s in met if s.parts == best.parts)
+    names = [
+        "reference" if p == entry.solution_path else p.stem for p in (time_from, parts_from)
+    ]
+    if names[0] == names[1]:
+        return names[0]
+    return f"time {names[0]}, parts {names[1]}"
 
 
 def _audit(
