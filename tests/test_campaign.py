@@ -93,7 +93,7 @@ def test_par_is_the_best_time_and_the_fewest_parts_of_every_known_solution():
     par takes the time of one and the parts of the other."""
     (entry,) = load_campaign(PAR_CAMPAIGN)
     reference = attempt(entry.level, entry.solution)
-    (fast_path, fast_network), = entry.known
+    ((fast_path, fast_network),) = entry.known
     fast = attempt(entry.level, fast_network)
     assert fast_path.name == "fast.toml"
     assert reference.met and fast.met

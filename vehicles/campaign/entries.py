@@ -169,9 +169,7 @@ def load_campaign(path: str | Path) -> list[Entry]:
         if taught:
             problems += taught
             continue
-        known = tuple(
-            (folder / file, load_solution(level, folder / file)) for file in item.known
-        )
+        known = tuple((folder / file, load_solution(level, folder / file)) for file in item.known)
         entries.append(
             Entry(item.level, level_path, solution_path, level, solution, item.teaches, known)
         )

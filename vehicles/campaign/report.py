@@ -86,7 +86,7 @@ def report_campaign(
             audits.append(_audit(entry, audit_tries, seed, executor, workers))
             bar.advance(task)
     table = Table(
-        title="Campaign: each level's par (time, parts, collisions), the best of its known solutions"
+        title="Campaign: each level's par (time, parts, collisions), the best known solutions'"
     )
     table.add_column("#", no_wrap=True)
     table.add_column("level", no_wrap=True)
@@ -148,9 +148,7 @@ def _sources(entry: Entry, runs: list[tuple[Path, Summary]], best: Summary) -> s
         return "-"
     time_from = next(p for p, s in met if s.decision_time == best.decision_time)
     parts_from = next(p for p, s in met if s.parts == best.parts)
-    names = [
-        "reference" if p == entry.solution_path else p.stem for p in (time_from, parts_from)
-    ]
+    names = ["reference" if p == entry.solution_path else p.stem for p in (time_from, parts_from)]
     if names[0] == names[1]:
         return names[0]
     return f"time {names[0]}, parts {names[1]}"
