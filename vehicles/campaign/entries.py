@@ -139,7 +139,8 @@ def load_campaign(path: str | Path) -> list[Entry]:
     except ValidationError as exc:
         raise InputError(source, problems_from_validation(exc)) from None
     folder = Path(path).parent
-    entries, problems = [], []
+    entries: list[Entry] = []
+    problems: list[Problem] = []
     for i, item in enumerate(spec.levels):
         level_path, solution_path = folder / item.level, folder / item.solution
         files: list[tuple[tuple[PathPart, ...], str]] = [

@@ -86,7 +86,7 @@ def report_campaign(
             audits.append(_audit(entry, audit_tries, seed, executor, workers))
             bar.advance(task)
     table = Table(
-        title="Campaign: each level's par (time, parts, collisions), the best known solutions'"
+        title="Campaign: each level's par (time, parts, collisions), the best known solutions"
     )
     table.add_column("#", no_wrap=True)
     table.add_column("level", no_wrap=True)
@@ -111,12 +111,12 @@ def report_campaign(
             verdict,
         ]
         if audit is not None:
-            met, runs = audit.robust
+            met, robust_runs = audit.robust
             cells += [
                 f"{audit.rate:.1f}%",
                 f"{audit.blind.rate:.1f}%",
                 f"{audit.ablations_solved}/{len(audit.ablations)}",
-                f"{met}/{runs}",
+                f"{met}/{robust_runs}",
             ]
         table.add_row(*cells)
     console.print(table)
