@@ -85,13 +85,12 @@ def test_every_box_of_every_shipped_network_fits_in_every_view_mode(app):
     assert networks >= len(SHIPPED) + len(SOLUTIONS)
 
 
-def test_level_6_docked_keeps_its_motors_in_view_as_avoid_and_arbitrate_are_added(app):
+def test_level_6_docked_keeps_its_motors_in_view_as_arbitrate_is_added_and_wired(app):
     screen, (vehicle,) = opened(app, LEVELS / "campaign" / "06-arbitrate.toml", solved=False)
     editor = editor_in(app, screen, vehicle, "docked")
-    for edit in (
-        AddNode("avoid", id="avoid"),
+    for edit in (  # the level starts with love and avoid summed at the motors
         AddNode("arbitrate", id="arbitrate"),
-        Connect("left_range", "avoid.in0"),
+        Connect("love.out0", "arbitrate.seek0"),
         Connect("avoid.out0", "arbitrate.avoid0"),
         Connect("arbitrate.out0", "left_motor"),
     ):
