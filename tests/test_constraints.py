@@ -49,8 +49,9 @@ def test_a_fixed_node_can_be_neither_removed_changed_nor_unwired():
     assert check_network(AVOID, "rover", moved) == []  # where it is drawn is free
     level = load_level(LEVELS / "campaign" / "14-history.toml")
     start = level.blueprints["forager"].network
-    [unwired] = check_network(level, "forager", start.without_connection(0))
-    assert "keeps its input shiny_left -> love_shiny.in0" in unwired.message
+    i = next(i for i, c in enumerate(start.connections) if c.source == "food_left")
+    [unwired] = check_network(level, "forager", start.without_connection(i))
+    assert "keeps its input food_left -> love_food.in0" in unwired.message
 
 
 def test_another_blueprint_may_not_be_rewired():

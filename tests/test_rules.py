@@ -16,7 +16,16 @@ from vehicles.network.model import Connection, Node
 from vehicles.play.puzzle import Puzzle
 
 AVOID = load_level(LEVELS / "campaign" / "05-avoid.toml")
-HISTORY = load_level(LEVELS / "campaign" / "14-history.toml")
+_LEVEL_14 = load_level(LEVELS / "campaign" / "14-history.toml")
+# Level 14 under looser rules of its own (both love nodes fixed, nothing kept, wires free), so
+# that each test adds the one rule it is about.
+HISTORY = _LEVEL_14.model_copy(
+    update={
+        "constraints": _LEVEL_14.constraints.model_copy(
+            update={"fixed": ("love_shiny", "love_food"), "keep": None, "wires": None}
+        )
+    }
+)
 CONSTANT = Connection(source="left_range", target="left_motor", scale=0, offset=1)
 
 
