@@ -63,11 +63,12 @@ def test_the_ghost_is_the_future_the_world_then_takes():
 def test_the_paths_part_where_the_real_futures_part():
     world = campaign("10-traffic", 100)
     ghost = Foresight().ghost(world, avoid_range(30))
-    _, without = real_future(campaign("10-traffic", 100))
+    names, without = real_future(campaign("10-traffic", 100))
     _, with_change = real_future(campaign("10-traffic", 100), avoid_range(30))
-    differs = np.flatnonzero((without != with_change).any(axis=2)[:, 2])  # the rover
+    rover = names.index("rover")
+    differs = np.flatnonzero((without != with_change).any(axis=2)[:, rover])
     assert ghost.parted["rover"] == 100 + differs[0]
-    assert ghost.parted["cube_west"] is None and ghost.parted["cube_east"] is None
+    assert all(ghost.parted[name] is None for name in names if name.startswith("cube"))
     assert ghost.first == ghost.parted["rover"]
 
 
