@@ -57,6 +57,13 @@ def vehicle(name, blueprint, position, heading=0.0, **extra):
 
 
 @pytest.fixture(autouse=True)
+def no_preparing_worker(monkeypatch):
+    """A window a test opens never starts the first run's worker: a level a test opens is
+    open at once, its kernels compiled (once) in the test's own process, as a run does."""
+    monkeypatch.setattr("vehicles.frontend.preparing.start_preparation", lambda: None)
+
+
+@pytest.fixture(autouse=True)
 def own_data_folder(tmp_path, monkeypatch):
     """Each test keeps its autosaves in a folder of its own."""
     monkeypatch.setenv("VEHICLES_DATA_DIR", str(tmp_path / "data"))

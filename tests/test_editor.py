@@ -225,7 +225,7 @@ sys.path.insert(0, {root!r})
 os.environ["SDL_VIDEODRIVER"] = "dummy"
 from vehicles.frontend.app import App
 from vehicles.network.edits import AddNode
-app = App((1280, 720))
+app = App((1280, 720), preparing=lambda: None)  # compiles here if it must, before the level
 app.open_level({level!r})
 screen = app.screen
 screen.open_editor("vehicle")

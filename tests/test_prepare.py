@@ -1,6 +1,7 @@
 """Start-up: the kernels are compiled once and cached on disk (in the package's folder, or where
-numba is told, or in the user's cache folder when the package is read-only); a first run says
-that it is preparing, on the terminal and in the window."""
+numba is told, or in the user's cache folder when the package is read-only), by a worker process
+that reports its progress line by line (the window's side is in test_first_start.py); a first
+run says that it is preparing, on the terminal and in the window."""
 
 import json
 import os
@@ -8,12 +9,13 @@ import shutil
 import stat
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
 
 from tests.conftest import ROOT
-from vehicles import jit, prepare
+from vehicles import jit, preparation, prepare
 
 # A small kernel of the world step, compiled in a fresh process (seconds, not the network's
 # tens of seconds); then asked in a second process whether it is cached.
@@ -92,32 +94,105 @@ def test_prepare_reports_each_part_and_leaves_nothing_to_prepare():
     assert all(jit.is_cached(k) for k in prepare._game_kernels())
 
 
-def test_the_window_says_it_is_preparing_on_a_first_run(monkeypatch):
-    import pygame
+def test_the_worker_reports_each_part_then_its_processor_time():
+    # the kernels are cached by now (the test above), so the worker only loads them
+    out = subprocess.run(
+        preparation.worker_command(), cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    *parts, last = out.stdout.splitlines()
+    total = len(prepare._parts())
+    assert parts[0] == f"progress 0 {total} node laws" and parts[-1] == f"progress {total} {total} "
+    assert [int(line.split()[1]) for line in parts] == list(range(total + 1))
+    word, cpu = last.split()
+    assert word == "prepared" and 0 < float(cpu) < 60
 
-    from vehicles.frontend import preparing
 
-    captions, lines = [], []
-    monkeypatch.setattr(preparing, "needs_preparing", lambda: True)
+# A stand-in worker: two parts, then the end (or a failure, or a long wait to be stopped).
+STAND_IN = """
+import sys, time
+print("progress 0 2 sensors", flush=True)
+print("progress 1 2 the network: its laws", flush=True)
+if sys.argv[1] == "fail":
+    print("a traceback...", file=sys.stderr)
+    sys.exit("RuntimeError: no compiler")
+if sys.argv[1] == "hang":
+    time.sleep(60)
+print("progress 2 2 ", flush=True)
+print("prepared 1.5", flush=True)
+"""
 
-    def slow_prepare(progress):
-        for done, what in enumerate(("sensors", "network")):
-            progress(done, 2, what)
-            lines.append(done)
-            pygame.time.wait(150)
-        progress(2, 2, "")
 
-    monkeypatch.setattr(preparing, "prepare", slow_prepare)
-    monkeypatch.setattr(pygame.display, "set_caption", captions.append)
-    pygame.display.init()
-    pygame.font.init()
-    try:
-        window = pygame.display.set_mode((320, 200))
-        assert preparing.prepare_in_window(window, "Vehicles")
-    finally:
-        pygame.quit()
-    assert captions == [preparing.TITLE, "Vehicles"]
-    assert lines == [0, 1]
+def _stand_in(how, **callbacks):
+    return preparation.Preparation([sys.executable, "-c", STAND_IN, how], **callbacks)
+
+
+def test_a_preparation_follows_its_worker_line_by_line():
+    seen, ends = [], []
+    running = _stand_in("ok", progress=lambda *line: seen.append(line), end=ends.append)
+    assert running.wait(30) and running.finished
+    assert seen == [(0, 2, "sensors"), (1, 2, "the network: its laws"), (2, 2, "")]
+    assert running.progress() == (2, 2, "") and running.cpu_seconds == 1.5
+    assert running.failure is None and ends == [None]
+
+
+def test_a_failed_worker_says_why_in_one_line():
+    ends = []
+    failed = _stand_in("fail", end=ends.append)
+    assert failed.wait(30)
+    assert failed.failure == "RuntimeError: no compiler" == ends[0]
+    assert failed.progress() == (1, 2, "the network: its laws") and failed.cpu_seconds is None
+
+
+def test_stopping_a_preparation_ends_its_worker():
+    hung = _stand_in("hang")
+    for _ in range(3000):
+        if hung.progress()[0] == 1:
+            break
+        time.sleep(0.01)
+    hung.stop()
+    assert hung.finished and hung.failure is not None
+
+
+def test_the_worker_runs_this_packages_code_from_any_folder(tmp_path):
+    # started from another folder, with nothing on the path: the worker still finds the
+    # package the game was imported from
+    env = preparation._worker_environment()
+    assert env["PYTHONPATH"].split(os.pathsep)[0] == str(ROOT)
+    script = "import vehicles, sys; print(vehicles.__file__)"
+    env = {**env, "PYTHONPATH": env["PYTHONPATH"]}
+    out = subprocess.run(
+        [sys.executable, "-c", script], cwd=tmp_path, env=env, capture_output=True, text=True
+    )
+    assert Path(out.stdout.strip()).is_relative_to(ROOT / "vehicles")
+
+
+def test_the_terminal_bar_follows_the_worker_and_says_when_it_is_done():
+    import io
+
+    from vehicles.run import progressbar
+
+    stream = io.StringIO()
+    bar = progressbar.PreparationBar(stream)
+    bar.update(1, 7, "sensors")
+    bar.update(7, 7, "")
+    bar.close(None)
+    drawn = stream.getvalue()
+    assert progressbar.PREPARING in drawn and drawn.endswith(progressbar.PREPARED + "\n")
+    failed = io.StringIO()
+    bar = progressbar.PreparationBar(failed)
+    bar.close("no compiler")
+    assert failed.getvalue().endswith("preparing failed: no compiler\n")
+
+
+def test_the_cold_start_benchmark_measures_a_tiny_first_start(capsys):
+    from benchmarks import startup
+
+    assert startup.main(["--cold", "--tiny"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1].startswith("run 1: title answers after ")
+    figures = dict(item.split("=") for item in out[-1].removeprefix("startup: ").split())
+    assert set(figures) == {"cold_cpu_s", "title_s", "runs"} and figures["runs"] == "1"
+    assert 0 < float(figures["cold_cpu_s"]) < 30 and 0 < float(figures["title_s"]) < 60
 
 
 def test_a_run_on_a_terminal_says_it_is_preparing(monkeypatch, capsys):
@@ -168,7 +243,7 @@ def stepped():
 
 def test_the_first_run_check_watches_every_cached_kernel_a_step_runs(stepped):
     ran = set(stepped["ran"])
-    assert {"vehicles.sensing.kernels.read_sensors", "vehicles.world.effectors.act"} <= ran
+    assert {"vehicles.sensing.kernels._read", "vehicles.world.effectors.act"} <= ran
     assert ran <= set(stepped["watched"])
 
 

@@ -245,7 +245,7 @@ def test_the_kernel_compiles_once_whatever_arrays_the_read_is_given():
     frozen.flags.writeable = False
     for pose in (frozen, np.asfortranarray(position), position.astype(np.float32)):
         bank.read(pose, angle[::-1].copy()[::-1])  # a strided view of the angles, too
-        assert len(kernels.read_sensors.signatures) == 1
+        assert len(kernels._read.signatures) == len(kernels._read_chunk.signatures) == 1
     bank.read(frozen, angle)
     np.testing.assert_array_equal(bank.values, expected)
 

@@ -26,6 +26,21 @@ the caller, so a cached caller does not notice when a callee in *another file* c
 cache checks the caller's own file only). Kernels that call into other modules therefore carry a
 fingerprint of those modules' source (see ``vehicles.network.kernels``).
 
+What the first compile costs, and how it is kept down (about 20 s of processor time on the
+2-core test machine; ``python -m benchmarks.startup --cold``): a callee is compiled on its own
+and its code is then linked into every caller, where LLVM optimises and translates it to
+machine code again, once per level of calls, and numba's parallel kernels add two levels of
+their own; numba's own inlining (:func:`inlined`) copies a callee's intermediate code into each
+call site before typing it, which grows with the callee's size. So small functions are
+inlined, large ones called once per row or per node are :func:`helper` functions (compiled
+once), large kernels used from several places are called by the address of their machine
+code (:func:`by_address`: no copy at all), every kernel that shares its rows among the cores
+does it through one small parallel kernel (:func:`run_chunks`, :func:`sharing`), and each
+kernel is compiled for one set of argument types only (a literal ``0`` passed where a variable
+is passed elsewhere makes numba compile a second version: such arguments are typed,
+``np.int64(0)``). The compiler's many short-lived objects
+are collected seldom while it runs (:data:`vehicles.prepare.COMPILING_THRESHOLDS`).
+
 Start-up cost of a process (``benchmarks/startup.py``): importing numba (about as long as the
 scipy.spatial it replaced took), then numba setting up its CPU target at the first kernel call,
 cache loads included (0.3 s of CPU on the 2-core test machine, once per process), then linking
@@ -50,6 +65,8 @@ import sys
 from collections.abc import Callable
 from types import ModuleType
 from typing import Any, TypeVar, cast
+
+import numpy as np
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -95,9 +112,17 @@ OPENMP_SPIN = "10000"
 
 os.environ.setdefault("GOMP_SPINCOUNT", OPENMP_SPIN)  # read when numba first starts threads
 numba = _import_numba()
+importlib.import_module("numba.extending")  # (its intrinsics, below)
 
-#: How every kernel is compiled (see the module docstring).
-OPTIONS: dict[str, Any] = {"nogil": True, "fastmath": False, "error_model": "numpy"}
+#: How every kernel is compiled (see the module docstring). No kernel is handed to C as a
+#: function pointer, so none needs numba's C-callable wrapper (:func:`by_address` calls the
+#: kernel itself).
+OPTIONS: dict[str, Any] = {
+    "nogil": True,
+    "fastmath": False,
+    "error_model": "numpy",
+    "no_cfunc_wrapper": True,
+}
 
 
 def kernel(function: F) -> F:
@@ -142,14 +167,166 @@ def inlined(function: F) -> F:
     return cast(F, numba.njit(cache=True, inline="always", **OPTIONS)(function))
 
 
-def uncached(function: F) -> F:
-    """Like :func:`inlined`, without a disk cache: for small functions built at run time
-    (closures) that only other kernels call, which cache them as part of themselves.
+def helper(function: F) -> F:
+    """A function only other kernels call, compiled once on its own and linked into each
+    caller's machine code (where the optimiser may inline it), without a disk cache (the
+    callers cache it as part of themselves). Its options are a kernel's: numba keeps the
+    library functions it compiles (``np.zeros``, ``min``) per set of options, so every kernel
+    and helper shares one set.
+
+    For large functions called once per node or per row, or from several places: numba's own
+    inlining (:func:`inlined`) copies the function's intermediate code into every call site
+    before typing it, which for large ones costs seconds of the first compile (measured: with
+    the node laws inlined, each of the three settling kernels took about 9 s to compile;
+    compiled once and called, the laws take 3 s).
 
     Args:
         function: a function of numpy arrays and scalars only.
     """
-    return cast(F, numba.njit(cache=False, inline="always", **OPTIONS)(function))
+    return cast(F, numba.njit(cache=False, **OPTIONS)(function))
+
+
+def by_address(argument_types: tuple[Any, ...], returns: Any = None) -> Any:
+    """An intrinsic for kernels, ``call(address, arguments)``: runs the kernel whose machine
+    code is at ``address`` (:class:`Address`, passed in as an integer) with the tuple
+    ``arguments``, whose numba types must be ``argument_types`` exactly (a kernel calling it
+    with anything else is refused when it compiles, so a wrong address type cannot slip
+    through), and gives what the callee returns (``returns``: its numba type; None for
+    nothing).
+
+    Why: when a kernel calls another directly, numba links a copy of the callee's code into
+    the caller and optimises and translates it to machine code again, and again in every
+    kernel above; a parallel kernel adds two levels of its own (numba's gufunc and its
+    wrapper). A kernel calling by address holds no copy (measured on the 2-core test machine:
+    the sensor read's and the network tick's parallel kernels, each with its serial kernel
+    linked in, took 3 to 5 s to compile; calling by address, with one small parallel kernel
+    for both (:func:`run_chunks`, :func:`sharing`), the three take under a second). The
+    address is a value at run time, so the caller's disk cache stays valid.
+
+    Args:
+        argument_types: numba types of the callee's parameters, in order.
+    """
+    from numba.core import errors, types
+    from numba.extending import intrinsic
+
+    expected = tuple(argument_types)
+    result = types.none if returns is None else returns
+
+    def call(typingctx: Any, address: Any, arguments: Any) -> Any:
+        if not isinstance(address, types.Integer) or not isinstance(arguments, types.BaseTuple):
+            return None
+        given: tuple[Any, ...] = tuple(iter(arguments))  # type: ignore[call-overload]
+        if given != expected:
+            raise errors.TypingError(f"arguments {given} are not {expected}")
+
+        def codegen(context: Any, builder: Any, signature: Any, values: Any) -> Any:
+            where, packed = values
+            parts = [builder.extract_value(packed, k) for k in range(len(expected))]
+            function = context.call_conv.get_function_type(result, expected)
+            callee = builder.inttoptr(where, function.as_pointer())
+            _, value = context.call_conv.call_function(builder, callee, result, expected, parts)
+            return context.get_dummy_value() if result is types.none else value
+
+        return result(address, arguments), codegen
+
+    return intrinsic(call)
+
+
+class Address:
+    """Where ``dispatcher``'s machine code for ``argument_types`` is, for :func:`by_address`:
+    compiled (or loaded from the disk cache) the first time it is called for, then kept.
+
+    Args:
+        dispatcher: a function made by :func:`kernel` (cached on disk: a helper's code would be
+            compiled again by every process that asks).
+        argument_types: numba types of its parameters, as given to :func:`by_address`.
+    """
+
+    def __init__(self, dispatcher: Any, argument_types: tuple[Any, ...]) -> None:
+        self.dispatcher = dispatcher
+        self.argument_types = tuple(argument_types)
+        self._address = 0
+
+    def __call__(self) -> int:
+        """The address (an integer to pass to a kernel)."""
+        if not self._address:
+            signature = self.argument_types
+            if signature not in self.dispatcher.overloads:
+                self.dispatcher.compile(signature)
+            compiled = self.dispatcher.overloads[signature]
+            name = compiled.fndesc.llvm_func_name
+            self._address = compiled.library.get_pointer_to_function(name)
+        return self._address
+
+
+_INT = numba.core.types.int64
+#: A chunks' kernel's parameters: the chunk's number, how many chunks, the address of the
+#: arguments it is shared (see :func:`sharing`).
+CHUNK_TYPES = (_INT, _INT, _INT)
+_call_chunk = by_address(CHUNK_TYPES)
+
+
+@parallel_kernel
+def run_chunks(task: int, arguments: int, chunks: int) -> None:
+    """Call the kernel at ``task`` (a chunks' kernel: parameters :data:`CHUNK_TYPES`) for
+    each of ``chunks`` chunks, shared among the cores (``numba.prange``): the one parallel
+    kernel, compiled once for every kernel that shares its rows out (see :func:`sharing`)."""
+    for chunk in numba.prange(chunks):
+        _call_chunk(task, (np.int64(chunk), chunks, arguments))  # (prange counts unsigned)
+
+
+RUN_CHUNKS_AT = Address(run_chunks, CHUNK_TYPES)
+
+
+def sharing(arguments_type: Any) -> tuple[Any, Any]:
+    """Two intrinsics, for a kernel that shares its rows out among the cores and for the
+    chunks' kernel it shares them with, for arguments (a tuple) of numba type
+    ``arguments_type`` exactly (anything else is refused when the kernel compiles):
+
+    - ``share(RUN_CHUNKS_AT(), task, chunks, arguments)``: the kernel at ``task`` (a chunks'
+      kernel, parameters :data:`CHUNK_TYPES`) for each of ``chunks`` chunks, shared among the
+      cores by :func:`run_chunks`. The tuple ``arguments`` is kept in the calling kernel's
+      frame, and alive, until every chunk is done, and handed over by its address: so a
+      kernel hands any number of arguments to one small parallel kernel as one integer;
+    - ``load(address)``, in the chunks' kernel: those arguments, as a reference of its own.
+
+    Args:
+        arguments_type: a numba ``Tuple`` type.
+    """
+    from numba.core import cgutils, errors, types
+    from numba.extending import intrinsic
+
+    def share(typingctx: Any, runner: Any, task: Any, chunks: Any, arguments: Any) -> Any:
+        if not all(isinstance(t, types.Integer) for t in (runner, task, chunks)):
+            return None
+        if arguments != arguments_type:
+            raise errors.TypingError(f"arguments {arguments} are not {arguments_type}")
+
+        def codegen(context: Any, builder: Any, signature: Any, values: Any) -> Any:
+            where, callee, count, packed = values
+            slot = cgutils.alloca_once_value(builder, packed)
+            address = builder.ptrtoint(slot, context.get_value_type(_INT))
+            function = context.call_conv.get_function_type(types.none, CHUNK_TYPES)
+            runs = builder.inttoptr(where, function.as_pointer())
+            given = [callee, address, count]
+            context.call_conv.call_function(builder, runs, types.none, CHUNK_TYPES, given)
+            return context.get_dummy_value()
+
+        return types.none(runner, task, chunks, arguments), codegen
+
+    def load(typingctx: Any, address: Any) -> Any:
+        if not isinstance(address, types.Integer):
+            return None
+
+        def codegen(context: Any, builder: Any, signature: Any, values: Any) -> Any:
+            kind = context.get_value_type(arguments_type).as_pointer()
+            value = builder.load(builder.inttoptr(values[0], kind))
+            context.nrt.incref(builder, arguments_type, value)
+            return value
+
+        return arguments_type(address), codegen
+
+    return intrinsic(share), intrinsic(load)
 
 
 def is_cached(dispatcher: Any) -> bool:

@@ -3,21 +3,26 @@
 The simulation's hot loops are numba kernels (:mod:`vehicles.jit`), compiled on first use and
 then kept in numba's disk cache: beside the package's source (``__pycache__``) when that folder is
 writable, else in the user's cache folder (numba's own fallback, ``~/.cache/numba`` on Linux;
-``NUMBA_CACHE_DIR`` overrides both). Compiling them all takes tens of seconds once; every later
-start loads them in milliseconds each.
+``NUMBA_CACHE_DIR`` overrides both). Compiling them all takes about 20 s of processor time
+once (``python -m benchmarks.startup --cold``); every later start loads them in milliseconds
+each.
 
 :func:`needs_preparing` says cheaply (it reads the caches' index files) whether that first
 compile is still to come; :func:`prepare` does it one kernel family at a time on a small world
-that has every node type, calling ``progress(done, total, what)`` before each, so the terminal
-(:func:`vehicles.run.cli` draws a rich bar on stderr) and the window (a loading line, see
-``vehicles.frontend``) can say what is happening instead of hanging. Running a level without
+that has every node type, calling ``progress(done, total, what)`` before each, so that the
+terminal (a rich bar on stderr, :mod:`vehicles.run.progressbar`) and the window (a line on
+the title screen, ``vehicles.frontend.preparing``) can say what is happening. The game runs it
+in a worker process while its window is already open (:mod:`vehicles.preparation`); a
+headless run on a terminal runs it first, in its own process. Running a level without
 preparing compiles the same kernels at its first step; preparing first only makes the wait
 visible.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import gc
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -26,17 +31,44 @@ from vehicles import jit
 
 #: ``progress(done, total, what)``: ``done`` of ``total`` parts are ready; ``what`` comes next.
 Progress = Callable[[int, int, str], None]
+#: A part of the preparation: what it is (as the progress says), and what compiles it.
+Part = tuple[str, Callable[[], None]]
+
+#: The collector's thresholds while compiling (objects allocated, then collections of the
+#: younger generation, before the next collection of each generation; Python's defaults are
+#: 700, 10, 10). numba's compiler makes millions of objects, most of which live until the
+#: compile of a kernel ends, and the collector walks them again and again: with these
+#: thresholds a cold :func:`prepare` took 19.8 s of processor time instead of 23.2 (the 2-core
+#: test machine), for about 50 MB more memory at its peak.
+COMPILING_THRESHOLDS = (50_000, 1_000, 1_000)
 
 
 def _game_kernels() -> list[Any]:
-    """The kernels a world step calls from Python (the entries whose machine code is cached)."""
+    """The kernels a world step calls from Python or by address (whose machine code is
+    cached); those that share rows among the cores only where there is more than one."""
     from vehicles.network import kernels
     from vehicles.world import bodies, dynamics, effectors
 
-    found = [kernels.tick, effectors.act, dynamics.velocities, dynamics.contact_memory]
+    sharing = _sharing_kernels()
+    found = [kernels.settle_tick, kernels.pulse_rows]
+    found += [effectors.act, dynamics.velocities, dynamics.contact_memory]
     found += [bodies._unpack, bodies._pack]
-    found += _entries_of(_sensing_modules())
-    return found
+    found += [k for k in _entries_of(_sensing_modules()) if k not in sharing]
+    return found + sharing if _shares() else found
+
+
+def _sharing_kernels() -> list[Any]:
+    """The kernels that share a world's rows among the cores (compiled only where they can
+    run: see :func:`_shares`)."""
+    from vehicles.network import kernels
+    from vehicles.sensing import kernels as sensing
+
+    return [jit.run_chunks, kernels.shared_tick, kernels._settle_task, sensing._read_task]
+
+
+def _shares() -> bool:
+    """Whether this process may share rows among cores (one thread: never)."""
+    return bool(jit.numba.get_num_threads() > 1)
 
 
 def _sensing_modules() -> list[Any]:
@@ -122,18 +154,60 @@ def _small_level() -> Any:
     return level_from_data(data, "<preparing>")
 
 
-def prepare(progress: Progress | None = None) -> None:
+@contextmanager
+def _collecting_seldom() -> Iterator[None]:
+    """The collector at :data:`COMPILING_THRESHOLDS` for the ``with`` block."""
+    before = gc.get_threshold()
+    gc.set_threshold(*COMPILING_THRESHOLDS)
+    try:
+        yield
+    finally:
+        gc.set_threshold(*before)
+
+
+def prepare(
+    progress: Progress | None = None, tiny: bool = False, also: Sequence[Part] = ()
+) -> None:
     """Compile (or load) every kernel of the world step, one family at a time.
 
     Args:
         progress: called as ``progress(done, total, what)`` before each part and once at the
             end (``done == total``, ``what == ""``).
+        tiny: prepare one small kernel only (the dynamics' contact memory: about a second
+            cold), to try a first start quickly.
+        also: parts to prepare after these (the window's drawing kernels).
     """
+    report = progress or (lambda done, total, what: None)
+    parts = [*(_tiny_parts() if tiny else _parts()), *also]
+    with _collecting_seldom():
+        for done, (what, part) in enumerate(parts):
+            report(done, len(parts), what)
+            part()
+    report(len(parts), len(parts), "")
+
+
+def _tiny_parts() -> list[Part]:
+    from vehicles.world import dynamics
+
+    def contact_memory() -> None:
+        n = 3
+        flat, pairs = np.zeros(n), np.zeros((n, 2))
+        touching = np.ones(n, dtype=np.int64)
+        dynamics.contact_memory(pairs, flat, touching, pairs.copy(), flat.copy(), pairs, flat)
+
+    return [("the dynamics' contact memory", contact_memory)]
+
+
+def _parts() -> list[Part]:
+    """The parts of :func:`prepare`, in order, each a name and what compiles it."""
+    from vehicles.cores import SHARED, CoreShare
+    from vehicles.network import kernels
     from vehicles.world import World
 
-    report = progress or (lambda done, total, what: None)
     world: Any = None
-    parts: list[tuple[str, Callable[[], None]]] = []
+
+    def laws() -> None:
+        kernels.LAWS_AT()  # the address of the laws' machine code: compiled or loaded
 
     def build() -> None:
         nonlocal world
@@ -142,8 +216,19 @@ def prepare(progress: Progress | None = None) -> None:
     def think() -> None:
         s, e = world.sensors, world.effectors
         world.evaluator.tick(s.values, s.directions, e.inputs, world.rng)
-        world.evaluator.max_pulses = 1  # a network with a cycle or a short pulse limit
+        pulses, world.evaluator.max_pulses = world.evaluator.max_pulses, 0
+        world.evaluator.tick(s.values, s.directions, e.inputs, world.rng)  # settled by pulses
+        world.evaluator.max_pulses = pulses
+
+    def share() -> None:
+        if not _shares():
+            return
+        s, e = world.sensors, world.effectors
+        for group in world.evaluator.groups:
+            group.cores = CoreShare(0, always=SHARED)
         world.evaluator.tick(s.values, s.directions, e.inputs, world.rng)
+        s.cores = CoreShare(0, always=SHARED)
+        s.read(world.bodies.position, world.bodies.angle)
 
     def act() -> None:
         push, turn = world.effectors.act()
@@ -154,16 +239,14 @@ def prepare(progress: Progress | None = None) -> None:
     def observe() -> None:
         b = world.bodies
         b.read()
-        world.dynamics.after_step(b.velocity, b.angular_velocity, np.zeros(b.count, dtype=bool))
+        world.dynamics.after_step(b.velocity, b.angular_velocity, world.collisions.body_contacts)
 
-    parts = [
+    return [
+        ("node laws", laws),
         ("sensors", build),
         ("network", think),
+        ("sharing among the cores", share),
         ("effectors and dynamics", act),
         ("bodies", observe),
         ("a whole step", lambda: world.step(2)),
     ]
-    for done, (what, part) in enumerate(parts):
-        report(done, len(parts), what)
-        part()
-    report(len(parts), len(parts), "")

@@ -7,11 +7,16 @@ themselves out again when it changes size.
 A campaign level's par comes from running its reference solution headless; that run happens on
 one background thread when the level opens (it takes up to a few seconds), so the result card
 rarely waits for it.
+
+On a first run the simulation's kernels compile in a worker process behind the title screen
+(:mod:`vehicles.frontend.preparing`); a level or replay opened before they are ready waits on
+a screen of its own (:meth:`App.when_prepared`).
 """
 
 from __future__ import annotations
 
 import gc
+import sys
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
@@ -24,10 +29,13 @@ from vehicles.campaign.attempt import Score
 from vehicles.campaign.entries import Entry, index_of_level, load_campaign, par
 from vehicles.campaign.progress import ProgressStore
 from vehicles.errors import InputError, Problem
+from vehicles.frontend import preparing as first_run
+from vehicles.frontend.preparing import CAPTION, PreparingScreen
 from vehicles.frontend.puzzle import Puzzle, puzzle_for
 from vehicles.frontend.screens.base import Screen
 from vehicles.level import load_level
 from vehicles.level.schema import LevelSpec
+from vehicles.preparation import Preparation
 from vehicles.resources import ASSETS_DIR, CAMPAIGN_FILE
 
 WINDOW_SIZE = (1280, 720)  # pixels, at start
@@ -50,12 +58,21 @@ class App:
 
     Args:
         size: the window's size in pixels.
+        preparing: starts the first run's compile and returns it (None: nothing to compile);
+            default :func:`~vehicles.frontend.preparing.start_preparation`.
     """
 
-    def __init__(self, size: tuple[int, int] = WINDOW_SIZE) -> None:
+    def __init__(
+        self,
+        size: tuple[int, int] = WINDOW_SIZE,
+        preparing: Callable[[], Preparation | None] | None = None,
+    ) -> None:
+        #: The first run's compile in its worker process (None: the kernels are cached).
+        self.preparation = (preparing or first_run.start_preparation)()
+        self._noted = False  # whether the end of that compile has been seen to
         pygame.display.init()  # no mixer: the game makes no sound, and audio set-up is noisy
         pygame.font.init()
-        pygame.display.set_caption(TITLE)
+        pygame.display.set_caption(TITLE if self.preparation is None else CAPTION)
         self.window = pygame.display.set_mode(size, pygame.RESIZABLE)
         self.manager = pygame_gui.UIManager(size, THEME)
         self.manager.preload_fonts(PRELOADED_FONTS)
@@ -68,9 +85,6 @@ class App:
         self._pars: dict[str, Future[Score]] = {}  # campaign level's key: its par
         self._background: ThreadPoolExecutor | None = None  # runs reference solutions
         self.screen: Screen = Screen(self)
-        from vehicles.frontend.preparing import prepare_in_window  # the first run compiles
-
-        self.running = prepare_in_window(self.window, TITLE)
         self.show_title()
 
     # -- screens -------------------------------------------------------------------------
@@ -104,7 +118,6 @@ class App:
         a goal is played as a puzzle (briefing, result, progress); ``campaign_index`` says it
         is that level of the campaign (par, Next)."""
         from vehicles.frontend.screens.error import ErrorScreen
-        from vehicles.frontend.screens.play import PlayScreen
 
         try:
             level = load_level(path)
@@ -115,11 +128,27 @@ class App:
             return False
         if sandbox:
             level = level.model_copy(update={"editable": True})
+        name = level.name or Path(path).stem
+        self.when_prepared(lambda: self._play(level, path, sandbox, campaign_index), name)
+        return True
+
+    def _play(
+        self, level: LevelSpec, path: Path | str, sandbox: bool, campaign_index: int | None
+    ) -> None:
+        from vehicles.frontend.screens.play import PlayScreen
+
         puzzle = None if sandbox else self.puzzle_of(level, path, campaign_index)
         screen = PlayScreen(self, level, str(path), puzzle=puzzle)
         self.switch(screen)
         screen.offer_autosave()
-        return True
+
+    def when_prepared(self, then: Callable[[], None], what: str) -> None:
+        """Run ``then`` (it opens ``what``, which runs the simulation) now if the kernels are
+        ready, else show a screen that waits for them with progress and then runs it."""
+        if self.preparation is None or self.preparation.finished:
+            then()
+        else:
+            self.switch(PreparingScreen(self, then, what))
 
     def puzzle_of(
         self, level: LevelSpec, path: Path | str, campaign_index: int | None = None
@@ -145,15 +174,23 @@ class App:
 
         try:
             replay = load_replay(path)
-            screen = ReplayScreen(self, replay, str(path), back=back)
         except InputError as exc:
             self.switch(ErrorScreen(self, exc, "This replay cannot be played"))
             return
-        except DivergenceError as exc:
-            error = InputError(str(path), [Problem(("commands",), str(exc))])
-            self.switch(ErrorScreen(self, error, "This replay cannot be played"))
-            return
-        self.switch(screen)
+
+        def watch() -> None:
+            try:
+                screen = ReplayScreen(self, replay, str(path), back=back)
+            except InputError as exc:
+                self.switch(ErrorScreen(self, exc, "This replay cannot be played"))
+                return
+            except DivergenceError as exc:
+                error = InputError(str(path), [Problem(("commands",), str(exc))])
+                self.switch(ErrorScreen(self, error, "This replay cannot be played"))
+                return
+            self.switch(screen)
+
+        self.when_prepared(watch, f"The replay {Path(path).name}")
 
     def show_replays(self) -> None:
         from vehicles.frontend.screens.replays import ReplayListScreen
@@ -213,6 +250,8 @@ class App:
 
     def frame(self, seconds: float, events: list[pygame.event.Event]) -> None:
         """One frame: ``seconds`` of real time passed and these events arrived."""
+        if self.preparation is not None and self.preparation.finished and not self._noted:
+            self._prepared()
         for event in events:
             if event.type == pygame.QUIT:
                 self.running = False
@@ -232,6 +271,15 @@ class App:
         self.screen.update(seconds)
         self.screen.draw(self.window)
         self.manager.draw_ui(self.window)
+
+    def _prepared(self) -> None:
+        """The first run's compile has ended: the window's own title again, and the reason
+        on standard error if it failed (the kernels then compile as levels start)."""
+        assert self.preparation is not None
+        if self.preparation.failure is not None:
+            print(f"vehicles: preparing failed: {self.preparation.failure}", file=sys.stderr)
+        pygame.display.set_caption(TITLE)
+        self._noted = True
 
     def _typing(self, event: pygame.event.Event) -> bool:
         """While a text field has focus, keys are the field's: no shortcut fires. Esc leaves
@@ -280,6 +328,8 @@ class App:
             pygame.display.flip()
         self.screen.close()  # a screen keeps what it must (a play screen: its replays)
         self.stop_background()
+        if self.preparation is not None:
+            self.preparation.stop()
         pygame.quit()
         return 0
 

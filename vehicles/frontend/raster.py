@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import pygame
 
-from vehicles.jit import kernel
+from vehicles.jit import is_cached, kernel
 
 KERNEL_BYTES_PER_PIXEL = 4  # pixel size the kernel writes
 
@@ -38,7 +38,7 @@ def _segment(
     y0: int,
     x1: int,
     y1: int,
-    value: int,
+    value: int | np.uint32,
     width: int,
     clip: np.ndarray,
 ) -> None:
@@ -124,6 +124,7 @@ def _stamp(
     """
     left, top, right, bottom = clip[0], clip[1], clip[2], clip[3]
     size = colours.shape[1]
+    value = np.uint32(end_value)  # as _rasterise passes values: _segment compiled once
     for i in range(which.shape[0]):
         k, cx, cy = which[i], corners[i, 0], corners[i, 1]
         if cx + size > left and cx <= right and cy + size > top and cy <= bottom:
@@ -132,10 +133,11 @@ def _stamp(
                 if top <= y <= bottom:
                     x0 = max(cx + runs[r, 1], left)
                     x1 = min(cx + runs[r, 2], right + 1)
-                    if x0 < x1:
-                        pixels[x0:x1, y] = colours[k, runs[r, 0], x0 - cx : x1 - cx]
+                    for x in range(x0, x1):  # pixel by pixel: a slice assigned whole
+                        pixels[x, y] = colours[k, runs[r, 0], x - cx]  # compiles numba's
+                        # shape-mismatch message (seconds, once)
         if ends.shape[0] > 0:
-            _segment(pixels, ends[i, 0], ends[i, 1], ends[i, 2], ends[i, 3], end_value, width, clip)
+            _segment(pixels, ends[i, 0], ends[i, 1], ends[i, 2], ends[i, 3], value, width, clip)
 
 
 @dataclass(frozen=True)
@@ -202,6 +204,24 @@ def draw_segments(
         _rasterise(pixels, ends, values, width, clip)
     finally:
         del pixels  # unlocks the surface
+
+
+def prepare_kernels() -> None:
+    """Compile (or load) the drawing kernels, drawing nothing, for 32-bit surfaces (whose
+    pixel arrays are column-major, whatever their size): the first run's worker does it
+    (:mod:`vehicles.frontend.worker`), so that the first frame of a level does not."""
+    pixels = np.zeros((2, 2), dtype=np.uint32, order="F")
+    clip = np.zeros(4, dtype=np.int64)
+    no_ends = np.zeros((0, 4), dtype=np.int64)
+    _rasterise(pixels, no_ends, np.zeros(0, dtype=np.uint32), 1, clip)
+    runs, first_run = np.zeros((0, 3), dtype=np.int64), np.zeros(1, dtype=np.int64)
+    colours, which = np.zeros((1, 1, 1), dtype=np.uint32), np.zeros(0, dtype=np.int64)
+    _stamp(pixels, runs, first_run, colours, which, no_ends[:, :2], no_ends, 0, 1, clip)
+
+
+def needs_preparing() -> bool:
+    """Whether a drawing kernel is not in numba's cache yet (see :func:`prepare_kernels`)."""
+    return not all(is_cached(k) for k in (_rasterise, _stamp, _segment))
 
 
 def _stand_in(surface: pygame.Surface) -> np.ndarray:

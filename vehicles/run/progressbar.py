@@ -10,6 +10,10 @@ Usage::
 With ``stream=None`` (not a terminal, ``--quiet``) or a job shorter than ``min_total`` units,
 nothing is drawn and ``advance`` costs one call. The bar is redrawn a few times a second, never
 per unit, and removed when the job ends, so the job's own output line stands alone.
+
+The first compile has bars of its own: :func:`prepare_on_terminal` for a headless run (it
+compiles in the run's process, before the run), :class:`PreparationBar` for the game's worker
+(:mod:`vehicles.preparation`), whose lines it follows.
 """
 
 from __future__ import annotations
@@ -83,6 +87,38 @@ def stderr_if_tty() -> TextIO | None:
     return sys.stderr if sys.stderr.isatty() else None
 
 
+PREPARING = "preparing (first run, compiling once)"
+PREPARED = "prepared: the compiled kernels are cached for later runs"
+
+
+class PreparationBar:
+    """A bar on ``stream`` (a terminal) following the game's preparing worker: pass
+    :meth:`update` and :meth:`close` to :class:`vehicles.preparation.Preparation` as its
+    ``progress`` and ``end`` (they may be called from another thread; rich locks its own)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+        self._stream = stream
+        columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn())
+        console = Console(file=stream, force_terminal=True)
+        self._bar = Progress(*columns, console=console, transient=True)
+        self._task = self._bar.add_task(PREPARING, total=None)
+        self._bar.start()
+
+    def update(self, done: int, total: int, what: str) -> None:
+        """The worker's progress line: ``done`` of ``total`` parts, ``what`` next."""
+        label = f"{PREPARING}: {what}" if what else PREPARING
+        self._bar.update(self._task, completed=done, total=total, description=label)
+
+    def close(self, failure: str | None) -> None:
+        """The worker has ended (``failure``: why it did not prepare everything, or None)."""
+        self._bar.stop()
+        line = PREPARED if failure is None else f"preparing failed: {failure}"
+        print(line, file=self._stream, flush=True)
+
+
 def prepare_on_terminal(stream: TextIO | None) -> None:
     """The first run ever: compile the simulation's kernels with a bar saying so on ``stream``
     (a terminal; None: say nothing, the first step compiles them silently). A no-op, costing a
@@ -99,11 +135,11 @@ def prepare_on_terminal(stream: TextIO | None) -> None:
     console = Console(file=stream, force_terminal=True)
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn())
     with Progress(*columns, console=console, transient=True) as bar:
-        task = bar.add_task("preparing (first run, compiling once)", total=1)
+        task = bar.add_task(PREPARING, total=1)
 
         def report(done: int, total: int, what: str) -> None:
-            label = f"preparing (first run, compiling once): {what}" if what else "prepared"
+            label = f"{PREPARING}: {what}" if what else "prepared"
             bar.update(task, completed=done, total=total, description=label)
 
         prepare(report)
-    print("prepared: the compiled kernels are cached for later runs", file=stream)
+    print(PREPARED, file=stream)

@@ -30,12 +30,15 @@ Sharing the read among the cores: the grids are built first, all channels' at on
 calling thread (``O(M)``, a small part of a read). The sensors, in channel order, are then
 cut into blocks of :data:`SENSOR_BLOCK` and the blocks dealt round-robin to ``chunks`` chunks
 (one per thread, so each gets its share of every channel), which run in parallel
-(:func:`vehicles.jit.parallel_kernel`, ``numba.prange``). A chunk computes whole sensors, its
+(``numba.prange``). A chunk computes whole sensors, its
 own rows only (their world poses, then their readings), with its own scratch arrays; nothing
 is summed across sensors, so the readings are the same to the last bit whatever the number of
 threads or chunks. Small banks (below ``PARALLEL_SENSORS`` in :mod:`vehicles.sensing.bank`)
 run as one chunk on the calling thread, as waking the other cores would cost more than they
-save.
+save. The read (:func:`_read`) calls the grids' kernel and the chunk's kernel by the
+address of their machine code (:func:`vehicles.jit.by_address`), and shares the chunks out
+through the one small parallel kernel (:func:`vehicles.jit.run_chunks`), so that none of them
+is compiled again inside another.
 
 Per sensor, the trigonometry is one sine and cosine of its body's heading (shared by the
 body's sensors): the sensor's axis and the edge rays of its cone are that heading turned by
@@ -78,8 +81,17 @@ import math
 
 import numba
 import numpy as np
+from numba.core import types
 
-from vehicles.jit import kernel, parallel_kernel
+from vehicles.jit import (
+    CHUNK_TYPES,
+    RUN_CHUNKS_AT,
+    Address,
+    by_address,
+    helper,
+    kernel,
+    sharing,
+)
 from vehicles.sensing.shapes import CIRCLE, POLYGON, WALL
 
 DISTANCE, PROXIMITY, QUALITY = 0, 1, 2
@@ -102,7 +114,7 @@ SENSOR_INTS = 3
 # Columns of the per-shape integer table:
 SHAPE_KIND, SHAPE_BODY, SHAPE_WALL = range(3)
 SHAPE_INTS = 3
-GRID_BOX, INVERSE_CELL = 7, 6  # numbers in a grid's box (see build_grid), and where 1 / cell is
+GRID_BOX, INVERSE_CELL = 7, 6  # numbers in a grid's box (see build_grids), and where 1 / cell is
 #: A search spanning at most this many rows more than one visits the whole square of cells
 #: around its disc; a wider one trims each row to the disc (a square root per row).
 SQUARE_ROWS = 2
@@ -110,9 +122,14 @@ SQUARE_ROWS = 2
 SENSOR_BLOCK = 64
 
 
-#: The small functions the kernel is made of are inlined into it (numba's IR inlining): they
-#: have no dispatcher or cache of their own, and a call costs nothing (a compiled call passing
-#: arrays costs about 100 ns in reference counting, more than the geometry it does).
+#: The small functions the kernel is made of are inlined into their callers (numba's IR
+#: inlining): they have no dispatcher or cache of their own, and a call costs nothing (a
+#: compiled call passing arrays costs about 100 ns in reference counting, more than the
+#: geometry it does). The exception is :func:`_sector_nearest`, a
+#: :func:`~vehicles.jit.helper` called once per (sensor, shape) pair: numba copies an inlined
+#: function's intermediate code into its caller whole, once per level of inlining, and this
+#: one, with everything inlined into it, cost seconds of the first compile that way (measured:
+#: 5.8 s of processor time for the search and the pair's geometry, 4.4 s with it called).
 inline = numba.njit(inline="always")
 
 
@@ -260,7 +277,7 @@ def _far_in_cone(px, py, shape, vertices, j, ca, sa, cos_half):
     return np.inf
 
 
-@inline
+@helper
 def _sector_nearest(px, py, shape, vertices, j, cone, range_min, size):
     """``near``, ``far`` and the unit direction (world frame) toward the nearest point of a
     shape inside a sensor's sector (see :mod:`vehicles.sensing`).
@@ -303,62 +320,6 @@ def _sector_nearest(px, py, shape, vertices, j, cone, range_min, size):
 
 
 # -- the grid ------------------------------------------------------------------------------
-
-
-@kernel
-def build_grid(
-    rows: np.ndarray, centre: np.ndarray, radius: np.ndarray, reach: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Sort shape rows into square cells by their centres (counting sort; rows stay in order
-    within a cell).
-
-    Args:
-        rows: ``(m,)`` shape rows, ascending, with finite centres; ``m`` may be 0.
-        centre: ``(N, 2)`` shape centres, world frame.
-        radius: ``(N,)`` bounding radii, world units.
-        reach: the smallest sensor range that will search the grid, world units (> 0).
-
-    Returns:
-        ``(box, size, cell_start, items)``: ``box`` = ``(x0, y0, x1, y1, cell width, largest
-        radius, 1 / cell width)``; ``size`` = ``(columns, rows)``; the rows in cell ``c`` are
-        ``items[cell_start[c]:cell_start[c + 1]]``, cells numbered row by row.
-    """
-    m = len(rows)
-    box = np.zeros(GRID_BOX)
-    size = np.ones(2, dtype=np.int64)
-    if m == 0:
-        return box, size, np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    x0, y0 = np.inf, np.inf
-    x1, y1 = -np.inf, -np.inf
-    largest = 0.0
-    for j in rows:
-        x, y = centre[j, 0], centre[j, 1]
-        x0, x1 = min(x0, x), max(x1, x)
-        y0, y1 = min(y0, y), max(y1, y)
-        largest = max(largest, radius[j])
-    width, height = x1 - x0, y1 - y0
-    cell = max(reach + largest, math.sqrt(width * height / m), width / m, height / m)
-    columns = int(width / cell) + 1
-    lines = int(height / cell) + 1
-    box[0], box[1], box[2], box[3], box[4], box[5] = x0, y0, x1, y1, cell, largest
-    box[INVERSE_CELL] = 1.0 / cell
-    size[0], size[1] = columns, lines
-    where = np.empty(m, dtype=np.int64)
-    cell_start = np.zeros(columns * lines + 1, dtype=np.int64)
-    for k in range(m):
-        j = rows[k]
-        cx = min(int((centre[j, 0] - x0) / cell), columns - 1)
-        cy = min(int((centre[j, 1] - y0) / cell), lines - 1)
-        where[k] = cy * columns + cx
-        cell_start[where[k] + 1] += 1
-    for c in range(columns * lines):
-        cell_start[c + 1] += cell_start[c]
-    fill = cell_start[:-1].copy()
-    items = np.empty(m, dtype=np.int64)
-    for k in range(m):
-        items[fill[where[k]]] = rows[k]
-        fill[where[k]] += 1
-    return box, size, cell_start, items
 
 
 @inline
@@ -417,7 +378,7 @@ def _pair_reading(px, py, sensor, kind, shape, vertices, j, cone, match, size):
     return True, distance, reading, weight, ux, uy
 
 
-@kernel
+@inline
 def _heap_sort(keys, n):
     """Sort ``keys[:n]`` in place, ascending (a small sort that compiles quickly)."""
     for start in range(n // 2 - 1, -1, -1):
@@ -427,7 +388,7 @@ def _heap_sort(keys, n):
         _sift_down(keys, 0, end)
 
 
-@kernel
+@inline
 def _sift_down(keys, root, end):
     while True:
         child = 2 * root + 1
@@ -451,9 +412,10 @@ def build_grids(
     shape_ints: np.ndarray,
     match: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Every channel's two grids (:func:`build_grid`; fixed shapes, moving shapes) and its
-    walls, in one set of arrays, so the search never copies an array variable (in compiled code
-    each copy costs a reference count, more than the arithmetic of a cell).
+    """Every channel's two grids (fixed shapes, moving shapes) and its walls, in one set of
+    arrays, so the search never copies an array variable (in compiled code each copy costs a
+    reference count, more than the arithmetic of a cell). A grid sorts its shape rows into
+    square cells by their centres (counting sort; rows stay in order within a cell).
 
     Args:
         params: ``(S, SENSOR_FLOATS)``; order, channel_start: as in :func:`read_sensors`.
@@ -463,27 +425,27 @@ def build_grids(
     Returns:
         ``(grid_box, grid_size, cell_base, cell_start, items, wall_start, walls)``: grid ``g``
         (``2 c`` is channel ``c``'s fixed grid, ``2 c + 1`` its moving one) has the box
-        ``grid_box[g]`` and the size ``grid_size[g]`` of :func:`build_grid`, and its cells
-        start at ``cell_start[cell_base[g]]`` (the rows of a cell are ``items[cell_start[q]:
-        cell_start[q + 1]]``); channel ``c``'s walls are ``walls[wall_start[c]:wall_start[c +
-        1]]``.
+        ``grid_box[g]`` = ``(x0, y0, x1, y1, cell width, largest radius, 1 / cell width)``
+        (zeros for an empty grid) and the size ``grid_size[g]`` = ``(columns, rows)``, and its
+        cells, numbered row by row, start at ``cell_start[cell_base[g]]`` (the rows of a cell
+        are ``items[cell_start[q]:cell_start[q + 1]]``); channel ``c``'s walls are
+        ``walls[wall_start[c]:wall_start[c + 1]]``.
     """
     channels = len(channel_start) - 1
     count = centre.shape[0]
-    rows = np.empty((3, count), dtype=np.int64)  # a channel's fixed, moving and wall rows
-    grid_box = np.empty((2 * channels, GRID_BOX))
-    grid_size = np.empty((2 * channels, 2), dtype=np.int64)
-    cell_base = np.empty(2 * channels, dtype=np.int64)
-    cell_start = np.empty(0, dtype=np.int64)
-    items = np.empty(0, dtype=np.int64)
+    grids = 2 * channels
+    rows = np.zeros((3 * channels, count), dtype=np.int64)  # each channel's fixed, moving, walls
+    held = np.zeros(3 * channels, dtype=np.int64)
+    grid_box = np.zeros((grids, GRID_BOX))
+    grid_size = np.zeros((grids, 2), dtype=np.int64)  # (columns, rows); 1 x 1 when empty
+    cell_base = np.zeros(grids, dtype=np.int64)
     wall_start = np.zeros(channels + 1, dtype=np.int64)
-    walls = np.empty(0, dtype=np.int64)
+    cells = 0  # every grid's cell starts, and one end each
     for ch in range(channels):
         first, last = channel_start[ch], channel_start[ch + 1]
         reach = np.inf  # the shortest range in the channel
         for k in range(first, last):
             reach = min(reach, params[order[k], RANGE_MAX])
-        held_by = np.zeros(3, dtype=np.int64)
         for j in range(count if first < last else 0):
             if not match[ch, j] > 0:
                 continue
@@ -493,18 +455,66 @@ def build_grids(
                 group = 1 if shape_ints[j, SHAPE_BODY] >= 0 else 0
             else:
                 continue  # a shape nowhere is never seen
-            rows[group, held_by[group]] = j
-            held_by[group] += 1
+            rows[3 * ch + group, held[3 * ch + group]] = j
+            held[3 * ch + group] += 1
+        for group in range(2):
+            g, m = 2 * ch + group, held[3 * ch + group]
+            cell_base[g] = cells
+            if m == 0:
+                grid_size[g, 0], grid_size[g, 1] = 1, 1
+                cells += 2  # one empty cell
+                continue
+            x0, y0 = np.inf, np.inf
+            x1, y1 = -np.inf, -np.inf
+            largest = 0.0
+            for k in range(m):
+                j = rows[3 * ch + group, k]
+                x, y = centre[j, 0], centre[j, 1]
+                x0, x1 = min(x0, x), max(x1, x)
+                y0, y1 = min(y0, y), max(y1, y)
+                largest = max(largest, radius[j])
+            width, height = x1 - x0, y1 - y0
+            cell = max(reach + largest, math.sqrt(width * height / m), width / m, height / m)
+            grid_size[g, 0] = int(width / cell) + 1
+            grid_size[g, 1] = int(height / cell) + 1
+            grid_box[g, 0], grid_box[g, 1], grid_box[g, 2], grid_box[g, 3] = x0, y0, x1, y1
+            grid_box[g, 4], grid_box[g, 5] = cell, largest
+            grid_box[g, INVERSE_CELL] = 1.0 / cell
+            cells += grid_size[g, 0] * grid_size[g, 1] + 1
+        wall_start[ch + 1] = wall_start[ch] + held[3 * ch + 2]
+    cell_start = np.zeros(cells, dtype=np.int64)
+    gridded = 0  # shapes in the grids
+    for g in range(grids):
+        gridded += held[3 * (g // 2) + g % 2]
+    items = np.zeros(gridded, dtype=np.int64)
+    walls = np.zeros(wall_start[channels], dtype=np.int64)
+    where = np.zeros(count, dtype=np.int64)
+    placed = 0  # items so far
+    for ch in range(channels):
         for group in range(2):
             g = 2 * ch + group
-            box, size, starts, found = build_grid(
-                rows[group, : held_by[group]], centre, radius, reach
-            )
-            grid_box[g], grid_size[g], cell_base[g] = box, size, len(cell_start)
-            cell_start = np.concatenate((cell_start, starts + len(items)))
-            items = np.concatenate((items, found))
-        walls = np.concatenate((walls, rows[2, : held_by[2]]))
-        wall_start[ch + 1] = len(walls)
+            m, base = held[3 * ch + group], cell_base[g]
+            columns, lines = grid_size[g, 0], grid_size[g, 1]
+            x0, y0, cell = grid_box[g, 0], grid_box[g, 1], grid_box[g, 4]
+            for k in range(m):  # counting sort: the cells' sizes, then where each starts
+                j = rows[3 * ch + group, k]
+                cx = min(int((centre[j, 0] - x0) / cell), columns - 1)
+                cy = min(int((centre[j, 1] - y0) / cell), lines - 1)
+                where[k] = cy * columns + cx
+                cell_start[base + where[k] + 1] += 1
+            cell_start[base] = placed
+            for c in range(columns * lines):
+                cell_start[base + c + 1] += cell_start[base + c]
+            for k in range(m):  # the rows in order, each after those already in its cell
+                q = cell_start[base + where[k]]
+                items[q] = rows[3 * ch + group, k]
+                cell_start[base + where[k]] = q + 1
+            for c in range(columns * lines, 0, -1):  # back to where each cell starts
+                cell_start[base + c] = cell_start[base + c - 1]
+            cell_start[base] = placed
+            placed += m
+        for k in range(held[3 * ch + 2]):
+            walls[wall_start[ch] + k] = rows[3 * ch + 2, k]
     return grid_box, grid_size, cell_base, cell_start, items, wall_start, walls
 
 
@@ -541,11 +551,13 @@ def _read_chunk(
     rows of ``order`` numbered ``chunk``, ``chunk + chunks``, ... (so every chunk gets its
     share of every channel). It writes only its own sensors' rows and has its own scratch."""
     count = centre.shape[0]
-    shape_body = np.ascontiguousarray(shape_ints[:, SHAPE_BODY])
-    wall = np.ascontiguousarray(shape_ints[:, SHAPE_WALL])
-    found = np.empty(count, dtype=np.int64)  # one sensor's candidates
-    held_row = np.empty(count, dtype=np.int64)  # an average-mode sensor's objects
-    held = np.empty((count, 3))  # their readings and weighted directions, body frame
+    shape_body = np.zeros(count, dtype=np.int64)  # the columns, contiguous
+    wall = np.zeros(count, dtype=np.int64)
+    for j in range(count):
+        shape_body[j], wall[j] = shape_ints[j, SHAPE_BODY], shape_ints[j, SHAPE_WALL]
+    found = np.zeros(count, dtype=np.int64)  # one sensor's candidates
+    held_row = np.zeros(count, dtype=np.int64)  # an average-mode sensor's objects
+    held = np.zeros((count, 3))  # their readings and weighted directions, body frame
     size = (width, height)
     total_rows = len(order)
     ch = 0
@@ -684,8 +696,44 @@ def _read_chunk(
                     directions[i, 0], directions[i, 1] = dx / norm, dy / norm
 
 
-@parallel_kernel
-def _read_chunks(
+_INT1, _FLOAT1 = types.Array(types.int64, 1, "C"), types.Array(types.float64, 1, "C")
+_INT2, _FLOAT2 = types.Array(types.int64, 2, "C"), types.Array(types.float64, 2, "C")
+_FLOAT3 = types.Array(types.float64, 3, "C")
+#: The numba types of :func:`_read_chunk`'s parameters, as :func:`_read` passes them.
+READ_CHUNK_TYPES = (
+    *(types.int64, types.int64, _FLOAT2, _INT2, _INT1, _INT1),  # chunk, chunks, sensors, order
+    *(_FLOAT2, _FLOAT1, _FLOAT2, _FLOAT1, _FLOAT3, _INT2, _FLOAT2),  # bodies, shapes, matches
+    *(types.float64, types.float64),  # the world's size
+    *(_FLOAT2, _INT2, _INT1, _INT1, _INT1, _INT1, _INT1),  # the grids and walls
+    *(_FLOAT1, _FLOAT2, _FLOAT2, _FLOAT1),  # the readings out
+)
+_call_read_chunk = by_address(READ_CHUNK_TYPES)
+#: The numba types of :func:`build_grids`' parameters and what it returns.
+GRIDS_TYPES = (_FLOAT2, _INT1, _INT1, _FLOAT2, _FLOAT1, _INT2, _FLOAT2)
+GRIDS = types.Tuple((_FLOAT2, _INT2, _INT1, _INT1, _INT1, _INT1, _INT1))
+_call_build_grids = by_address(GRIDS_TYPES, GRIDS)
+
+
+#: What a shared read hands its chunks (:func:`_read_task`): the chunk kernel's address and
+#: its arguments after the chunk's number and count.
+READ_ARGUMENTS = types.Tuple((types.int64, *READ_CHUNK_TYPES[2:]))
+_share_read, _load_read = sharing(READ_ARGUMENTS)
+
+
+@kernel
+def _read_task(chunk, chunks, arguments):
+    """One chunk of a shared read (a chunks' kernel for :func:`vehicles.jit.run_chunks`):
+    :func:`_read_chunk` with the arguments at ``arguments``."""
+    given = _load_read(arguments)
+    _call_read_chunk(given[0], (chunk, chunks, *given[1:]))
+
+
+@kernel
+def _read(
+    grids_at,
+    chunk_at,
+    task_at,
+    chunks_at,
     chunks,
     params,
     ints,
@@ -700,31 +748,29 @@ def _read_chunks(
     match,
     width,
     height,
-    grid_box,
-    grid_size,
-    cell_base,
-    cell_start,
-    items,
-    wall_start,
-    walls,
     values,
     directions,
     world_position,
     world_axis,
 ):
-    """:func:`_read_chunk` for every chunk, shared among the cores (``numba.prange``; its
-    numbers are unsigned, so they are turned into the signed ones the serial path passes, and
-    :func:`_read_chunk` is compiled once)."""
-    for chunk in numba.prange(chunks):
-        _read_chunk(
-            np.int64(chunk), chunks, params, ints, order, channel_start, body_position,
-            body_angle, centre, radius, vertices, shape_ints, match, width, height, grid_box,
-            grid_size, cell_base, cell_start, items, wall_start, walls, values, directions,
-            world_position, world_axis,
-        )  # fmt: skip
+    """The grids (:func:`build_grids`, at ``grids_at``), then :func:`_read_chunk` (at
+    ``chunk_at``) for each of ``chunks`` chunks: on this thread alone for one chunk, else
+    shared among the cores by :func:`vehicles.jit.run_chunks` (at ``chunks_at``), each chunk
+    run by :func:`_read_task` (at ``task_at``)."""
+    grid_box, grid_size, cell_base, cell_start, items, wall_start, walls = _call_build_grids(
+        grids_at, (params, order, channel_start, centre, radius, shape_ints, match)
+    )
+    arguments = (
+        params, ints, order, channel_start, body_position, body_angle, centre, radius,
+        vertices, shape_ints, match, width, height, grid_box, grid_size, cell_base, cell_start,
+        items, wall_start, walls, values, directions, world_position, world_axis,
+    )  # fmt: skip
+    if chunks <= 1:
+        _call_read_chunk(chunk_at, (np.int64(0), np.int64(1), *arguments))
+    else:
+        _share_read(chunks_at, task_at, np.int64(chunks), (chunk_at, *arguments))
 
 
-@kernel
 def read_sensors(
     params: np.ndarray,
     ints: np.ndarray,
@@ -770,21 +816,15 @@ def read_sensors(
         world_position: ``(S, 2)`` out: the sensors' positions, world frame.
         world_axis: ``(S,)`` out: the sensors' axes, radians, world frame.
     """
-    grid_box, grid_size, cell_base, cell_start, items, wall_start, walls = build_grids(
-        params, order, channel_start, centre, radius, shape_ints, match
-    )
-    if chunks <= 1:  # (a loop, so that the chunk's number is typed as in the parallel one)
-        for chunk in range(chunks):
-            _read_chunk(
-                chunk, chunks, params, ints, order, channel_start, body_position, body_angle,
-                centre, radius, vertices, shape_ints, match, width, height, grid_box,
-                grid_size, cell_base, cell_start, items, wall_start, walls, values, directions,
-                world_position, world_axis,
-            )  # fmt: skip
-    else:
-        _read_chunks(
-            chunks, params, ints, order, channel_start, body_position, body_angle, centre,
-            radius, vertices, shape_ints, match, width, height, grid_box, grid_size,
-            cell_base, cell_start, items, wall_start, walls, values, directions,
-            world_position, world_axis,
-        )  # fmt: skip
+    shared = chunks > 1  # (the sharing kernels are compiled or loaded only when they run)
+    task_at, chunks_at = (READ_TASK_AT(), RUN_CHUNKS_AT()) if shared else (0, 0)
+    _read(
+        GRIDS_AT(), READ_CHUNK_AT(), task_at, chunks_at, chunks, params, ints, order,
+        channel_start, body_position, body_angle, centre, radius, vertices, shape_ints, match,
+        width, height, values, directions, world_position, world_axis,
+    )  # fmt: skip
+
+
+READ_CHUNK_AT = Address(_read_chunk, READ_CHUNK_TYPES)
+READ_TASK_AT = Address(_read_task, CHUNK_TYPES)
+GRIDS_AT = Address(build_grids, GRIDS_TYPES)

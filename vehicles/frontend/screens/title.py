@@ -4,7 +4,9 @@ A new player meets one obvious way in: the big button continues the campaign at 
 open level (the first level, the first time). The campaign's list beside it shows every level
 locked, open or solved with the chosen one's briefing; the other shipped levels (the paper's
 and Braitenberg's demonstrations, free to play) have their own list and button; the sandbox,
-an empty world to build in, and the replays of earlier runs have theirs.
+an empty world to build in, and the replays of earlier runs have theirs. On a first run a line
+above the heading says how far the simulation's compile behind the screen has come (see
+:mod:`vehicles.frontend.preparing`).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import pygame_gui
 from pygame_gui.elements import UIButton, UILabel, UISelectionList, UITextBox
 
 from vehicles.errors import InputError
+from vehicles.frontend.preparing import status_line
 from vehicles.frontend.screens.base import Screen
 from vehicles.frontend.screens.campaign_list import CampaignList
 from vehicles.frontend.widgets import GAP, ROW_HEIGHT, item_list
@@ -29,6 +32,8 @@ if TYPE_CHECKING:
 
 SANDBOX_LEVEL = LEVELS_DIR / "sandbox.toml"
 MARGIN = 40  # pixels
+STATUS_TOP = 8  # pixels: the first run's preparing line, above the heading
+STATUS_HEIGHT = 26  # pixels
 CAMPAIGN_SHARE = 0.58  # of the width, for the campaign's list
 SECTION_HEADING = 26  # pixels
 HEADER_HEIGHT = 90  # pixels of the title and the line under it
@@ -71,6 +76,12 @@ class TitleScreen(Screen):
         self.close()
         w, h = size
         m = self.app.manager
+        self.preparing = UILabel(
+            pygame.Rect(MARGIN, STATUS_TOP, w - 2 * MARGIN, STATUS_HEIGHT),
+            status_line(self.app.preparation),
+            m,
+            object_id="#message",
+        )
         self.heading = UILabel(
             pygame.Rect(MARGIN, MARGIN, w - 2 * MARGIN, 50),
             "Vehicles",
@@ -133,6 +144,7 @@ class TitleScreen(Screen):
             pygame.Rect(w - MARGIN - QUIT_WIDTH, y, QUIT_WIDTH, BUTTON_HEIGHT), "Quit", m
         )
         self.widgets = [
+            self.preparing,
             self.heading,
             self.subtitle,
             self.list_heading,
@@ -154,6 +166,10 @@ class TitleScreen(Screen):
     def update(self, seconds: float) -> None:
         if self.campaign is not None:
             self.campaign.update(seconds)
+        if self.widgets:
+            line = status_line(self.app.preparation)
+            if self.preparing.text != line:
+                self.preparing.set_text(line)
 
     def chosen(self) -> Path | None:
         """The level chosen in the list of other levels, if any."""

@@ -37,7 +37,7 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field, field_validator
 
-from vehicles.jit import inlined
+from vehicles.jit import helper, inlined
 from vehicles.network.registry import END, PULSE, NodeContext, NodeType
 from vehicles.schema_types import Number, Spec
 
@@ -121,7 +121,7 @@ def steer(p, values, directions, state, draws, out, out_directions, phase):
             state[v, 0] = state[v, 1]
 
 
-@inlined
+@helper
 def _steer_pulse(p, values, directions, state, out, out_directions):
     n = int(p[P_PORTS])
     low, high = p[P_LOW], p[P_HIGH]
