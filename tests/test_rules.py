@@ -144,6 +144,62 @@ def test_a_fixed_node_takes_no_input_beyond_those_given():
     ]
 
 
+KEEP_MOTORS = 'keep = { left_motor = ["inputs"], shiny_left = ["outputs"] }'
+
+
+def test_a_kept_effector_takes_no_wire_beyond_those_given_and_loses_none():
+    level = with_rules(HISTORY, KEEP_MOTORS)
+    start = level.blueprints["forager"].network
+    assert messages(level, start) == []
+    raw = start.with_connection(Connection(source="food_left", target="left_motor"))
+    assert messages(level, raw) == [
+        "'left_motor' keeps its inputs as given; the wire food_left -> left_motor is not one"
+        " of them"
+    ]
+    right = start.with_connection(Connection(source="food_left", target="right_motor"))
+    assert messages(level, right) == []  # the other motor is not kept
+    i = next(i for i, c in enumerate(start.connections) if c.target == "left_motor")
+    cut = start.model_copy(
+        update={"connections": start.connections[:i] + start.connections[i + 1 :]}
+    )
+    assert any(m.startswith("'left_motor' keeps its input ") for m in messages(level, cut))
+
+
+def test_a_kept_sensor_feeds_only_what_it_fed():
+    level = with_rules(HISTORY, KEEP_MOTORS)
+    start = level.blueprints["forager"].network
+    extra = start.with_connection(Connection(source="shiny_left", target="right_motor"))
+    assert messages(level, extra) == [
+        "'shiny_left' keeps its outputs as given; the wire shiny_left -> right_motor is not one"
+        " of them"
+    ]
+
+
+@pytest.mark.parametrize(
+    ("rules", "expected"),
+    [
+        (
+            'keep = { left_motor = ["parameters"] }',
+            "constraints.keep.left_motor: 'left_motor' is an effector: only its 'inputs' can be"
+            " kept",
+        ),
+        (
+            'keep = { shiny_left = ["inputs"] }',
+            "constraints.keep.shiny_left: 'shiny_left' is a sensor: only its 'outputs' can be kept",
+        ),
+        (
+            'keep = { nowhere = ["inputs"] }',
+            "constraints.keep.nowhere: the starting network of 'forager' has no node 'nowhere'",
+        ),
+    ],
+    ids=["effector-parameters", "sensor-inputs", "unknown"],
+)
+def test_a_level_keeping_what_a_part_cannot_keep_is_refused(rules, expected):
+    with pytest.raises(InputError) as caught:
+        with_rules(HISTORY, rules)
+    assert expected in caught.value.render()
+
+
 # -- counts -----------------------------------------------------------------------------------
 
 
@@ -215,8 +271,15 @@ def _files(level, network, tmp_path):
             lambda n: n,
             "nodes: this level needs exactly 2 history nodes; the network has none",
         ),
+        (
+            HISTORY,
+            'keep = { right_motor = ["inputs"] }',
+            lambda n: n.with_connection(Connection(source="food_right", target="right_motor")),
+            "connections[10]: 'right_motor' keeps its inputs as given; the wire food_right ->"
+            " right_motor is not one of them",
+        ),
     ],
-    ids=["wires", "keep", "counts", "needs"],
+    ids=["wires", "keep", "counts", "needs", "keep-effector"],
 )
 @pytest.mark.slow
 def test_run_refuses_a_solution_breaking_a_rule_with_status_2_and_its_reason(
@@ -249,6 +312,9 @@ def test_the_briefing_card_lists_every_rule():
     assert "arbitrate stays, with its parameters and outputs as given." in lines
     assert "Nodes of a type: exactly 2 history, 2 to 3 love, no hate." in lines
     assert "Wires you draw or change keep scale between 0.5 and 2 and offset 0." in lines
+    kept = Puzzle(with_rules(HISTORY, KEEP_MOTORS), "key").rules_lines()
+    assert "left_motor keeps its inputs as given." in kept
+    assert "shiny_left keeps its outputs as given." in kept
 
 
 # -- the editor -------------------------------------------------------------------------------

@@ -73,7 +73,8 @@ class Draft:
     sensors: tuple[str, ...]
     effectors: tuple[str, ...]
     registry: Mapping[str, NodeType]
-    #: Nodes no new wire may enter (their inputs are kept as given), or leave.
+    #: Nodes (and effectors) no new wire may enter (their inputs are kept as given), or nodes
+    #: (and sensors) none may leave.
     closed_inputs: frozenset[str] = frozenset()
     closed_outputs: frozenset[str] = frozenset()
     nodes: list[DraftNode] = field(default_factory=list)
@@ -161,7 +162,7 @@ class Draft:
 
     def outputs(self, excluding: str | None = None) -> list[str]:
         """Every output a wire may leave: the sensors, then every node output."""
-        ports = list(self.sensors)
+        ports = [s for s in self.sensors if s not in self.closed_outputs]
         for n in self.nodes:
             if n.id != excluding and n.id not in self.closed_outputs:
                 ports += [f"{n.id}.{p}" for p in n.outputs]
@@ -176,7 +177,7 @@ class Draft:
                 continue
             if not routing_only or n.type.name in ROUTING_TYPES:
                 ports += [f"{n.id}.{p}" for p in n.inputs]
-        return ports + list(self.effectors)
+        return ports + [e for e in self.effectors if e not in self.closed_inputs]
 
     def wired_ports(self, node: DraftNode) -> tuple[set[str], set[str]]:
         """The node's inputs and outputs that some wire reaches (a reference without a port

@@ -127,7 +127,8 @@ def _kept(rules: object, start: Network) -> dict[str, tuple[str, ...]]:
         kept = dict(kept_of())
     else:
         kept = {n: ("parameters", "inputs") for n in getattr(rules, "fixed", ())}
-    return {n: tuple(aspects) for n, aspects in kept.items() if n in ids}
+    parts = set(getattr(rules, "keep", None) or {})  # a kept sensor's or effector's wiring
+    return {n: tuple(aspects) for n, aspects in kept.items() if n in ids or n in parts}
 
 
 def _keeps(wire: Connection, kept: Mapping[str, tuple[str, ...]]) -> bool:

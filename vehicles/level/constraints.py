@@ -32,6 +32,10 @@ PLACEMENT_FIELDS = {"sensors": ("position", "orientation"), "effectors": ("posit
 NO_CONSTRAINTS = ConstraintSpec()
 
 
+#: What of a sensor or an effector a level can keep (``keep``): its wires, exactly as given.
+PART_WIRING = {"sensor": "outputs", "effector": "inputs"}
+
+
 def parts_used(network: Network) -> int:
     """The parts a network spends against a budget: its nodes plus its connections."""
     return len(network.nodes) + len(network.connections)
@@ -194,14 +198,20 @@ def check_constraints(level: LevelSpec, registry: Mapping[str, NodeType]) -> lis
                     f"the starting network of {wired!r} has no node {node_id!r}",
                 )
             )
-    for node_id in rules.keep or {}:
-        if node_id not in start_ids:
-            problems.append(
-                Problem(
-                    (*path, "keep", node_id),
-                    f"the starting network of {wired!r} has no node {node_id!r}",
-                )
-            )
+    sensors = {s.name for s in own.sensors}
+    effectors = {e.name for e in own.effectors}
+    for node_id, aspects in (rules.keep or {}).items():
+        if node_id in start_ids:
+            continue
+        wiring = PART_WIRING["sensor" if node_id in sensors else "effector"]
+        if node_id not in sensors | effectors:
+            message = f"the starting network of {wired!r} has no node {node_id!r}"
+        elif set(aspects) - {wiring}:
+            kind = "a sensor" if node_id in sensors else "an effector"
+            message = f"{node_id!r} is {kind}: only its {wiring!r} can be kept"
+        else:
+            continue
+        problems.append(Problem((*path, "keep", node_id), message))
     problems += _check_count_rules(rules, own.network, registry)
     problems += _check_wire_rules(rules)
     parts = {s.name for s in own.sensors} | {e.name for e in own.effectors}

@@ -5,7 +5,9 @@ and any of ``parameters``, ``inputs`` and ``outputs``; see
 :class:`~vehicles.level.schema.ConstraintSpec`). :func:`check_kept` tells which of those a
 network breaks, each as a :class:`~vehicles.errors.Problem` whose message names the node and
 the wire. Kept inputs and outputs are exactly the starting network's wires into or out of the
-node, with their scale and offset: none may go, none may be added.
+node, with their scale and offset: none may go, none may be added. ``keep`` may also name a
+sensor (its ``outputs``) or an effector (its ``inputs``) of the wired blueprint: its wires stay
+exactly as the starting network has them.
 """
 
 from __future__ import annotations
@@ -39,7 +41,12 @@ def _touches(wire: Connection, node_id: str, end: str) -> bool:
     return split_port(getattr(wire, end))[0] == node_id
 
 
-def _check_wiring(node_id: str, aspect: str, start: Network, network: Network) -> list[Problem]:
+def _check_wiring(
+    node_id: str, aspect: str, start: Network, network: Network, kind: str = "the fixed node "
+) -> list[Problem]:
+    """The wires into (``inputs``) or out of (``outputs``) ``node_id`` that differ from the
+    starting network's; ``kind`` words the name in the messages (``""`` for a sensor or an
+    effector)."""
     end = WIRE_ENDS[aspect]
     noun = "input" if aspect == "inputs" else "output"
     given = [w for w in start.connections if _touches(w, node_id, end)]
@@ -49,7 +56,7 @@ def _check_wiring(node_id: str, aspect: str, start: Network, network: Network) -
             problems.append(
                 Problem(
                     ("connections",),
-                    f"the fixed node {node_id!r} keeps its {noun} {wire_text(wire)}",
+                    f"{kind}{node_id!r} keeps its {noun} {wire_text(wire)}",
                 )
             )
     for i, wire in enumerate(network.connections):
@@ -57,7 +64,7 @@ def _check_wiring(node_id: str, aspect: str, start: Network, network: Network) -
             problems.append(
                 Problem(
                     ("connections", i),
-                    f"the fixed node {node_id!r} keeps its {noun}s as given; the wire"
+                    f"{kind}{node_id!r} keeps its {noun}s as given; the wire"
                     f" {wire_text(wire)} is not one of them",
                 )
             )
@@ -77,7 +84,10 @@ def check_kept(rules: ConstraintSpec, start: Network, network: Network) -> list[
     for node_id, aspects in rules.kept().items():
         try:
             given = start.node(node_id)
-        except KeyError:
+        except KeyError:  # a sensor or an effector: only its wires are kept
+            for aspect in ("inputs", "outputs"):
+                if aspect in aspects:
+                    problems += _check_wiring(node_id, aspect, start, network, "")
             continue
         if node_id not in ids:
             problems.append(Problem(("nodes",), f"the node {node_id!r} is fixed; keep it"))

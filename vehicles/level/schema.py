@@ -443,7 +443,8 @@ class ConstraintSpec(Spec):
     at_least = 1 } }``); ``wires`` bounds the scale and offset of every wire the player draws
     or changes. ``fixed`` names nodes of the starting network whose type, parameters and inputs
     stay; ``keep`` names nodes that stay and what else of each (``parameters``, ``inputs``,
-    ``outputs``: the wires into or out of it, exactly as given). ``movable`` names the sensors
+    ``outputs``: the wires into or out of it, exactly as given), or a sensor's ``outputs`` or an
+    effector's ``inputs`` (its wires, exactly as given). ``movable`` names the sensors
     and effectors the player may move (position and orientation or direction) and ``tunable``
     those whose other parameters may be retuned; every other part stays as the level has it.
     """

@@ -91,8 +91,11 @@ class Puzzle:
             return []
         lines = []
         wired = wired_blueprint(self.level)
+        parts: set[str] = set()
         if wired is not None:
             lines.append(f"You wire the network of {wired}.")
+            blueprint = self.level.blueprints[wired]
+            parts = {s.name for s in blueprint.sensors} | {e.name for e in blueprint.effectors}
         types = ", ".join(rules.node_types) if rules.node_types is not None else ALL_NODE_TYPES
         lines.append(f"Node types allowed: {types or 'none'}.")
         if rules.parts is not None:
@@ -101,7 +104,10 @@ class Puzzle:
             lines.append(f"Fixed nodes: {', '.join(rules.fixed)}.")
         for node_id, aspects in (rules.keep or {}).items():
             kept = " and ".join(aspects)
-            lines.append(f"{node_id} stays" + (f", with its {kept} as given." if kept else "."))
+            if node_id in parts:
+                lines.append(f"{node_id} keeps its {kept} as given.")
+            else:
+                lines.append(f"{node_id} stays" + (f", with its {kept} as given." if kept else "."))
         if rules.counts:
             counts = ", ".join(count_rule_text(t, r) for t, r in rules.counts.items())
             lines.append(f"Nodes of a type: {counts}.")
