@@ -202,7 +202,7 @@ def test_run_with_a_solution_exits_0_when_met_and_1_when_not():
 BAD_SOLUTIONS = {
     "bad_forbidden_type": (
         "nodes[1].type",
-        "node type 'love' is not allowed in this level; allowed: transfer, hate, avoid",
+        "node type 'love' is not allowed in this level; allowed: transfer, avoid",
     ),
     "bad_over_budget": ("", "11 parts (3 nodes + 8 connections) is over the level's budget of 8"),
     "bad_fixed_removed": ("nodes", "the node 'cruise' is fixed; keep it"),

@@ -27,7 +27,7 @@ def test_a_forbidden_node_type_is_refused_with_the_types_allowed():
     [problem] = check_network(AVOID, "rover", network)
     assert problem.path == ("nodes", 1, "type")
     assert problem.message == (
-        "node type 'love' is not allowed in this level; allowed: transfer, hate, avoid"
+        "node type 'love' is not allowed in this level; allowed: transfer, avoid"
     )
 
 

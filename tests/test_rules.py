@@ -21,7 +21,12 @@ CONSTANT = Connection(source="left_range", target="left_motor", scale=0, offset=
 
 
 def with_rules(level, text):
-    """The level with these lines added to its [constraints] table (checked as a file)."""
+    """The level with these lines added to its [constraints] table (checked as a file); a rule
+    they set replaces the level's own (05-avoid has its own wire rule)."""
+    fields = type(level.constraints).model_fields
+    keys = {line.split("=")[0].strip() for line in text.splitlines() if "=" in line}
+    own = {key: fields[key].default for key in keys if key in fields}
+    level = level.model_copy(update={"constraints": level.constraints.model_copy(update=own)})
     source = level_to_toml(level)
     head, _, rest = source.partition("[constraints]\n")
     return parse_level(f"{head}[constraints]\n{text}\n{rest}", "<test>")
@@ -139,7 +144,9 @@ def test_a_fixed_node_takes_no_input_beyond_those_given():
 
 
 def test_more_nodes_of_a_type_than_the_level_allows_are_refused():
-    level = with_rules(AVOID, "counts = { avoid = { at_most = 1 }, hate = 0 }")
+    types = 'node_types = ["transfer", "hate", "avoid"]'  # hate, which 05-avoid leaves out
+    rules = f"{types}\ncounts = {{ avoid = {{ at_most = 1 }}, hate = 0 }}"
+    level = with_rules(AVOID, rules)
     start = level.blueprints["rover"].network
     one = start.with_node(Node(id="a1", type="avoid"))
     assert messages(level, one) == []
