@@ -32,7 +32,8 @@ if TYPE_CHECKING:
     from vehicles.audit.report import AuditReport
 
 EXIT_ALL_MET, EXIT_SOME_NOT_MET = 0, 1
-PIPED_WIDTH = 160  # characters per line when the output is not a terminal
+PIPED_WIDTH = 200  # characters per line when the output is not a terminal
+TITLE_WIDTH, IDEA_WIDTH = 14, 24  # characters the two text columns keep at least
 AUDIT_TRIES = 200  # tries of each level's quick audit
 AUDIT_SEED = 0  # its seed
 MEETS = "meets the goal"
@@ -90,8 +91,8 @@ def report_campaign(
     )
     table.add_column("#", no_wrap=True)
     table.add_column("level", no_wrap=True)
-    table.add_column("title")
-    table.add_column("idea", ratio=1)  # the one column that wraps
+    table.add_column("title", min_width=TITLE_WIDTH)
+    table.add_column("idea", ratio=1, min_width=IDEA_WIDTH)  # the one column that wraps
     for heading in ("time (s)", "parts", "collisions", "par from", "result"):
         table.add_column(heading, no_wrap=True)
     if audit_tries:
@@ -142,13 +143,19 @@ def _verdict(entry: Entry, runs: list[tuple[Path, Summary]]) -> str:
 
 def _sources(entry: Entry, runs: list[tuple[Path, Summary]], best: Summary) -> str:
     """Which solutions par's time and parts come from: ``reference``, or the known files'
-    stems (``time 09-narrow-gap-fastest, parts 09-narrow-gap-fewest``)."""
+    stems less the level's own (``time fastest, parts fewest`` for
+    ``09-narrow-gap-fastest.toml`` and ``09-narrow-gap-fewest.toml``)."""
     met = [(path, score) for path, score in runs if score.met]
     if not met:
         return "-"
     time_from = next(p for p, s in met if s.decision_time == best.decision_time)
     parts_from = next(p for p, s in met if s.parts == best.parts)
-    names = ["reference" if p == entry.solution_path else p.stem for p in (time_from, parts_from)]
+    names = [
+        "reference"
+        if p == entry.solution_path
+        else p.stem.removeprefix(f"{entry.level_path.stem}-")
+        for p in (time_from, parts_from)
+    ]
     if names[0] == names[1]:
         return names[0]
     return f"time {names[0]}, parts {names[1]}"
