@@ -54,6 +54,33 @@ def test_every_candidate_is_drawn_from_its_seed_and_index_alone_and_keeps_the_ru
         assert c.network.node("love") == entry.level.blueprints["seeker"].network.node("love")
 
 
+def _near(points, reference, factor):
+    """Whether two transfer functions have as many points, each coordinate within ``factor``
+    of the reference's (0 where it is 0)."""
+    if len(points) != len(reference):
+        return False
+    pairs = [(a, b) for p, r in zip(points, reference, strict=True) for a, b in zip(p, r)]
+    return all(b == a == 0 or (b != 0 and 1 / factor <= a / b <= factor) for a, b in pairs)
+
+
+def test_a_retuning_searches_close_around_a_transfer_functions_shape():
+    """Points are nudged, not only redrawn: most retunings of level 8's reference keep its
+    shape within a factor of 2 per coordinate, in order of x, and differ from it."""
+    entry = _entry("08-transfer")
+    space = SearchSpace.of(entry.level, entry.solution)
+    reference = {n.id: n.params["points"] for n in entry.solution.nodes if n.type == "transfer"}
+    retunes = [c for c in (candidate(space, 3, i) for i in range(200)) if c and c.kind == "retune"]
+    shapes = [
+        (n.params["points"], reference[n.id])
+        for c in retunes
+        for n in c.network.nodes
+        if n.id in reference and n.params["points"] != reference[n.id]
+    ]
+    near = [p for p, r in shapes if _near(p, r, 2.0)]
+    assert len(shapes) >= 10 and len(near) >= len(shapes) // 2
+    assert all(list(p) == sorted(p, key=lambda xy: xy[0]) for p in near)
+
+
 def test_the_audit_finds_the_constant_wire_that_solves_a_loose_level(tmp_path, capsys):
     constant = DATA / "audit" / "loose-constant.toml"  # scale 0, offset 1: the loophole
     assert main(["run", str(LOOSE), "--solution", str(constant), "--quiet"]) == 0

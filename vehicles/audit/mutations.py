@@ -4,13 +4,17 @@ or of the starting network).
 A *mutation* is one to :data:`MAX_MUTATIONS` of: retune one parameter of a node, rescale a
 wire, move one end of a wire, remove a wire, remove a node, add a wire, add a node. A
 *retuning* keeps the structure and redraws or nudges every parameter and wire scale with some
-chance. Protected nodes and wires (the search space's base) are never touched.
+chance: a number, a transfer function's points and a range are nudged (each number times
+exp(N(0, sigma))) more often than redrawn, so a solution tuned by its shape is searched
+around as closely as one tuned by a number. Protected nodes and wires (the search space's
+base) are never touched.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -69,11 +73,38 @@ def _retune_param(
         else:
             value = current * math.exp(rng.normal(0.0, NUDGE_SIGMA))
             value = round(value) if isinstance(current, int) else round(value, 4)
+    elif name in NUDGED_SHAPES and current and rng.random() >= REDRAW_CHANCE:
+        value = NUDGED_SHAPES[name](current, rng)
     else:
         value = draw_field(node.type, name, info, rng, max(1, len(space.motors)))
     if value is None or name in ("ports", "inputs", "groups"):
         return  # the ports stay, so the wiring stays whole
     draft.set_params(node, {**node.params, name: value})
+
+
+def _nudged(value: float, rng: np.random.Generator) -> float:
+    """A number times exp(N(0, :data:`NUDGE_SIGMA`)), to four decimals (0 stays 0)."""
+    return round(float(value) * math.exp(rng.normal(0.0, NUDGE_SIGMA)), 4)
+
+
+def _nudged_points(points: Any, rng: np.random.Generator) -> tuple[tuple[float, float], ...]:
+    """A transfer function's points, each x and y nudged, put back in order of x."""
+    moved = [(_nudged(x, rng), _nudged(y, rng)) for x, y in points]
+    return tuple(sorted(moved, key=lambda p: p[0]))
+
+
+def _nudged_range(pair: Any, rng: np.random.Generator) -> tuple[float, float]:
+    """A ``[minimum, maximum]`` range with both ends nudged, the smaller first."""
+    low, high = (_nudged(v, rng) for v in pair)
+    return (min(low, high), max(low, high))
+
+
+#: Parameters of more than one number that a retuning nudges (else redraws, as for the rest
+#: that are not numbers): the shape of a transfer function, an avoid or sensor-like range.
+NUDGED_SHAPES: dict[str, Callable[[Any, np.random.Generator], Any]] = {
+    "points": _nudged_points,
+    "range": _nudged_range,
+}
 
 
 def _rescale_wire(draft: Draft, space: SearchSpace, rng: np.random.Generator) -> None:
