@@ -59,7 +59,9 @@ def _near(points, reference, factor):
     of the reference's (0 where it is 0)."""
     if len(points) != len(reference):
         return False
-    pairs = [(a, b) for p, r in zip(points, reference, strict=True) for a, b in zip(p, r)]
+    pairs = [
+        (a, b) for p, r in zip(points, reference, strict=True) for a, b in zip(p, r, strict=True)
+    ]
     return all(b == a == 0 or (b != 0 and 1 / factor <= a / b <= factor) for a, b in pairs)
 
 

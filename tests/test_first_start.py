@@ -23,6 +23,8 @@ from vehicles.preparation import Preparation, worker_command
 from vehicles.prepare import prepare
 from vehicles.run.progressbar import PREPARED
 
+pytestmark = pytest.mark.slow  # drives a window and starts processes
+
 SIZE = (1280, 720)
 WAIT_SECONDS = 20.0  # for the stand-in worker's lines (a process start on a busy machine)
 

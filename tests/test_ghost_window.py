@@ -20,6 +20,8 @@ from vehicles.network.edits import SetParams, SetWire
 from vehicles.play.ghosting import GHOST_EVERY, Ghosting
 from vehicles.run.service import Run
 
+pytestmark = pytest.mark.slow  # drives a window
+
 STEPS = 250  # 5 s at the levels' 0.02 s step
 NARROW_GAP = 8  # the campaign's index of "The narrow gap"
 AVOID_RANGE = "[0, 60]"  # typed for the avoid node, whose range is [0, 150]

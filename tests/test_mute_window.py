@@ -12,6 +12,8 @@ from vehicles.frontend.editor.diagram import diagram
 from vehicles.frontend.editor.drawing import MUTED_BOX
 from vehicles.network.edits import Mute, SetWire
 
+pytestmark = pytest.mark.slow  # drives a window
+
 LEVEL = LEVELS / "paper-path-finding.toml"
 NARROW_GAP = 8  # the campaign's index of "The narrow gap" (love and arbitrate are fixed)
 

@@ -21,6 +21,8 @@ from vehicles.frontend.trails import TRAIL_EVERY
 from vehicles.frontend.why_panel import SIGHT_COLOUR
 from vehicles.replay.playback import Playback
 
+pytestmark = pytest.mark.slow  # drives a window
+
 LEVEL = LEVELS / "paper-path-finding.toml"
 STEPS = 90  # motion steps played before asking why
 
