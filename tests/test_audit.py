@@ -9,7 +9,7 @@ import pytest
 from tests.conftest import DATA, LEVELS
 from vehicles.audit.ablations import ablations
 from vehicles.audit.background import BackgroundAudit, maker_verdict
-from vehicles.audit.candidates import candidate
+from vehicles.audit.candidates import candidate, same_network
 from vehicles.audit.runs import run_network
 from vehicles.audit.solver import audit_level, inferred_teaches
 from vehicles.audit.space import SearchSpace
@@ -81,6 +81,41 @@ def test_a_retuning_searches_close_around_a_transfer_functions_shape():
     near = [p for p, r in shapes if _near(p, r, 2.0)]
     assert len(shapes) >= 10 and len(near) >= len(shapes) // 2
     assert all(list(p) == sorted(p, key=lambda xy: xy[0]) for p in near)
+
+
+def test_no_try_is_the_network_it_was_drawn_from_unchanged():
+    """A mutation or a retuning that changes nothing would count the reference's own run as a
+    try (level 14's reference solved 7 of its 20 solved mutations so): it is drawn again."""
+    entry = _entry("14-history")
+    space = SearchSpace.of(entry.level, entry.solution)
+    drawn = [c for c in (candidate(space, 0, i) for i in range(120)) if c is not None]
+    for c in drawn:
+        base = space.start if c.kind == "start" else space.reference
+        if c.kind in ("start", "mutation", "retune"):
+            assert not same_network(c.network, base, space), (c.kind, c.index)
+    assert {"mutation", "retune"} <= {c.kind for c in drawn}
+
+
+def test_the_same_network_is_told_apart_from_a_changed_one_whatever_its_order_and_defaults():
+    entry = _entry("14-history")
+    space = SearchSpace.of(entry.level, entry.solution)
+    reference = entry.solution
+    spelled = reference.model_copy(
+        update={
+            "nodes": tuple(
+                reversed([n.model_copy(update={"at": (1.0, 2.0)}) for n in reference.nodes])
+            ),
+            "connections": tuple(reversed(reference.connections)),
+        }
+    )
+    history = next(n for n in reference.nodes if n.type == "history")
+    defaults = space.registry["history"].Params().model_dump()
+    filled = spelled.with_params(
+        history.id, **{k: v for k, v in defaults.items() if k not in history.params}
+    )
+    assert same_network(filled, reference, space)
+    assert not same_network(reference.with_params(history.id, rate=0.004), reference, space)
+    assert not same_network(reference.without_node(history.id), reference, space)
 
 
 def test_the_audit_finds_the_constant_wire_that_solves_a_loose_level(tmp_path, capsys):

@@ -19,7 +19,9 @@ there is a reference. Where the rules count nodes of a type, every draw gets as 
 they want at least (:func:`~vehicles.audit.grow.top_up`) and no more than they allow. Every
 draw is checked by :func:`~vehicles.level.solution.check_solution`
 (the level's rules, whatever they are): a refused draw is drawn again from the same generator,
-up to :data:`MAX_DRAWS` times, after which the index has no candidate.
+up to :data:`MAX_DRAWS` times, after which the index has no candidate; so is a ``start``,
+``mutation`` or ``retune`` draw that leaves its network as it was (:func:`same_network`), which
+would count the reference's own run as a try.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ from vehicles.audit.grow import (
 from vehicles.audit.mutations import mutate, retune
 from vehicles.audit.space import SearchSpace
 from vehicles.errors import InputError
+from vehicles.level.kept import same_wire
 from vehicles.level.solution import check_solution
 from vehicles.network.model import Network
 
@@ -101,6 +104,10 @@ def candidate(space: SearchSpace, seed: int, index: int) -> Candidate | None:
         if draft.parts() > space.budget:
             continue
         network = draft.network()
+        if kind in UNCHANGED_REDRAWN and same_network(
+            network, UNCHANGED_REDRAWN[kind](space), space
+        ):
+            continue  # the network it started from, unchanged: not a try of its own
         try:
             check_solution(space.level, network, registry=space.registry)
         except InputError:
@@ -171,6 +178,39 @@ def _retune(space: SearchSpace, rng: np.random.Generator) -> Draft:
     retune(draft, space, rng)
     return draft
 
+
+def same_network(a: Network, b: Network | None, space: SearchSpace) -> bool:
+    """Whether two networks are the same: the same nodes (id, type, muted, and parameters
+    with their defaults filled in; placement aside) and the same wires (ports, scale,
+    offset, muted; a node's only port named or not), in any order."""
+    if b is None or len(a.nodes) != len(b.nodes) or len(a.connections) != len(b.connections):
+        return False
+
+    def nodes(network: Network) -> dict[str, tuple[str, bool, str]]:
+        out = {}
+        for n in network.nodes:
+            kind = space.registry.get(n.type)
+            params = kind.Params.model_validate(n.params).model_dump() if kind else n.params
+            out[n.id] = (n.type, n.muted, repr(sorted(params.items())))
+        return out
+
+    if nodes(a) != nodes(b):
+        return False
+    left = list(b.connections)
+    for wire in a.connections:
+        match = next((i for i, w in enumerate(left) if same_wire(wire, w)), None)
+        if match is None:
+            return False
+        left.pop(match)
+    return True
+
+
+#: Kinds drawn from a network, each with it: a draw that leaves it unchanged is drawn again.
+UNCHANGED_REDRAWN: dict[str, Callable[[SearchSpace], Network | None]] = {
+    "start": lambda space: space.start,
+    "mutation": lambda space: space.reference,
+    "retune": lambda space: space.reference,
+}
 
 BUILDERS: dict[str, Callable[[SearchSpace, np.random.Generator], Draft]] = {
     "wiring": _wiring,
