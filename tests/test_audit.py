@@ -119,16 +119,19 @@ def test_stopping_a_run_that_no_longer_changes_keeps_its_verdict():
 
 
 def test_the_ablations_of_a_level_that_needs_its_idea_all_fail():
-    """Inhibition: without its falling transfer functions (removed, as plain wires, or with
-    the default rising points) the eyes that see nothing never start the motors."""
+    """Inhibition: its kept transfers cannot go nor become plain wires (the rules refuse it);
+    silenced, or with the default rising points, they never follow the lantern home."""
     entry = _entry("03-inhibition")
     taken = ablations(entry.level, entry.solution, entry.teaches)
     assert [a.label for a in taken] == [
         "without transfer",
         "transfer as a wire",
+        "transfer silenced",
         "transfer.points at its default",
     ]
-    for ablation in taken:
+    for ablation in taken[:2]:
+        assert "the node 'left_wire' is fixed" in ablation.refused
+    for ablation in taken[2:]:
         assert not ablation.refused
         assert not run_network(entry.level, ablation.network).met, ablation.label
     assert run_network(entry.level, entry.solution).met
@@ -147,7 +150,7 @@ def test_the_report_counts_ablations_and_moved_starts_of_the_reference():
         entry.level, "03-inhibition", tries=4, reference=entry.solution, teaches=entry.teaches
     )
     assert report.reference is not None and report.reference.met
-    assert len(report.ablations) == 3 and report.ablations_solved == 0
+    assert len(report.ablations) == 4 and report.ablations_solved == 0
     assert report.robust[1] == 10  # ten moved starts; no chance in this level, so no seeds
     fields = LINE.match(report.line())
     assert fields is not None and fields["ablations"] == "0"
@@ -160,8 +163,8 @@ def test_a_level_outside_the_campaign_is_taken_to_teach_what_its_reference_adds_
     assert taught.nodes == ()  # the starting network has all three
     assert "avoid.range" in taught.params  # [0, 25], not the default [0, 100]
     assert all(p.startswith("avoid.") for p in taught.params)
-    entry = _entry("03-inhibition")
-    assert inferred_teaches(entry.level, entry.solution).nodes == ("transfer",)
+    entry = _entry("03-inhibition")  # its transfers come with the starting network, reshaped
+    assert inferred_teaches(entry.level, entry.solution).params == ("transfer.points",)
 
 
 def test_one_worker_and_two_find_the_same_tries():

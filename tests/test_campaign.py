@@ -166,7 +166,7 @@ def test_the_campaign_table_gives_each_level_its_audit_beside_its_par():
     header = next(row for row in text.splitlines() if "ablations met" in row)
     assert "audit" in header and "blind" in header and "robust" in header
     inhibition = next(row for row in text.splitlines() if " 03-inhibition " in row)
-    assert re.search(r" \d+\.\d% .* \d+\.\d% .* 0/3 .* \d+/10 ", inhibition), inhibition
+    assert re.search(r" \d+\.\d% .* \d+\.\d% .* 0/4 .* \d+/10 ", inhibition), inhibition
     one_eye = next(row for row in text.splitlines() if " 01-one-eye " in row)
     assert " 0/0 " in one_eye  # it teaches nothing to take away
     assert "audit: 3 tries per level, seed 0" in text
