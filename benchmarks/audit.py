@@ -29,7 +29,7 @@ from vehicles.campaign.entries import load_campaign
 from vehicles.resources import CAMPAIGN_FILE
 from vehicles.study.pool import PoolBackend
 
-DEFAULT_LEVELS = "04-love,06-arbitrate,09-narrow-gap,13-random"
+DEFAULT_LEVELS = "04-love,06-arbitrate,10-narrow-gap,14-random"
 DEFAULT_TRIES = 500
 DEFAULT_WORKERS = 2
 WARM_UP_TRIES = 8  # per worker, before the clock starts

@@ -1,6 +1,6 @@
 """The ghost of the future on a campaign level: how long a 5 s ghost takes, and where it goes.
 
-Usage: ``python -m benchmarks.ghost [--level 09-narrow-gap] [--seconds 5] [--repeats 15]
+Usage: ``python -m benchmarks.ghost [--level 10-narrow-gap] [--seconds 5] [--repeats 15]
 [--tiny]``
 
 The level is played with its reference solution for 2 s (no contact then), and a pending change
@@ -41,7 +41,7 @@ from vehicles.network.edits import SetParams
 from vehicles.resources import LEVELS_DIR
 from vehicles.world.world import World
 
-LEVEL = "09-narrow-gap"
+LEVEL = "10-narrow-gap"
 PLAYED = 100  # motion steps played before the ghosts (2 s)
 VEHICLE = "seeker"  # the level's one vehicle
 RANGES = (20.0, 120.0)  # the avoid range dragged over, world units

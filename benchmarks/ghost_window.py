@@ -1,7 +1,7 @@
 """The ghost of the future in the window: how often it follows a change being dragged, and what
 that costs a frame.
 
-Usage: ``python -m benchmarks.ghost_window [--level 09-narrow-gap] [--seconds 4]``
+Usage: ``python -m benchmarks.ghost_window [--level 10-narrow-gap] [--seconds 4]``
 
 Opens a campaign level in the play screen with the dummy video driver at 1280 x 720, wires its
 reference solution, plays 2 s, pauses, opens the network editor on the avoid node and types a
@@ -29,7 +29,7 @@ from vehicles.frontend.app import App
 from vehicles.frontend.screens.play import PlayScreen
 from vehicles.resources import CAMPAIGN_FILE
 
-LEVEL = "09-narrow-gap"
+LEVEL = "10-narrow-gap"
 PLAYED = 100  # motion steps played before the change (2 s)
 RANGES = (20, 120)  # the avoid range typed, world units, one a frame round this span
 FRAME_SECONDS = 1 / 60

@@ -66,9 +66,9 @@ def _near(points, reference, factor):
 
 
 def test_a_retuning_searches_close_around_a_transfer_functions_shape():
-    """Points are nudged, not only redrawn: most retunings of level 8's reference keep its
+    """Points are nudged, not only redrawn: most retunings of level 9's reference keep its
     shape within a factor of 2 per coordinate, in order of x, and differ from it."""
-    entry = _entry("08-transfer")
+    entry = _entry("09-transfer")
     space = SearchSpace.of(entry.level, entry.solution)
     reference = {n.id: n.params["points"] for n in entry.solution.nodes if n.type == "transfer"}
     retunes = [c for c in (candidate(space, 3, i) for i in range(200)) if c and c.kind == "retune"]
@@ -85,8 +85,8 @@ def test_a_retuning_searches_close_around_a_transfer_functions_shape():
 
 def test_no_try_is_the_network_it_was_drawn_from_unchanged():
     """A mutation or a retuning that changes nothing would count the reference's own run as a
-    try (level 14's reference solved 7 of its 20 solved mutations so): it is drawn again."""
-    entry = _entry("14-history")
+    try (level 8's reference solved 7 of its 20 solved mutations so): it is drawn again."""
+    entry = _entry("08-history")
     space = SearchSpace.of(entry.level, entry.solution)
     drawn = [c for c in (candidate(space, 0, i) for i in range(120)) if c is not None]
     for c in drawn:
@@ -97,7 +97,7 @@ def test_no_try_is_the_network_it_was_drawn_from_unchanged():
 
 
 def test_the_same_network_is_told_apart_from_a_changed_one_whatever_its_order_and_defaults():
-    entry = _entry("14-history")
+    entry = _entry("08-history")
     space = SearchSpace.of(entry.level, entry.solution)
     reference = entry.solution
     spelled = reference.model_copy(
@@ -193,7 +193,7 @@ def test_the_report_counts_ablations_and_moved_starts_of_the_reference():
 
 
 def test_a_level_outside_the_campaign_is_taken_to_teach_what_its_reference_adds_and_tunes():
-    entry = _entry("09-narrow-gap")  # love and arbitrate are fixed; avoid is the player's
+    entry = _entry("10-narrow-gap")  # love and arbitrate are fixed; avoid is the player's
     taught = inferred_teaches(entry.level, entry.solution)
     assert taught.nodes == ()  # the starting network has all three
     assert "avoid.range" in taught.params  # [0, 25], not the default [0, 100]

@@ -47,7 +47,7 @@ def test_a_fixed_node_can_be_neither_removed_changed_nor_unwired():
     assert "cannot change" in check_network(AVOID, "rover", changed)[0].message
     moved = START.with_node(START.node("cruise").model_copy(update={"at": (50.0, 60.0)}))
     assert check_network(AVOID, "rover", moved) == []  # where it is drawn is free
-    level = load_level(LEVELS / "campaign" / "14-history.toml")
+    level = load_level(LEVELS / "campaign" / "08-history.toml")
     start = level.blueprints["forager"].network
     i = next(i for i, c in enumerate(start.connections) if c.source == "food_left")
     [unwired] = check_network(level, "forager", start.without_connection(i))

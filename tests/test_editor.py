@@ -335,7 +335,7 @@ def test_the_transfer_graph_fits_points_typed_far_outside_it_and_shows_their_sca
     _screen, editor = open_editor(app)
     click(app, centre(editor, "left_wire"))
     frame(app)
-    step = [[150.0, 0.0], [150.0, 1.0]]  # a step like level 12-springy's threshold
+    step = [[150.0, 0.0], [150.0, 1.0]]  # a step like level 13-springy's threshold
     type_into(app, editor.fields.entries["points"], "[[150, 0], [150, 1]]")
     press(app, editor.fields.apply_button)
     frame(app)

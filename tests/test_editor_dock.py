@@ -33,7 +33,7 @@ def app(request, tmp_path, monkeypatch):
 
 
 def docked_springy(app):
-    """Level 12-springy with its reference solution wired, the editor docked by its View
+    """Level 13-springy with its reference solution wired, the editor docked by its View
     button (cover, see-through, docked)."""
     app.open_campaign(SPRINGY)
     frame(app)

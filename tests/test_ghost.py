@@ -48,23 +48,23 @@ def avoid_range(value, vehicle="rover"):
 
 
 def test_the_ghost_is_the_future_the_world_then_takes():
-    world = campaign("10-traffic", 100)
+    world = campaign("11-traffic", 100)
     assert copies_exactly(world)
     before = world.state_hash()
     ghost = Foresight().ghost(world, avoid_range(30))
     assert world.state_hash() == before and world.step_count == 100  # the world is untouched
     assert ghost.without.made == ghost.with_change.made == STEPS
     for future, change in ((ghost.without, ()), (ghost.with_change, avoid_range(30))):
-        names, paths = real_future(campaign("10-traffic", 100), change)
+        names, paths = real_future(campaign("11-traffic", 100), change)
         assert list(future.names) == names
         assert np.array_equal(future.paths, paths)
 
 
 def test_the_paths_part_where_the_real_futures_part():
-    world = campaign("10-traffic", 100)
+    world = campaign("11-traffic", 100)
     ghost = Foresight().ghost(world, avoid_range(30))
-    names, without = real_future(campaign("10-traffic", 100))
-    _, with_change = real_future(campaign("10-traffic", 100), avoid_range(30))
+    names, without = real_future(campaign("11-traffic", 100))
+    _, with_change = real_future(campaign("11-traffic", 100), avoid_range(30))
     rover = names.index("rover")
     differs = np.flatnonzero((without != with_change).any(axis=2)[:, rover])
     assert ghost.parted["rover"] == 100 + differs[0]
@@ -73,7 +73,7 @@ def test_the_paths_part_where_the_real_futures_part():
 
 
 def test_the_future_without_the_change_is_kept_while_only_the_change_varies():
-    world = campaign("09-narrow-gap", 100)
+    world = campaign("10-narrow-gap", 100)
     foresight = Foresight()
     first = foresight.ghost(world, avoid_range(20, "seeker"))
     second = foresight.ghost(world, avoid_range(30, "seeker"))
@@ -87,7 +87,7 @@ def test_the_future_without_the_change_is_kept_while_only_the_change_varies():
 
 
 def test_a_change_that_leaves_the_world_as_it_was_runs_no_future():
-    world = campaign("09-narrow-gap", 100)
+    world = campaign("10-narrow-gap", 100)
     current = world.network_of("seeker").node("avoid").params["range"]
     foresight = Foresight()
     ghost = foresight.ghost(world, avoid_range(current[1], "seeker"))
@@ -97,9 +97,9 @@ def test_a_change_that_leaves_the_world_as_it_was_runs_no_future():
 
 
 def test_a_future_stops_at_the_step_its_goal_is_decided():
-    decided = Run.going_on(campaign("10-traffic", 0)).finish().steps  # the run on its own
+    decided = Run.going_on(campaign("11-traffic", 0)).finish().steps  # the run on its own
     start = decided - 100
-    world = campaign("10-traffic", start)
+    world = campaign("11-traffic", start)
     ghost = Foresight().ghost(world, avoid_range(60))
     without = ghost.without
     made = decided - start
@@ -109,7 +109,7 @@ def test_a_future_stops_at_the_step_its_goal_is_decided():
 
 
 def test_an_object_the_change_adds_parts_at_the_start():
-    world = campaign("10-traffic", 100)
+    world = campaign("11-traffic", 100)
     crate = {"name": "crate", "position": [500.0, 150.0], "shape": {"box": [20.0, 20.0]}}
     ghost = Foresight(seconds=1.0).ghost(world, [AddObject("prop", crate)])
     assert ghost.parted["crate"] == 100 and ghost.first == 100
@@ -118,7 +118,7 @@ def test_an_object_the_change_adds_parts_at_the_start():
 
 
 def test_a_refused_change_is_said():
-    world = campaign("10-traffic", 100)
+    world = campaign("11-traffic", 100)
     with pytest.raises(ScriptRefusedError):
         Foresight().ghost(world, [EditNetwork("rover", SetParams("nobody", {"range": [0, 9]}))])
 
@@ -152,4 +152,4 @@ def test_the_benchmark_runs_small_and_ends_with_its_line():
         check=True,
     )
     last = out.stdout.strip().splitlines()[-1]
-    assert re.fullmatch(r"ghost: level=09-narrow-gap steps=25 ms=[\d.]+ cold_ms=[\d.]+", last)
+    assert re.fullmatch(r"ghost: level=10-narrow-gap steps=25 ms=[\d.]+ cold_ms=[\d.]+", last)

@@ -23,7 +23,7 @@ from vehicles.run.service import Run
 pytestmark = pytest.mark.slow  # drives a window
 
 STEPS = 250  # 5 s at the levels' 0.02 s step
-NARROW_GAP = 8  # the campaign's index of "The narrow gap"
+NARROW_GAP = 9  # the campaign's index of "The narrow gap"
 AVOID_RANGE = "[0, 60]"  # typed for the avoid node, whose range is [0, 150]
 
 
@@ -36,7 +36,7 @@ def app():
 
 
 def narrow_gap(app, steps=40):
-    """Campaign level 9 with its editor open on the avoid node, paused after ``steps``."""
+    """Campaign level 10 with its editor open on the avoid node, paused after ``steps``."""
     app.open_campaign(NARROW_GAP)
     screen = app.screen
     if screen.loop is not None:
@@ -254,7 +254,7 @@ class FakeClock:
 def test_the_ghost_follows_a_change_at_most_twenty_times_a_second():
     from vehicles.level.io import load_level
 
-    level = load_level(LEVELS / "campaign" / "09-narrow-gap.toml")
+    level = load_level(LEVELS / "campaign" / "10-narrow-gap.toml")
     world = Session(level).world
     clock = FakeClock()
     ghosting = Ghosting(seconds=0.5, clock=clock)

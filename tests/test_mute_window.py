@@ -15,7 +15,7 @@ from vehicles.network.edits import Mute, SetWire
 pytestmark = pytest.mark.slow  # drives a window
 
 LEVEL = LEVELS / "paper-path-finding.toml"
-NARROW_GAP = 8  # the campaign's index of "The narrow gap" (love and arbitrate are fixed)
+NARROW_GAP = 9  # the campaign's index of "The narrow gap" (love and arbitrate are fixed)
 
 
 @pytest.fixture

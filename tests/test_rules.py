@@ -16,12 +16,12 @@ from vehicles.network.model import Connection, Node
 from vehicles.play.puzzle import Puzzle
 
 AVOID = load_level(LEVELS / "campaign" / "05-avoid.toml")
-_LEVEL_14 = load_level(LEVELS / "campaign" / "14-history.toml")
-# Level 14 under looser rules of its own (both love nodes fixed, nothing kept, wires free), so
+_LEVEL_8 = load_level(LEVELS / "campaign" / "08-history.toml")
+# Level 8 under looser rules of its own (both love nodes fixed, nothing kept, wires free), so
 # that each test adds the one rule it is about.
-HISTORY = _LEVEL_14.model_copy(
+HISTORY = _LEVEL_8.model_copy(
     update={
-        "constraints": _LEVEL_14.constraints.model_copy(
+        "constraints": _LEVEL_8.constraints.model_copy(
             update={"fixed": ("love_shiny", "love_food"), "keep": None, "wires": None}
         )
     }

@@ -6,10 +6,10 @@ Format ``vehicles-campaign`` version 1 (``levels/campaign.toml``)::
     format = "vehicles-campaign"
     version = 1
     [[levels]]
-    level = "campaign/09-narrow-gap.toml"      # relative to the campaign file
-    solution = "solutions/09-narrow-gap.toml"  # a network file for the level's wired blueprint
+    level = "campaign/10-narrow-gap.toml"      # relative to the campaign file
+    solution = "solutions/10-narrow-gap.toml"  # a network file for the level's wired blueprint
     teaches = { nodes = ["avoid"], params = ["avoid.range"] }
-    known = ["solutions/09-narrow-gap-fastest.toml"]   # other solutions known (optional)
+    known = ["solutions/10-narrow-gap-fastest.toml"]   # other solutions known (optional)
 
 Every level must have a goal with a time limit, so a run of it always ends.
 

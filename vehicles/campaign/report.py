@@ -144,7 +144,7 @@ def _verdict(entry: Entry, runs: list[tuple[Path, Summary]]) -> str:
 def _sources(entry: Entry, runs: list[tuple[Path, Summary]], best: Summary) -> str:
     """Which solutions par's time and parts come from: ``reference``, or the known files'
     stems less the level's own (``time fastest, parts fewest`` for
-    ``09-narrow-gap-fastest.toml`` and ``09-narrow-gap-fewest.toml``)."""
+    ``10-narrow-gap-fastest.toml`` and ``10-narrow-gap-fewest.toml``)."""
     met = [(path, score) for path, score in runs if score.met]
     if not met:
         return "-"
