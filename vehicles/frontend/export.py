@@ -17,6 +17,7 @@ folder; ffmpeg ends with the export.
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 from collections.abc import Callable, Iterable, Iterator
@@ -174,6 +175,12 @@ def export(
     if problems:
         raise InputError("export", problems)
     frames = _render(replay, options, progress)
+    # The first frame before the temporary: by then every import the rendering needs is done,
+    # so a Ctrl+C from the moment the file appears meets Python's own handler (one arriving
+    # during an import can be swallowed where exceptions are ignored, and the export go on).
+    first = next(frames, None)
+    if first is not None:
+        frames = itertools.chain([first], frames)
     try:
         with atomic_output(out) as handle:
             if suffix == ".gif":
