@@ -56,6 +56,20 @@ def vehicle(name, blueprint, position, heading=0.0, **extra):
     }
 
 
+@pytest.fixture
+def app():
+    """The game's window at 1280x720 on the test's display, closed after the test (a test
+    file that needs another size or set-up defines its own)."""
+    import pygame
+
+    from vehicles.frontend.app import App
+
+    application = App((1280, 720))
+    yield application
+    application.screen.close()
+    pygame.quit()
+
+
 @pytest.fixture(autouse=True)
 def no_preparing_worker(monkeypatch):
     """A window a test opens never starts the first run's worker: a level a test opens is

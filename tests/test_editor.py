@@ -13,7 +13,6 @@ from tests.conftest import LEVELS, ROOT
 from tests.frontend_util import click, drag, frame, key, press, type_into
 from vehicles.autosave import Autosaves
 from vehicles.campaign.entries import load_campaign
-from vehicles.frontend.app import App
 from vehicles.frontend.editor.diagram import BOX_WIDTH, diagram
 from vehicles.frontend.editor.toolbar import LOCKED
 from vehicles.network.files import save_network
@@ -23,14 +22,6 @@ pytestmark = pytest.mark.slow  # a window, processes or big searches: not in the
 
 LEVEL = LEVELS / "braitenberg-2a.toml"
 SPRINGY = next(i for i, e in enumerate(load_campaign(CAMPAIGN_FILE)) if "springy" in e.key)
-
-
-@pytest.fixture
-def app():
-    application = App((1280, 720))
-    yield application
-    application.screen.close()
-    pygame.quit()
 
 
 def open_editor(app):

@@ -14,7 +14,6 @@ from tests.conftest import LEVELS
 from tests.frontend_util import frame, press
 from vehicles.commands import EditNetwork, Move, Session, SetSensor
 from vehicles.explain.ghost import Foresight
-from vehicles.frontend.app import App
 from vehicles.frontend.ghost_view import WITH_CHANGE
 from vehicles.network.edits import SetParams, SetWire
 from vehicles.play.ghosting import GHOST_EVERY, Ghosting
@@ -25,14 +24,6 @@ pytestmark = pytest.mark.slow  # drives a window
 STEPS = 250  # 5 s at the levels' 0.02 s step
 NARROW_GAP = 9  # the campaign's index of "The narrow gap"
 AVOID_RANGE = "[0, 60]"  # typed for the avoid node, whose range is [0, 150]
-
-
-@pytest.fixture
-def app():
-    application = App((1280, 720))
-    yield application
-    application.screen.close()
-    pygame.quit()
 
 
 def narrow_gap(app, steps=40):

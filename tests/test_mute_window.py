@@ -7,7 +7,6 @@ import pytest
 
 from tests.conftest import LEVELS
 from tests.frontend_util import frame, key, press
-from vehicles.frontend.app import App
 from vehicles.frontend.editor.diagram import diagram
 from vehicles.frontend.editor.drawing import MUTED_BOX
 from vehicles.network.edits import Mute, SetWire
@@ -16,14 +15,6 @@ pytestmark = pytest.mark.slow  # drives a window
 
 LEVEL = LEVELS / "paper-path-finding.toml"
 NARROW_GAP = 9  # the campaign's index of "The narrow gap" (love and arbitrate are fixed)
-
-
-@pytest.fixture
-def app():
-    application = App((1280, 720))
-    yield application
-    application.screen.close()
-    pygame.quit()
 
 
 def opened(app):

@@ -11,7 +11,7 @@ from tests.conftest import LEVELS
 from tests.frontend_util import click, frame, key, press
 from vehicles.commands import SetSensor
 from vehicles.explain.at_step import why_at
-from vehicles.frontend.app import MIN_WINDOW, App
+from vehicles.frontend.app import MIN_WINDOW
 from vehicles.frontend.editor.diagram import diagram
 from vehicles.frontend.editor.geometry import wire_value
 from vehicles.frontend.editor.muting import heard
@@ -25,14 +25,6 @@ pytestmark = pytest.mark.slow  # drives a window
 
 LEVEL = LEVELS / "paper-path-finding.toml"
 STEPS = 90  # motion steps played before asking why
-
-
-@pytest.fixture
-def app():
-    application = App((1280, 720))
-    yield application
-    application.screen.close()
-    pygame.quit()
 
 
 def played(app) -> PlayScreen:
