@@ -19,7 +19,7 @@ from vehicles.frontend.editor.parts import Part, PartError, describe_part, part_
 from vehicles.frontend.editor.selection import Selection
 from vehicles.level.schema import LevelSpec
 from vehicles.network.edits import Edit, SetParams, SetWire
-from vehicles.network.model import Network
+from vehicles.network.model import Network, Node
 from vehicles.network.registry import NodeType
 from vehicles.play.params import changes, node_fields, part_fields, wire_fields
 from vehicles.play.values import Value
@@ -77,15 +77,23 @@ class SelectionPanel:
         name = self.selection.single()
         return next((p for p in self.target.parts() if p.name == name), None)
 
+    def shown(self) -> tuple[int | None, Node | None, Part | None]:
+        """What the panel is about, the first of: a wire of the network (its index), one node,
+        one sensor or effector; the other two None (all three when nothing is selected)."""
+        wire = self.selection.wire
+        if wire is not None and wire < len(self.target.network().connections):
+            return wire, None, None
+        node = self.selection.single_node()
+        if node is not None:
+            return None, node, None
+        return None, None, self.part()
+
     def show(self) -> None:
         """The panel for what is selected: a wire, a node, a sensor or effector, or nothing."""
         t = self.target
-        network = t.network()
-        wire = self.selection.wire
-        node = self.selection.single_node()
-        part = self.part()
-        if wire is not None and wire < len(network.connections):
-            w = network.connections[wire]
+        wire, node, part = self.shown()
+        if wire is not None:
+            w = t.network().connections[wire]
             described = f"wire {w.source} -> {w.target}" + (MUTED if w.muted else "")
             self.fields.show(described, wire_fields(w), APPLY_TIP, w.muted)
         elif node is not None:
@@ -110,12 +118,9 @@ class SelectionPanel:
         if not changed:
             return None
         t = self.target
-        network = t.network()
-        wire = self.selection.wire
-        node = self.selection.single_node()
-        part = self.part()
-        if wire is not None and wire < len(network.connections):
-            w = network.connections[wire]
+        wire, node, part = self.shown()
+        if wire is not None:
+            w = t.network().connections[wire]
             return SetWire(wire, changed.get("scale", w.scale), changed.get("offset", w.offset))
         if node is not None:
             return SetParams(node.id, changed)
@@ -134,12 +139,9 @@ class SelectionPanel:
         except ValueError as exc:
             t.refuse(str(exc))
             return
-        network = t.network()
-        wire = self.selection.wire
-        node = self.selection.single_node()
-        part = self.part()
-        if wire is not None and wire < len(network.connections):
-            w = network.connections[wire]
+        wire, node, part = self.shown()
+        if wire is not None:
+            w = t.network().connections[wire]
             scale, offset = changed.get("scale", w.scale), changed.get("offset", w.offset)
             if t.apply(SetWire(wire, scale, offset)):
                 t.say(f"Wire set: scale {scale:g}, offset {offset:g}")
