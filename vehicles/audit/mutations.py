@@ -71,7 +71,7 @@ def _retune_param(
         if rng.random() < REDRAW_CHANCE or current == 0:
             value = draw_field(node.type, name, info, rng, max(1, len(space.motors)))
         else:
-            value = current * math.exp(rng.normal(0.0, NUDGE_SIGMA))
+            value = _scaled(current, rng)
             value = round(value) if isinstance(current, int) else round(value, 4)
     elif name in NUDGED_SHAPES and current and rng.random() >= REDRAW_CHANCE:
         value = NUDGED_SHAPES[name](current, rng)
@@ -82,9 +82,14 @@ def _retune_param(
     draft.set_params(node, {**node.params, name: value})
 
 
+def _scaled(value: float, rng: np.random.Generator) -> float:
+    """A number times exp(N(0, :data:`NUDGE_SIGMA`)) (0 stays 0)."""
+    return float(value) * math.exp(rng.normal(0.0, NUDGE_SIGMA))
+
+
 def _nudged(value: float, rng: np.random.Generator) -> float:
-    """A number times exp(N(0, :data:`NUDGE_SIGMA`)), to four decimals (0 stays 0)."""
-    return round(float(value) * math.exp(rng.normal(0.0, NUDGE_SIGMA)), 4)
+    """A number nudged (:func:`_scaled`), to four decimals."""
+    return round(_scaled(value, rng), 4)
 
 
 def _nudged_points(points: Any, rng: np.random.Generator) -> tuple[tuple[float, float], ...]:
